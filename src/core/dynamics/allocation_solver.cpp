@@ -1,0 +1,220 @@
+#include "core/dynamics/allocation_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "core/dynamics/accel_linear_tuning.hpp"
+#include "core/dynamics/adaptive_step.hpp"
+#include "core/dynamics/edge_kernel.hpp"
+#include "core/dynamics/psi.hpp"
+#include "core/termination/spread_consensus.hpp"
+
+namespace pevsched {
+namespace {
+
+// Dense eigen-decomposition is O(n^3); beyond this, accel-linear needs explicit alpha and beta.
+constexpr int kMaxAgentsForAutoTuning = 3000;
+
+template <class Psi>
+void DispatchFluxes(const KernelContext& ctx, const Psi& psi, Accounting mode, double dt,
+                    int64_t k, const AgentMatrix& z, AgentMatrix* x) {
+  const bool noisy = ctx.noise->enabled();
+  const bool masked = ctx.active != nullptr;
+  const bool edge = mode == Accounting::kEdge;
+#define PEV_FLUX(E, N, M) ApplyEdgeFluxes<Psi, E, N, M>(ctx, psi, dt, k, z, x)
+  if (edge) {
+    if (noisy) masked ? PEV_FLUX(true, true, true) : PEV_FLUX(true, true, false);
+    else masked ? PEV_FLUX(true, false, true) : PEV_FLUX(true, false, false);
+  } else {
+    if (noisy) masked ? PEV_FLUX(false, true, true) : PEV_FLUX(false, true, false);
+    else masked ? PEV_FLUX(false, false, true) : PEV_FLUX(false, false, false);
+  }
+#undef PEV_FLUX
+}
+
+void DispatchAdaptive(const KernelContext& ctx, const DynamicsOptions& o, int64_t k,
+                      const AgentMatrix& z, AgentMatrix* x, AdaptiveStepState* st) {
+  const bool noisy = ctx.noise->enabled();
+  const bool masked = ctx.active != nullptr;
+#define PEV_ADAPT(E, N, M) ApplyAdaptiveFluxes<E, N, M>(ctx, o, k, z, x, st)
+  if (o.mode == Accounting::kEdge) {
+    if (noisy) masked ? PEV_ADAPT(true, true, true) : PEV_ADAPT(true, true, false);
+    else masked ? PEV_ADAPT(true, false, true) : PEV_ADAPT(true, false, false);
+  } else {
+    if (noisy) masked ? PEV_ADAPT(false, true, true) : PEV_ADAPT(false, true, false);
+    else masked ? PEV_ADAPT(false, false, true) : PEV_ADAPT(false, false, false);
+  }
+#undef PEV_ADAPT
+}
+
+bool AllFinite(const AgentMatrix& x) { return x.allFinite(); }
+
+}  // namespace
+
+double EpsilonBound(const Problem& problem, const Graph& graph, double dt) {
+  return dt / (2.0 * problem.a.minCoeff()) * graph.MaxWeightedDegree();
+}
+
+std::string AllocationSummary::BriefReport() const {
+  std::ostringstream os;
+  os << ToString(dynamics) << "/" << ToString(mode) << ": " << ToString(criterion) << " after "
+     << iterations << " iterations (t = " << time << "), F = " << cost
+     << ", max balance error = " << max_balance_error << ", spread = " << final_spread
+     << ", epsilon bound = " << epsilon_bound;
+  return os.str();
+}
+
+AllocationSolver::AllocationSolver(const Problem& problem, const Graph& graph,
+                                   const EdgeSchedule& schedule, const NoiseModel& noise,
+                                   const DynamicsOptions& dynamics,
+                                   const TerminationOptions& termination)
+    : problem_(problem),
+      graph_(graph),
+      schedule_(schedule),
+      noise_(noise),
+      dynamics_(dynamics),
+      termination_(termination) {}
+
+bool AllocationSolver::IsValid(std::string* error) const {
+  if (!problem_.IsValid(error) || !dynamics_.IsValid(error) || !termination_.IsValid(error) ||
+      !noise_.options().IsValid(error))
+    return false;
+  auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (graph_.nodes != problem_.agents()) return fail("graph and problem disagree on n");
+  if (dynamics_.kind == DynamicsKind::kAccelLinear &&
+      (dynamics_.alpha <= 0.0 || dynamics_.beta < 0.0) &&
+      problem_.agents() > kMaxAgentsForAutoTuning)
+    return fail("accel-linear on more than 3000 agents needs explicit alpha and beta");
+  return true;
+}
+
+AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
+                                          const IterationObserver& observer) const {
+  const int n = problem_.agents(), T = problem_.slots;
+  const DynamicsOptions& o = dynamics_;
+  AllocationSummary summary;
+  summary.dynamics = o.kind;
+  summary.mode = o.mode;
+  summary.epsilon_bound = EpsilonBound(problem_, graph_, o.dt);
+
+  // Set-up, outside the loop: masks, 1/a, which edges ever carry flux.
+  std::vector<double> inv_a(n), mask;
+  for (int i = 0; i < n; ++i) inv_a[i] = 1.0 / problem_.a[i];
+  if (!problem_.active.empty()) mask.assign(problem_.active.begin(), problem_.active.end());
+  std::vector<unsigned char> edge_live(graph_.edges.size(), 1);
+  if (!mask.empty())
+    for (size_t e = 0; e < graph_.edges.size(); ++e) {
+      bool any = false;
+      for (int t = 0; t < T && !any; ++t)
+        any = problem_.IsActive(graph_.edges[e].i, t) && problem_.IsActive(graph_.edges[e].j, t);
+      edge_live[e] = any;
+    }
+  const KernelContext ctx{&graph_, &schedule_, &noise_, inv_a.data(),
+                          mask.empty() ? nullptr : mask.data(), edge_live.data(), T};
+
+  double step = o.dt, beta = 0.0;
+  if (o.kind == DynamicsKind::kAccelLinear) {
+    HeavyBallTuning tuning;
+    if (o.alpha <= 0.0 || o.beta < 0.0) tuning = TuneHeavyBall(problem_, graph_);
+    step = o.alpha > 0.0 ? o.alpha : tuning.alpha;
+    beta = o.beta >= 0.0 ? o.beta : tuning.beta;
+    summary.alpha = step;
+    summary.beta = beta;
+  }
+  AdaptiveStepState adaptive;
+  if (o.kind == DynamicsKind::kAdaptiveSign)
+    adaptive.Reset(graph_.edges.size(), T, o.dt, o.mode == Accounting::kNode);
+
+  const int window = termination_.spread_window > 0
+                         ? termination_.spread_window
+                         : std::max(1, schedule_.groups() * std::max(graph_.Diameter(), 1) + 1);
+  SpreadConsensus consensus(problem_, window);
+
+  AgentMatrix x = x0, x_prev = x0, x_before, z(n, T), momentum;
+  const bool drift_on = termination_.drift_tolerance > 0.0;
+  const double balance0 = BalanceErrorRel(problem_, x0);
+  summary.max_balance_error = balance0;
+  int64_t k = 0;
+  for (;; ++k) {
+    ScaledGradients(problem_, x, &z);
+    const double time = static_cast<double>(k) * o.dt;
+    if (observer) observer(IterationView{k, time, x, z});
+
+    if (!AllFinite(x)) {
+      summary.criterion = TerminationCriterion::kDiverged;
+      break;
+    }
+    const bool monitor = drift_on || (monitor_every_ > 0 && k % monitor_every_ == 0);
+    if (monitor) {
+      const double balance = BalanceErrorRel(problem_, x);
+      if (drift_on && k > 0 && balance - balance0 > termination_.drift_tolerance) {
+        summary.criterion = TerminationCriterion::kFeasibilityDrift;
+        summary.result_iteration = k - 1;
+        break;
+      }
+      summary.max_balance_error = std::max(summary.max_balance_error, balance);
+    }
+    if (termination_.spread_tolerance > 0.0) {
+      double estimate = 0.0;
+      if (consensus.Update(k, z, graph_, schedule_, &estimate) &&
+          estimate < termination_.spread_tolerance) {
+        summary.criterion = TerminationCriterion::kGradientSpread;
+        break;
+      }
+    }
+    if (k >= termination_.max_iterations) {
+      summary.criterion = TerminationCriterion::kIterationBudget;
+      break;
+    }
+    if (termination_.max_time > 0.0 && time >= termination_.max_time) {
+      summary.criterion = TerminationCriterion::kTimeBudget;
+      break;
+    }
+
+    if (drift_on) x_before = x;
+    if (o.kind == DynamicsKind::kAccelLinear) momentum = beta * (x - x_prev);
+    if (o.kind == DynamicsKind::kAccelLinear) x_prev = x;
+    switch (o.kind) {
+      case DynamicsKind::kSign: DispatchFluxes(ctx, SignPsi{}, o.mode, step, k, z, &x); break;
+      case DynamicsKind::kAccelSign:
+        DispatchFluxes(ctx, AccelSignPsi{o.mu1, o.mu2, o.mu2_clip}, o.mode, step, k, z, &x);
+        break;
+      case DynamicsKind::kLinear:
+      case DynamicsKind::kAccelLinear:
+        DispatchFluxes(ctx, LinearPsi{}, o.mode, step, k, z, &x);
+        break;
+      case DynamicsKind::kFiniteTime:
+        DispatchFluxes(ctx, FiniteTimePsi{o.mu}, o.mode, step, k, z, &x);
+        break;
+      case DynamicsKind::kSaturated:
+        DispatchFluxes(ctx, SaturatedPsi{o.kappa}, o.mode, step, k, z, &x);
+        break;
+      case DynamicsKind::kAdaptiveSign: DispatchAdaptive(ctx, o, k, z, &x, &adaptive); break;
+    }
+    if (o.kind == DynamicsKind::kAccelLinear) x += momentum;
+  }
+
+  summary.iterations = k;
+  summary.time = static_cast<double>(k) * o.dt;
+  if (summary.criterion == TerminationCriterion::kFeasibilityDrift) {
+    summary.x = std::move(x_before);
+  } else {
+    summary.result_iteration = k;
+    summary.x = std::move(x);
+  }
+  summary.cost = TotalCost(problem_, summary.x);
+  AgentMatrix z_final;
+  ScaledGradients(problem_, summary.x, &z_final);
+  summary.final_spread = GradientSpread(problem_, z_final);
+  if (summary.x.allFinite())
+    summary.max_balance_error =
+        std::max(summary.max_balance_error, BalanceErrorRel(problem_, summary.x));
+  return summary;
+}
+
+}  // namespace pevsched

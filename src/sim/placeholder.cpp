@@ -1,0 +1,2 @@
+// placeholder so the target configures; replaced by the experiment runner.
+namespace pevsched {}
