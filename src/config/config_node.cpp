@@ -53,19 +53,24 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const ConfigSource> sour
       used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigNode ConfigNode::Load(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file, 0, "", "cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), file, overrides);
+}
+
+ConfigNode ConfigNode::Parse(const std::string& text, const std::string& name,
+                             const std::vector<std::string>& overrides) {
   auto source = std::make_shared<ConfigSource>();
-  source->file = file;
+  source->file = name;
   YAML::Node root;
-  {
-    std::ifstream in(file);
-    if (!in) throw ConfigError(file, 0, "", "cannot open the file");
-  }
   try {
-    root = YAML::LoadFile(file);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+    throw ConfigError(name, e.mark.line + 1, "", "not valid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw ConfigError(file, 1, "", "expected a mapping at the top level");
+  if (!root.IsMap()) throw ConfigError(name, 1, "", "expected a mapping at the top level");
   for (const std::string& item : overrides) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0)

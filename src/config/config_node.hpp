@@ -23,6 +23,9 @@ class ConfigNode {
 
   // Loads FILE and applies `key.path=value` overrides (values parsed as YAML scalars or lists).
   static ConfigNode Load(const std::string& file, const std::vector<std::string>& overrides);
+  // The same from text; `name` stands for the file in errors.
+  static ConfigNode Parse(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& overrides);
 
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;        // required mapping

@@ -4,6 +4,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <utility>
@@ -38,6 +39,13 @@ constexpr uint64_t kWeightStream = 0x57;
 bool Fail(std::string* error, const std::string& why) {
   if (error) *error = why;
   return false;
+}
+
+// std::to_string prints fixed 6 decimals, which turns p = 8e-5 into "0.000080".
+std::string Short(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
 }
 
 double PairCount(int n) { return 0.5 * static_cast<double>(n) * (n - 1.0); }
@@ -148,10 +156,9 @@ std::vector<Edge> GridEdges(int n, int rows) {
 
 // One G(n, p) draw by geometric skipping (Batagelj & Brandes, 2005): the gap to the next
 // present pair is geometric, so the cost is O(n + m) rather than one coin per pair. Pairs are
-// visited column by column (j major), so a stable counting sort on i yields (i, j) order.
-std::vector<Edge> DrawErdosRenyi(int n, double p, std::mt19937_64* rng) {
-  std::vector<Edge> by_column;
-  by_column.reserve(static_cast<size_t>(p * PairCount(n) * 1.1) + 16);
+// visited column by column, so the edges come out in (j, i) order.
+void DrawErdosRenyi(int n, double p, std::mt19937_64* rng, std::vector<Edge>* by_column) {
+  by_column->clear();
   const double log_q = std::log1p(-p);
   const double max_skip = PairCount(n);  // keeps huge skips from overflowing int64
   int64_t j = 1, i = -1;
@@ -162,8 +169,12 @@ std::vector<Edge> DrawErdosRenyi(int n, double p, std::mt19937_64* rng) {
       i -= j;
       ++j;
     }
-    if (j < n) by_column.push_back({static_cast<int>(i), static_cast<int>(j)});
+    if (j < n) by_column->push_back({static_cast<int>(i), static_cast<int>(j)});
   }
+}
+
+// (j, i) order to (i, j) order in O(n + m): a stable counting sort on i.
+std::vector<Edge> SortByRow(int n, const std::vector<Edge>& by_column) {
   std::vector<int> start(n + 1, 0);
   for (const Edge& e : by_column) ++start[e.i + 1];
   for (int k = 0; k < n; ++k) start[k + 1] += start[k];
@@ -177,19 +188,25 @@ std::vector<Edge> DrawErdosRenyi(int n, double p, std::mt19937_64* rng) {
 double ExpectedIsolated(int n, double p) { return n * std::exp((n - 1.0) * std::log1p(-p)); }
 
 bool MakeErdosRenyi(const GraphOptions& o, std::vector<Edge>* edges, std::string* error) {
-  const std::string hint = "Erdős–Rényi G(n=" + std::to_string(o.nodes) +
-                           ", p=" + std::to_string(o.p) + ") ";
-  const std::string advice = "; connectivity needs p above about ln(n)/n = " +
-                             std::to_string(std::log(o.nodes) / o.nodes);
+  const std::string hint = "graph: Erdős–Rényi G(n=" + std::to_string(o.nodes) +
+                           ", p=" + Short(o.p) + ") ";
+  const std::string advice =
+      "; connectivity needs p above about ln(n)/n = " + Short(std::log(o.nodes) / o.nodes);
   const double mu = o.p >= 1.0 ? 0.0 : ExpectedIsolated(o.nodes, o.p);
   if (mu > std::log(static_cast<double>(o.max_redraws)) + 5.0)
-    return Fail(error, hint + "expects " + std::to_string(mu) +
+    return Fail(error, hint + "expects " + Short(mu) +
                            " isolated nodes, so it is almost never connected within " +
                            std::to_string(o.max_redraws) + " draws" + advice);
   std::mt19937_64 rng(o.seed);
-  for (int draw = 0; draw < o.max_redraws; ++draw) {
-    *edges = DrawErdosRenyi(o.nodes, o.p, &rng);
-    if (IsConnected(o.nodes, *edges)) return true;
+  std::vector<Edge> draw;
+  draw.reserve(static_cast<size_t>(o.p * PairCount(o.nodes) * 1.1) + 16);
+  for (int attempt = 0; attempt < o.max_redraws; ++attempt) {
+    DrawErdosRenyi(o.nodes, o.p, &rng, &draw);
+    // Sort only the accepted draw: near the connectivity threshold most draws are rejected.
+    if (IsConnected(o.nodes, draw)) {
+      *edges = SortByRow(o.nodes, draw);
+      return true;
+    }
   }
   edges->clear();
   return Fail(error, hint + "stayed disconnected after " + std::to_string(o.max_redraws) +

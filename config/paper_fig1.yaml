@@ -1,0 +1,32 @@
+# The paper's Fig. 1 (DESIGN.md §2.1): n = 40, Erdős–Rényi p = 0.2, b = 2500, a_i = 1,
+# f_i = g_i x^2 + c_i x + h(x - 100) + h(20 - x), g_i in (0, 0.05], c_i in (0, 5], no noise.
+# This file is also pev-sim's embedded default.
+seed: 2024
+problem:
+  family: quadratic_box
+  agents: 40
+  slots: 1
+  b: 2500
+  a: 1.0
+  g: {min: 0.0, max: 0.05}
+  c: {min: 0.0, max: 5.0}
+  x_min: 20
+  x_max: 100
+  penalty: hinge
+  penalty_weight: 1.0
+network:
+  topology: erdos_renyi
+  p: 0.2
+  weights: uniform
+  weight: 1.0
+noise:
+  kind: none
+termination:
+  max_iterations: 3000
+runs:
+  - {dynamics: sign, mode: node, dt: 0.05}
+  - {dynamics: accel-sign, mode: node, dt: 0.05, mu1: 0.4, mu2: 2.0, mu2_clip: 1.0}
+  - {dynamics: linear, mode: node, dt: 0.05}
+  - {dynamics: accel-linear, mode: node, dt: 0.05}
+  - {dynamics: finite-time, mode: node, dt: 0.05, mu: 0.5}
+  - {dynamics: saturated, mode: node, dt: 0.05, kappa: 1.0}

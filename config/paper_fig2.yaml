@@ -1,0 +1,28 @@
+# The paper's Fig. 2 (DESIGN.md §2.1): the Fig. 1 instance, sign dynamics in node accounting
+# under Gaussian noise of variance 0.001, stopped by the feasibility-drift criterion. The edge
+# run under the same noise shows what edge accounting changes.
+seed: 2024
+problem:
+  family: quadratic_box
+  agents: 40
+  slots: 1
+  b: 2500
+  a: 1.0
+  g: {min: 0.0, max: 0.05}
+  c: {min: 0.0, max: 5.0}
+  x_min: 20
+  x_max: 100
+  penalty: hinge
+  penalty_weight: 1.0
+network:
+  topology: erdos_renyi
+  p: 0.2
+noise:
+  kind: gaussian
+  variance: 0.001
+termination:
+  max_iterations: 6000
+  drift_tolerance: 1.0e-9
+runs:
+  - {dynamics: sign, mode: node, dt: 0.05, label: sign/node}
+  - {dynamics: sign, mode: edge, dt: 0.05, label: sign/edge}

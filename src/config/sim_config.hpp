@@ -1,0 +1,48 @@
+#pragma once
+// What pev-sim runs: one instance, one network, one noise model, and a list of dynamics runs.
+#include <string>
+#include <vector>
+
+#include "config/config_node.hpp"
+#include "core/dynamics/dynamics_options.hpp"
+#include "core/graph/edge_schedule.hpp"
+#include "core/graph/generators.hpp"
+#include "core/noise/noise_model.hpp"
+#include "core/problem/paper_instance.hpp"
+#include "core/termination/termination.hpp"
+
+namespace pevsched {
+
+struct RunSpec {
+  DynamicsOptions dynamics;
+  std::string label;  // defaults to "<dynamics>/<mode>"
+};
+
+struct OutputOptions {
+  int record_every = 1;       // trajectory row every this many iterations
+  int states_max_agents = 200;  // states.csv is written for instances up to this size
+};
+
+struct SimConfig {
+  uint64_t seed = 1;
+  QuadraticBoxInstanceOptions instance;
+  GraphOptions graph;
+  EdgeScheduleOptions schedule;
+  NoiseOptions noise;
+  TerminationOptions termination;
+  std::vector<RunSpec> runs;
+  OutputOptions output;
+  double ipopt_tolerance = 1e-10;
+};
+
+// Reads and validates a pev-sim config; throws ConfigError (file, line, key, expectation).
+SimConfig ReadSimConfig(const ConfigNode& root);
+
+// Reads the dynamics keys of one run entry (shared with the fleet config).
+DynamicsOptions ReadDynamics(const ConfigNode& node, const DynamicsOptions& defaults);
+NoiseOptions ReadNoise(const ConfigNode& node, uint64_t seed);
+TerminationOptions ReadTermination(const ConfigNode& node);
+void ReadNetwork(const ConfigNode& node, uint64_t seed, GraphOptions* graph,
+                 EdgeScheduleOptions* schedule);
+
+}  // namespace pevsched

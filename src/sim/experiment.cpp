@@ -1,0 +1,85 @@
+#include "sim/experiment.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/problem/paper_instance.hpp"
+
+namespace pevsched {
+
+std::vector<double> ResidualLevels() { return {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6}; }
+
+namespace {
+
+RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const EdgeSchedule& schedule,
+                 const NoiseModel& noise, size_t index, const ProgressFn& progress) {
+  RunResult run;
+  run.spec = config.runs[index];
+  const double f_star = ex.optimum.f_star;
+  const double scale = std::max(std::fabs(f_star), 1e-300);
+  const bool keep_states = ex.problem.agents() <= config.output.states_max_agents;
+  const std::vector<double> levels = ResidualLevels();
+
+  auto observe = [&](const IterationView& v) {
+    const double cost = TotalCost(ex.problem, v.x);
+    const double gap = std::fabs(cost - f_star);
+    for (double level : levels)
+      if (gap <= level * scale && !run.iterations_to_residual.count(level)) {
+        run.iterations_to_residual[level] = v.iteration;
+        run.time_to_residual[level] = v.time;
+      }
+    if (v.iteration % config.output.record_every != 0) return;
+    run.trajectory.push_back({v.iteration, v.time, cost, cost - f_star, (cost - f_star) / scale,
+                              BalanceErrorRel(ex.problem, v.x), GradientSpread(ex.problem, v.z)});
+    if (keep_states) {
+      std::vector<double> s(ex.problem.agents());
+      for (int i = 0; i < ex.problem.agents(); ++i) s[i] = v.x(i, 0);
+      run.state_iterations.push_back(v.iteration);
+      run.states.push_back(std::move(s));
+    }
+    if (progress && v.iteration % 256 == 0) progress(index, v.iteration);
+  };
+
+  AllocationSolver solver(ex.problem, ex.graph, schedule, noise, run.spec.dynamics,
+                          config.termination);
+  const auto start = std::chrono::steady_clock::now();
+  run.summary = solver.Solve(EqualShareStart(ex.problem), observe);
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.final_relative_residual = (run.summary.cost - f_star) / scale;
+  run.x_gap_inf = (run.summary.x - ex.optimum.x_star).cwiseAbs().maxCoeff();
+  return run;
+}
+
+}  // namespace
+
+bool RunExperiment(const SimConfig& config, const ProgressFn& progress, ExperimentResult* ex,
+                   std::string* error) {
+  ex->problem = MakeQuadraticBoxInstance(config.instance);
+  if (!ex->problem.IsValid(error)) return false;
+  if (!MakeGraph(config.graph, &ex->graph, error)) return false;
+  const EdgeSchedule schedule(ex->graph, config.schedule);
+  const NoiseModel noise(config.noise);
+
+  for (const RunSpec& spec : config.runs) {
+    AllocationSolver check(ex->problem, ex->graph, schedule, noise, spec.dynamics,
+                           config.termination);
+    if (!check.IsValid(error)) {
+      *error = spec.label + ": " + *error;
+      return false;
+    }
+  }
+
+  IpoptOptions ipopt;
+  ipopt.tolerance = config.ipopt_tolerance;
+  ex->optimum = SolveCentralised(ex->problem, ipopt);
+  if (!ex->optimum.ok()) {
+    *error = "Ipopt failed: " + ex->optimum.BriefReport();
+    return false;
+  }
+  ex->runs.clear();
+  for (size_t r = 0; r < config.runs.size(); ++r)
+    ex->runs.push_back(RunOne(config, *ex, schedule, noise, r, progress));
+  return true;
+}
+
+}  // namespace pevsched

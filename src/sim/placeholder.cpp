@@ -1,2 +1,0 @@
-// placeholder so the target configures; replaced by the experiment runner.
-namespace pevsched {}

@@ -1,0 +1,66 @@
+#include "sim/problem_json.hpp"
+
+#include <vector>
+
+namespace pevsched {
+namespace {
+
+nlohmann::json PenaltyToJson(const Penalty& p) {
+  return {{"kind", ToString(p.kind)}, {"weight", p.weight}};
+}
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+}  // namespace
+
+nlohmann::json CostToJson(const AgentCost& cost) {
+  if (const auto* c = std::get_if<QuadraticBoxCost>(&cost))
+    return {{"family", "quadratic_box"},
+            {"formula", "g*x^2 + c*x + h(x - x_max) + h(x_min - x), per slot"},
+            {"g", c->g}, {"c", c->c}, {"x_min", c->x_min}, {"x_max", c->x_max},
+            {"penalty", PenaltyToJson(c->penalty)}};
+  if (const auto* c = std::get_if<PevStationCost>(&cost))
+    return {{"family", "pev_station"},
+            {"formula", "sum_t[price*slot_h*x + gamma*x^2] + energy_weight*(energy_kwh - "
+                        "eta*slot_h*sum_{t<departure_slot} x)_+^2 + h(x - p_max_kw) + h(-x)"},
+            {"price_per_kwh", ToVector(c->price_per_kwh)}, {"slot_h", c->slot_h},
+            {"gamma", c->gamma}, {"energy_kwh", c->energy_kwh}, {"eta", c->eta},
+            {"departure_slot", c->departure_slot}, {"energy_weight", c->energy_weight},
+            {"p_max_kw", c->p_max_kw}, {"penalty", PenaltyToJson(c->penalty)}};
+  const auto& g = std::get<GridAgentCost>(cost);
+  return {{"family", "grid"}, {"mode", ToString(g.mode)},
+          {"formula", g.mode == GridMode::kTracking ? "quadratic*sum s^2"
+                                                    : "quadratic*sum s^2 + sigma_g*sum max(-s,0)^2"},
+          {"quadratic", g.quadratic}, {"sigma_g", g.sigma_g}};
+}
+
+nlohmann::json GraphToJson(const Graph& graph) {
+  nlohmann::json edges = nlohmann::json::array();
+  for (const Edge& e : graph.edges) edges.push_back({e.i, e.j, e.w});
+  return {{"nodes", graph.nodes}, {"edges_ijw", edges}};
+}
+
+nlohmann::json ProblemToJson(const Problem& problem, const Graph& graph) {
+  nlohmann::json agents = nlohmann::json::array();
+  for (int i = 0; i < problem.agents(); ++i) {
+    nlohmann::json a = CostToJson(problem.costs[i]);
+    a["a"] = problem.a[i];
+    if (!problem.active.empty()) {
+      std::vector<int> slots;
+      for (int t = 0; t < problem.slots; ++t)
+        if (problem.IsActive(i, t)) slots.push_back(t);
+      a["active_slots"] = slots;
+    }
+    agents.push_back(a);
+  }
+  return {{"objective", "minimise sum_i f_i(x_i) s.t. sum_i a_i x_i(t) = b(t) for every slot t; "
+                        "h(u) = weight*max(u,0) (hinge) or weight*max(u,0)^2 (squared_hinge); "
+                        "x_i(t) = 0 outside active_slots"},
+          {"T", problem.slots},
+          {"n", problem.agents()},
+          {"b", ToVector(problem.b)},
+          {"agents", agents},
+          {"graph", GraphToJson(graph)}};
+}
+
+}  // namespace pevsched

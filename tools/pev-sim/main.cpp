@@ -1,0 +1,119 @@
+// pev-sim: every agent in one process. Reproduces the paper's experiments and runs large
+// networks; see README "pev-sim".
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "config/config_error.hpp"
+#include "config/sim_config.hpp"
+#include "sim/experiment.hpp"
+#include "sim/output_dir.hpp"
+#include "sim/sim_outputs.hpp"
+
+#include "embedded_default_config.hpp"
+
+namespace {
+
+enum class ExitCode { kOk = 0, kFailure = 1, kBadInput = 2 };
+int Exit(ExitCode c) { return static_cast<int>(c); }
+
+class Progress {
+ public:
+  Progress(size_t runs, int64_t budget) : runs_(runs), budget_(budget), tty_(::isatty(2) != 0) {}
+  void operator()(size_t run, int64_t k) {
+    if (!tty_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    std::fprintf(stderr, "\r  run %zu/%zu  iteration %lld/%lld   ", run + 1, runs_,
+                 static_cast<long long>(k), static_cast<long long>(budget_));
+  }
+  void Done() {
+    if (tty_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  size_t runs_;
+  int64_t budget_;
+  bool tty_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int RunPlots(const std::string& dir) {
+  const std::string cmd =
+      fmt::format("'{}' '{}' '{}' >/dev/null 2>&1", PEV_PLOT_PYTHON, PEV_PLOT_SCRIPT, dir);
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pev-sim: run resource-allocation dynamics on one instance, all agents in one "
+               "process, against Ipopt's centralised optimum"};
+  std::string config_path, out_dir;
+  std::vector<std::string> overrides;
+  bool no_plots = false;
+  app.add_option("--config", config_path, "YAML config (default: the embedded paper Fig. 1)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output directory (replaced atomically)")->required();
+  app.add_option("--set", overrides, "override a config key: key.path=value (repeatable)");
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : Exit(ExitCode::kBadInput);
+  }
+
+  pevsched::SimConfig config;
+  try {
+    const pevsched::ConfigNode root =
+        config_path.empty()
+            ? pevsched::ConfigNode::Parse(pevsched::kEmbeddedDefaultConfig,
+                                          "<embedded config/paper_fig1.yaml>", overrides)
+            : pevsched::ConfigNode::Load(config_path, overrides);
+    config = pevsched::ReadSimConfig(root);
+  } catch (const pevsched::ConfigError& e) {
+    std::cerr << "pev-sim: " << e.what() << "\n";
+    return Exit(ExitCode::kBadInput);
+  }
+
+  Progress progress(config.runs.size(), config.termination.max_iterations);
+  pevsched::ExperimentResult result;
+  std::string error;
+  if (!pevsched::RunExperiment(config, std::ref(progress), &result, &error)) {
+    progress.Done();
+    std::cerr << "pev-sim: " << error << "\n";
+    return Exit(ExitCode::kFailure);
+  }
+  progress.Done();
+
+  try {
+    pevsched::StagedOutputDir out(out_dir);
+    pevsched::WriteSimOutputs(config, result, out);
+    if (!no_plots && RunPlots(out.path().string()) != 0)
+      std::cerr << "pev-sim: warning: plotting failed (is python3-matplotlib installed?)\n";
+    out.Commit();
+  } catch (const std::exception& e) {
+    std::cerr << "pev-sim: cannot write " << out_dir << ": " << e.what() << "\n";
+    return Exit(ExitCode::kFailure);
+  }
+
+  std::cout << fmt::format("F* = {:.10g} (Ipopt {}, {:.3f} s)\n", result.optimum.f_star,
+                           pevsched::ToString(result.optimum.status), result.optimum.solve_s);
+  for (const auto& run : result.runs)
+    std::cout << fmt::format("{:<22} {:<17} k={:<6} rel.residual={:.3e} balance={:.1e}\n",
+                             run.spec.label, pevsched::ToString(run.summary.criterion),
+                             run.summary.result_iteration, run.final_relative_residual,
+                             run.summary.max_balance_error);
+  std::cout << "wrote " << out_dir << "/summary.json\n";
+  return Exit(ExitCode::kOk);
+}

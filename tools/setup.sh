@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages pevsched needs, only those that are missing, as root or
+# through sudo. Safe to run again.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  liblcm-dev liblcm-bin libglib2.0-dev
+  libeigen3-dev coinor-libipopt-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
+  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  python3 python3-matplotlib iproute2
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@";
+  else echo "setup: need root or sudo to run: $*" >&2; return 1; fi
+}
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# LCM's udpm transport needs a multicast route; a machine without a default route has none.
+if ! ip route show table all 2>/dev/null | grep -q '^multicast 224.0.0.0/4\|^224.0.0.0/4'; then
+  as_root ip route add 224.0.0.0/4 dev lo 2>/dev/null || true
+fi
