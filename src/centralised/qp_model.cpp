@@ -51,7 +51,7 @@ class QpBuilder {
   // Creates v ≥ 0 with cost σ·v (hinge) or σ·v² (squared hinge) and the row v − (x terms) ≥ offset.
   void BeginEpigraph(const Penalty& penalty, double offset) {
     const bool squared = penalty.kind == PenaltyKind::kSquaredHinge;
-    const int v = AddVariable(squared ? -kInf : 0.0, kInf, squared ? 2.0 * penalty.weight : 0.0,
+    const int v = AddVariable(0.0, kInf, squared ? 2.0 * penalty.weight : 0.0,
                               squared ? 0.0 : penalty.weight);
     const int row = BeginRow(offset, kInf);
     AddEntry(v, 1.0);

@@ -18,11 +18,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402,F401
 
 DPI = 120
 RESIDUAL_FLOOR = 1e-16
 FEASIBILITY_FLOOR = 1e-18
 BUDGET_CRITERION = "iteration_budget"
+FEASIBILITY_LABEL = r"$|\Sigma_i\, a_i x_i - b|\;/\;\max(|b|, 1)$"
 
 
 def warn(msg):
@@ -74,6 +76,15 @@ def value_at(xs, ys, x):
     return best
 
 
+def tidy_log_axis(ax):
+    """On a log y axis spanning less than a decade, label ticks plainly instead of a·10^k."""
+    lo, hi = ax.get_ylim()
+    if lo > 0 and hi / lo < 10:
+        fmt = matplotlib.ticker.FormatStrFormatter("%.3g")
+        ax.yaxis.set_major_formatter(fmt)
+        ax.yaxis.set_minor_formatter(fmt)
+
+
 def run_colours(summary, labels):
     ordered = [r.get("label") for r in summary.get("runs", [])]
     ordered += [lab for lab in labels if lab not in ordered]
@@ -113,7 +124,7 @@ def plot_per_run(traj, summary, out, *, xcol, ycol, floor, ylabel, title, term_k
             xt = term[term_key]
             ax.plot([xt], [value_at(xs, ys, xt)], marker="X", ms=11, color=colours[label],
                     mec="black", mew=1.0, ls="none", zorder=5)
-            ax.annotate(term["criterion"], (xt, value_at(xs, ys, xt)), textcoords="offset points",
+            ax.annotate(f"{term['criterion']} ({term_key} {xt:g})", (xt, value_at(xs, ys, xt)), textcoords="offset points",
                         xytext=(8, 6), fontsize=8, color=colours[label])
             marked = True
     if not ax.lines:
@@ -121,6 +132,7 @@ def plot_per_run(traj, summary, out, *, xcol, ycol, floor, ylabel, title, term_k
         warn(f"no '{xcol}'/'{ycol}' data; {out.name} not written")
         return
     ax.set_yscale("log")
+    tidy_log_axis(ax)
     ax.set_xlabel(xcol)
     ax.set_ylabel(ylabel)
     ax.set_title(f"{title}\n({title_suffix(summary)})")
@@ -160,6 +172,7 @@ def plot_noisy_run(label, run, series, states, summary, out):
     if rel is not None and t_traj:
         ax_r.plot(t_traj, clipped_abs(rel, RESIDUAL_FLOOR), color="tab:blue", lw=1.2)
         ax_r.set_yscale("log")
+        tidy_log_axis(ax_r)
     ax_r.set_ylabel("$|F - F^*| / |F^*|$")
     ax_r.set_title("(b) relative residual", fontsize=10)
 
@@ -167,8 +180,10 @@ def plot_noisy_run(label, run, series, states, summary, out):
         ax_f.plot(t_traj, clipped_abs(series["feasibility_error"], FEASIBILITY_FLOOR),
                   color="tab:red", lw=1.2)
         ax_f.set_yscale("log")
-    ax_f.set_ylabel(r"$|\sum_i a_i x_i - b|\,/\,\max(|b|,1)$")
-    ax_f.set_title(r"(c) feasibility error $\sum_i a_i x_i - b$", fontsize=10)
+        tidy_log_axis(ax_f)
+    ax_f.set_ylabel(FEASIBILITY_LABEL)
+    ax_f.set_title(r"(c) feasibility error $\Sigma_i\, a_i x_i - b$ (relative, worst slot)",
+                   fontsize=10)
     ax_f.set_xlabel(r"time $t = k \cdot dt$" + f"  (dt = {dt:g})")
 
     term = run.get("termination", {}) or {}
@@ -181,9 +196,12 @@ def plot_noisy_run(label, run, series, states, summary, out):
             continue
         ax.axvline(t_end, color="black", ls="--", lw=1.1)
         if i == 0:
+            lo, hi = ax.get_xlim()
+            left = t_end > lo + 0.6 * (hi - lo)  # keep the label inside the axes
             ax.annotate(f"{term.get('criterion', 'termination')}\nt = {t_end:g}",
                         (t_end, 1.0), xycoords=("data", "axes fraction"),
-                        xytext=(5, -5), textcoords="offset points", va="top", fontsize=9,
+                        xytext=(-6 if left else 6, -6), textcoords="offset points",
+                        ha="right" if left else "left", va="top", fontsize=9,
                         bbox={"boxstyle": "round", "fc": "white", "alpha": 0.85})
     fig.suptitle(f"{label} ({run.get('dynamics', '?')}, {run.get('mode', '?')} mode)\n"
                  f"{title_suffix(summary)}")
@@ -222,7 +240,7 @@ def main(argv):
                  title="Relative residual against iteration", term_key="iteration")
     plot_per_run(traj, summary, directory / "feasibility.png", xcol="time",
                  ycol="feasibility_error", floor=FEASIBILITY_FLOOR,
-                 ylabel=r"$\max_t |\sum_i a_i x_i - b| / \max(|b|,1)$",
+                 ylabel=FEASIBILITY_LABEL + "  (worst slot)",
                  title="Feasibility error against time (anytime feasibility)", term_key="time")
 
     noisy = (summary.get("noise", {}) or {}).get("kind", "none") != "none"
