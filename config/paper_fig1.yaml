@@ -22,11 +22,14 @@ network:
 noise:
   kind: none
 termination:
-  max_iterations: 3000
+  max_iterations: 4000
+# dt per dynamics picked from a sweep (see README "Reproducing the paper"). accel-linear uses
+# an explicit alpha: the spectrum-optimal alpha (~3.3 here, since some g_i are tiny) locks into a
+# limit cycle at the hinge kinks.
 runs:
-  - {dynamics: sign, mode: node, dt: 0.05}
-  - {dynamics: accel-sign, mode: node, dt: 0.05, mu1: 0.4, mu2: 2.0, mu2_clip: 1.0}
-  - {dynamics: linear, mode: node, dt: 0.05}
-  - {dynamics: accel-linear, mode: node, dt: 0.05}
-  - {dynamics: finite-time, mode: node, dt: 0.05, mu: 0.5}
-  - {dynamics: saturated, mode: node, dt: 0.05, kappa: 1.0}
+  - {dynamics: sign, mode: node, dt: 0.1}
+  - {dynamics: accel-sign, mode: node, dt: 0.1, mu1: 0.4, mu2: 2.0, mu2_clip: 1.0}
+  - {dynamics: linear, mode: node, dt: 0.2}
+  - {dynamics: accel-linear, mode: node, dt: 0.5, alpha: 0.5}
+  - {dynamics: finite-time, mode: node, dt: 0.2, mu: 0.5}
+  - {dynamics: saturated, mode: node, dt: 0.2, kappa: 1.0}

@@ -20,9 +20,14 @@ network:
 noise:
   kind: gaussian
   variance: 0.001
+# Drift is declared when the relative balance error max|sum x - b|/|b| grows by 1e-2: smaller
+# tolerances fire within the first iterations, where a few neighbours start with nearly equal
+# gradients and disagree under the noise (see README).
 termination:
-  max_iterations: 6000
-  drift_tolerance: 1.0e-9
+  max_iterations: 20000
+  drift_tolerance: 1.0e-2
+output:
+  record_every: 10
 runs:
-  - {dynamics: sign, mode: node, dt: 0.05, label: sign/node}
-  - {dynamics: sign, mode: edge, dt: 0.05, label: sign/edge}
+  - {dynamics: sign, mode: node, dt: 0.02, label: sign/node}
+  - {dynamics: sign, mode: edge, dt: 0.02, label: sign/edge}

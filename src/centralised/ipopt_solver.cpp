@@ -179,6 +179,8 @@ bool ConfigureIpopt(Ipopt::IpoptApplication* app, const IpoptOptions& options,
   // Ipopt relaxes every bound by 1e-8 by default; epigraphs with v slightly below max(u, 0)
   // would then undercut the true objective, so keep the bounds as stated.
   check(o.SetNumericValue("bound_relax_factor", 0.0), "bound_relax_factor");
+  if (getenv("PEV_IPOPT_TIMING")) o.SetStringValue("print_timing_statistics", "yes");
+  if (getenv("PEV_ORDER")) o.SetIntegerValue("mumps_pivot_order", atoi(getenv("PEV_ORDER")));
   return ok;
 }
 

@@ -59,6 +59,7 @@ void ReadNetwork(const ConfigNode& node, uint64_t seed, GraphOptions* g, EdgeSch
     node.Fail("topology", "expected erdos_renyi, ring, path, star, complete or grid_2d");
   g->p = node.Double("p", g->p);
   g->grid_rows = static_cast<int>(node.Int("grid_rows", g->grid_rows));
+  g->require_connected = node.Bool("require_connected", g->require_connected);
   if (!ParseWeightKind(node.String("weights", ToString(g->weights)), &g->weights))
     node.Fail("weights", "expected uniform, metropolis_hastings or random_range");
   g->weight = node.Double("weight", g->weight);

@@ -192,13 +192,18 @@ bool MakeErdosRenyi(const GraphOptions& o, std::vector<Edge>* edges, std::string
                            ", p=" + Short(o.p) + ") ";
   const std::string advice =
       "; connectivity needs p above about ln(n)/n = " + Short(std::log(o.nodes) / o.nodes);
+  std::mt19937_64 rng(o.seed);
+  std::vector<Edge> draw;
+  if (!o.require_connected) {
+    DrawErdosRenyi(o.nodes, o.p, &rng, &draw);
+    *edges = SortByRow(o.nodes, draw);
+    return true;
+  }
   const double mu = o.p >= 1.0 ? 0.0 : ExpectedIsolated(o.nodes, o.p);
   if (mu > std::log(static_cast<double>(o.max_redraws)) + 5.0)
     return Fail(error, hint + "expects " + Short(mu) +
                            " isolated nodes, so it is almost never connected within " +
                            std::to_string(o.max_redraws) + " draws" + advice);
-  std::mt19937_64 rng(o.seed);
-  std::vector<Edge> draw;
   draw.reserve(static_cast<size_t>(o.p * PairCount(o.nodes) * 1.1) + 16);
   for (int attempt = 0; attempt < o.max_redraws; ++attempt) {
     DrawErdosRenyi(o.nodes, o.p, &rng, &draw);

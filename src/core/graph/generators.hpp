@@ -21,6 +21,9 @@ struct GraphOptions {
   double p = 0.2;           // Erdős–Rényi edge probability
   int grid_rows = 0;        // 2-D grid: rows x cols = nodes; 0 picks the squarest factorisation
   int max_redraws = 10000;  // Erdős–Rényi is redrawn until connected
+  // false keeps the first Erdős–Rényi draw even if disconnected: large sparse G(n, p) (average
+  // degree 8 at n = 1e5 expects ~34 isolated nodes) is then usable for kernel benchmarks.
+  bool require_connected = true;
   WeightKind weights = WeightKind::kUniform;
   double weight = 1.0;      // uniform value
   double weight_lo = 0.5;   // random range
