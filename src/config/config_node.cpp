@@ -107,7 +107,7 @@ YAML::Node ConfigNode::Get(const std::string& key) const {
   if (!node_.IsMap()) Fail("", "expected a mapping");
   used_->insert(key);
   YAML::Node value = node_[key];
-  return value.IsDefined() && !value.IsNull() ? value : YAML::Node();
+  return value.IsDefined() && !value.IsNull() ? value : YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool ConfigNode::Has(const std::string& key) const {

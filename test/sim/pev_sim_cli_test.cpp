@@ -1,0 +1,174 @@
+// pev-sim as a user runs it: config errors exit 2 naming file, line and key; a good run writes
+// every documented file, and problem.json is complete enough to re-solve without this code's
+// problem builder.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "centralised/kkt_bisection.hpp"
+
+namespace pevsched {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result RunPevSim(const std::string& args) {
+  const char* bin = std::getenv("PEV_BIN_DIR");
+  const std::string cmd = std::string(bin ? bin : "build/bin") + "/pev-sim " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("pev_sim_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+constexpr const char* kGood = R"(seed: 3
+problem:
+  agents: 8
+  b: 400
+  g: {min: 0.2, max: 0.6}
+  c: {min: 0, max: 5}
+network:
+  topology: ring
+noise:
+  kind: gaussian
+  std: 0.01
+termination:
+  max_iterations: 300
+runs:
+  - {dynamics: sign, mode: node, dt: 0.02}
+  - {dynamics: accel-sign, mode: edge, dt: 0.02}
+)";
+
+fs::path WriteConfig(const fs::path& dir, const std::string& text) {
+  const fs::path p = dir / "config.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+void ExpectConfigError(const std::string& name, const std::string& text, int line,
+                       const std::string& key) {
+  const fs::path dir = TempDir(name);
+  const fs::path cfg = WriteConfig(dir, text);
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(cfg.string() + ":" + std::to_string(line)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'" + key + "'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing may be written on a config error";
+}
+
+TEST(PevSimConfigErrors, WrongTypeNamesFileLineAndKey) {
+  ExpectConfigError("type", Replace(kGood, "agents: 8", "agents: eight"), 3, "problem.agents");
+}
+
+TEST(PevSimConfigErrors, MissingKeyNamesFileLineAndKey) {
+  // A run without the mandatory list: the error points at the top-level mapping.
+  ExpectConfigError("missing", Replace(kGood, "runs:", "not_runs:"), 1, "runs");
+  const fs::path dir = TempDir("missing2");
+  const std::string text = Replace(kGood, "  g: {min: 0.2, max: 0.6}", "  g: {min: 0.2}");
+  const fs::path cfg = WriteConfig(dir, text);
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(cfg.string() + ":5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'problem.g.max'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
+}
+
+TEST(PevSimConfigErrors, UnknownKeyNamesFileLineAndKey) {
+  ExpectConfigError("unknown", Replace(kGood, "  topology: ring", "  topology: ring\n  topolgy: star"),
+                    9, "network.topolgy");
+}
+
+TEST(PevSimConfigErrors, BadOverrideAndBadFlag) {
+  const fs::path dir = TempDir("override");
+  const fs::path cfg = WriteConfig(dir, kGood);
+  Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
+                       " --set problem.agents=many");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--set"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'problem.agents'"), std::string::npos) << r.output;
+  r = RunPevSim("--config " + cfg.string() + " --bogus");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(PevSimOutputs, WritesEveryFileAndAProblemAnIndependentSolverCanResolve) {
+  const fs::path dir = TempDir("good");
+  const fs::path cfg = WriteConfig(dir, kGood);
+  const fs::path out = dir / "out";
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() + " --no-plots");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "trajectory.csv", "problem.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(summary["runs"].size(), 2u);
+  for (const auto& run : summary["runs"]) {
+    for (const char* key : {"dynamics", "mode", "iterations", "final_residual", "max_feasibility_error",
+                            "epsilon_bound", "termination", "time_to_residual", "params"})
+      EXPECT_TRUE(run.contains(key)) << key;
+    EXPECT_TRUE(run["termination"].contains("criterion"));
+  }
+  // The edge run is exactly balanced under noise; the node run is allowed to drift.
+  EXPECT_LE(summary["runs"][1]["max_feasibility_error"].get<double>(), 1e-9);
+
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("dynamics,mode,iteration,time,residual,feasibility_error,spread", 0), 0u);
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 2 * 301);
+
+  // Rebuild the instance from problem.json alone and re-solve it by KKT bisection.
+  const auto pj = nlohmann::json::parse(std::ifstream(out / "problem.json"));
+  Problem p;
+  p.slots = pj["T"];
+  const int n = pj["n"];
+  p.a.resize(n);
+  p.b = Eigen::Map<const Eigen::VectorXd>(pj["b"].get<std::vector<double>>().data(), p.slots);
+  for (int i = 0; i < n; ++i) {
+    const auto& a = pj["agents"][i];
+    QuadraticBoxCost c{a["g"], a["c"], a["x_min"], a["x_max"],
+                       {a["penalty"]["kind"] == "hinge" ? PenaltyKind::kHinge : PenaltyKind::kSquaredHinge,
+                        a["penalty"]["weight"]}};
+    p.a[i] = a["a"];
+    p.costs.emplace_back(c);
+  }
+  const KktBisectionSolution kkt = SolveKktBisection(p);
+  ASSERT_TRUE(kkt.ok()) << kkt.BriefReport();
+  const double f_star = pj["f_star"];
+  EXPECT_NEAR(kkt.f, f_star, 1e-8 * std::fabs(f_star));
+  EXPECT_NEAR(summary["f_star"].get<double>(), f_star, 1e-12 * std::fabs(f_star));
+  EXPECT_EQ(pj["graph"]["edges_ijw"].size(), 8u);  // a ring on 8 nodes
+}
+
+}  // namespace
+}  // namespace pevsched
