@@ -1,0 +1,97 @@
+// Termination: the neighbour-only spread consensus fires exactly when the true spread at the
+// start of a window is below the tolerance; the drift criterion returns the last clean iterate.
+#include <gtest/gtest.h>
+
+#include "core/dynamics/allocation_solver.hpp"
+#include "core/graph/generators.hpp"
+#include "core/problem/paper_instance.hpp"
+
+namespace pevsched {
+namespace {
+
+struct Scenario {
+  Problem problem;
+  Graph graph;
+  EdgeSchedule schedule;
+};
+
+Scenario Make(Topology topology, int n) {
+  QuadraticBoxInstanceOptions o;
+  o.agents = n;
+  o.slots = 2;
+  o.b = {50.0 * n, 70.0 * n};
+  o.g = {0.5, 1.0};
+  o.penalty.kind = PenaltyKind::kSquaredHinge;
+  Scenario s{MakeQuadraticBoxInstance(o), {}, {}};
+  GraphOptions g;
+  g.topology = topology;
+  g.nodes = n;
+  std::string error;
+  EXPECT_TRUE(MakeGraph(g, &s.graph, &error)) << error;
+  s.schedule = EdgeSchedule(s.graph, {});
+  return s;
+}
+
+TEST(SpreadTermination, FiresOnTheFirstWindowWhoseStartingSpreadIsBelowTolerance) {
+  const Scenario s = Make(Topology::kPath, 15);  // diameter 14: consensus needs the full window
+  DynamicsOptions d;
+  d.kind = DynamicsKind::kLinear;
+  d.dt = 0.1;
+  TerminationOptions t;
+  t.max_iterations = 100000;
+  t.spread_tolerance = 1e-3;
+  AllocationSolver solver(s.problem, s.graph, s.schedule, NoiseModel{}, d, t);
+  std::vector<double> spread;
+  const AllocationSummary r = solver.Solve(EqualShareStart(s.problem), [&](const IterationView& v) {
+    spread.push_back(GradientSpread(s.problem, v.z));
+  });
+  ASSERT_EQ(r.criterion, TerminationCriterion::kGradientSpread);
+  const int window = s.graph.Diameter() + 1;
+  ASSERT_EQ(r.iterations % window, 0);
+  EXPECT_LT(spread[r.iterations - window], t.spread_tolerance);
+  // The window before did not qualify, else it would have stopped there.
+  if (r.iterations >= 2 * window) {
+    EXPECT_GE(spread[r.iterations - 2 * window], t.spread_tolerance);
+  }
+}
+
+TEST(SpreadTermination, ATooShortWindowUnderestimatesOnAPath) {
+  // With a window shorter than the diameter the agents at the ends never hear of each other:
+  // the estimate is smaller than the truth. This is why the default window is B·diameter + 1.
+  const Scenario s = Make(Topology::kPath, 15);
+  DynamicsOptions d;
+  d.kind = DynamicsKind::kLinear;
+  d.dt = 0.1;
+  TerminationOptions t;
+  t.max_iterations = 100000;
+  t.spread_tolerance = 1e-3;
+  t.spread_window = 3;
+  std::vector<double> spread;
+  AllocationSolver solver(s.problem, s.graph, s.schedule, NoiseModel{}, d, t);
+  const AllocationSummary r = solver.Solve(EqualShareStart(s.problem), [&](const IterationView& v) {
+    spread.push_back(GradientSpread(s.problem, v.z));
+  });
+  ASSERT_EQ(r.criterion, TerminationCriterion::kGradientSpread);
+  EXPECT_GT(spread[r.iterations - 3], t.spread_tolerance);
+}
+
+TEST(DriftTermination, NodeModeUnderNoiseStopsAndReturnsTheCleanIterate) {
+  const Scenario s = Make(Topology::kComplete, 10);
+  DynamicsOptions d;
+  d.kind = DynamicsKind::kSign;
+  d.mode = Accounting::kNode;
+  d.dt = 0.01;
+  TerminationOptions t;
+  t.max_iterations = 100000;
+  t.drift_tolerance = 1e-6;
+  NoiseModel noise(NoiseOptions{NoiseKind::kGaussian, 0.05});
+  AllocationSolver solver(s.problem, s.graph, s.schedule, noise, d, t);
+  const AllocationSummary r = solver.Solve(EqualShareStart(s.problem));
+  ASSERT_EQ(r.criterion, TerminationCriterion::kFeasibilityDrift);
+  EXPECT_EQ(r.result_iteration, r.iterations - 1);
+  EXPECT_LE(BalanceErrorRel(s.problem, r.x), 1e-6 + 1e-12);
+  EXPECT_LT(r.iterations, 100000);
+}
+
+}  // namespace
+}  // namespace pevsched
