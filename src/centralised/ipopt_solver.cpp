@@ -181,6 +181,9 @@ bool ConfigureIpopt(Ipopt::IpoptApplication* app, const IpoptOptions& options,
   check(o.SetNumericValue("bound_relax_factor", 0.0), "bound_relax_factor");
   if (getenv("PEV_IPOPT_TIMING")) o.SetStringValue("print_timing_statistics", "yes");
   if (getenv("PEV_ORDER")) o.SetIntegerValue("mumps_pivot_order", atoi(getenv("PEV_ORDER")));
+  if (getenv("PEV_SCAL")) o.SetIntegerValue("mumps_scaling", atoi(getenv("PEV_SCAL")));
+  if (getenv("PEV_PSCAL")) o.SetIntegerValue("mumps_permuting_scaling", atoi(getenv("PEV_PSCAL")));
+  if (getenv("PEV_MU")) o.SetStringValue("mu_strategy", getenv("PEV_MU"));
   return ok;
 }
 

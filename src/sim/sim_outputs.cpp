@@ -1,5 +1,9 @@
 #include "sim/sim_outputs.hpp"
 
+#include <climits>
+#include <cmath>
+#include <map>
+
 #include <fmt/format.h>
 
 #include "sim/problem_json.hpp"
@@ -53,6 +57,34 @@ nlohmann::json RunJson(const RunResult& r) {
           {"wall_s", r.wall_s}};
 }
 
+// Per dynamics (and accounting mode), the run that reached 1e-3 in the fewest iterations; if
+// none did, the one with the smallest final residual.
+nlohmann::json TunedJson(const ExperimentResult& result) {
+  std::map<std::string, const RunResult*> best;
+  auto key_of = [](const RunResult* r) {
+    const auto it = r->iterations_to_residual.find(1e-3);
+    return std::make_pair(it == r->iterations_to_residual.end() ? INT64_MAX : it->second,
+                          std::fabs(r->final_relative_residual));
+  };
+  for (const RunResult& r : result.runs) {
+    const std::string name = fmt::format("{}/{}", ToString(r.summary.dynamics), ToString(r.summary.mode));
+    if (!best.count(name) || key_of(&r) < key_of(best[name])) best[name] = &r;
+  }
+  nlohmann::json tuned = nlohmann::json::object();
+  for (const auto& [name, r] : best) {
+    nlohmann::json itr = nlohmann::json::object();
+    for (double level : {1e-2, 1e-3, 1e-4, 1e-6}) {
+      const auto it = r->iterations_to_residual.find(level);
+      itr[LevelKey(level)] = it == r->iterations_to_residual.end() ? nlohmann::json(nullptr)
+                                                                   : nlohmann::json(it->second);
+    }
+    tuned[name] = {{"label", r->spec.label}, {"params", ParamsJson(r->spec.dynamics)},
+                   {"iterations_to_residual", itr},
+                   {"final_relative_residual", r->final_relative_residual}};
+  }
+  return tuned;
+}
+
 }  // namespace
 
 nlohmann::json SummaryJson(const SimConfig& config, const ExperimentResult& result) {
@@ -75,7 +107,8 @@ nlohmann::json SummaryJson(const SimConfig& config, const ExperimentResult& resu
           {"ipopt_solve_s", result.optimum.solve_s},
           {"ipopt_iterations", result.optimum.iterations},
           {"residual_definition", "relative residual = |F - F*| / |F*|"},
-          {"runs", runs}};
+          {"runs", runs},
+          {"tuned", TunedJson(result)}};
 }
 
 std::string TrajectoryCsv(const ExperimentResult& result) {

@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <climits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -168,6 +170,50 @@ TEST(PevSimOutputs, WritesEveryFileAndAProblemAnIndependentSolverCanResolve) {
   EXPECT_NEAR(kkt.f, f_star, 1e-8 * std::fabs(f_star));
   EXPECT_NEAR(summary["f_star"].get<double>(), f_star, 1e-12 * std::fabs(f_star));
   EXPECT_EQ(pj["graph"]["edges_ijw"].size(), 8u);  // a ring on 8 nodes
+}
+
+}  // namespace
+}  // namespace pevsched
+
+namespace pevsched {
+namespace {
+
+TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
+  const fs::path dir = TempDir("sweep");
+  const fs::path cfg = WriteConfig(dir, kGood);
+  const fs::path out = dir / "out";
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
+                             " --no-plots --sweep dt=0.005,0.01,0.02 --sweep mu2_clip=0.5,1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(summary["runs"].size(), 2u * 3u * 2u);
+  std::set<std::pair<double, double>> seen;
+  for (const auto& run : summary["runs"])
+    seen.insert({run["params"]["dt"].get<double>(), run["params"].value("mu2_clip", 1.0)});
+  EXPECT_EQ(seen.size(), 6u);  // sign has no mu2_clip param: its 2 copies per dt coincide here
+  // The tuned entry of each dynamics is the run with the fewest iterations to 1e-3, checked
+  // against the runs themselves.
+  for (const auto& [name, best] : summary["tuned"].items()) {
+    int64_t fewest = INT64_MAX;
+    for (const auto& run : summary["runs"]) {
+      if (run["dynamics"].get<std::string>() + "/" + run["mode"].get<std::string>() != name) continue;
+      if (run["iterations_to_residual"].contains("1e-03"))
+        fewest = std::min<int64_t>(fewest, run["iterations_to_residual"]["1e-03"].get<int64_t>());
+    }
+    if (fewest != INT64_MAX) {
+      EXPECT_EQ(best["iterations_to_residual"]["1e-03"].get<int64_t>(), fewest) << name;
+    }
+  }
+  EXPECT_EQ(summary["tuned"].size(), 2u);
+}
+
+TEST(PevSimSweep, MalformedSweepIsABadInput) {
+  const fs::path dir = TempDir("badsweep");
+  const fs::path cfg = WriteConfig(dir, kGood);
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
+                             " --sweep dt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--sweep"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "config/config_error.hpp"
 #include "config/sim_config.hpp"
+#include "config/sweep.hpp"
 #include "sim/experiment.hpp"
 #include "sim/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
@@ -59,12 +60,15 @@ int main(int argc, char** argv) {
   CLI::App app{"pev-sim: run resource-allocation dynamics on one instance, all agents in one "
                "process, against Ipopt's centralised optimum"};
   std::string config_path, out_dir;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, sweeps;
   bool no_plots = false;
   app.add_option("--config", config_path, "YAML config (default: the embedded paper Fig. 1)")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (replaced atomically)")->required();
   app.add_option("--set", overrides, "override a config key: key.path=value (repeatable)");
+  app.add_option("--sweep", sweeps,
+                 "sweep a run key over values: key=v1,v2,... (repeatable; the cartesian product "
+                 "of all sweeps expands every run)");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   try {
     app.parse(argc, argv);
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
             ? pevsched::ConfigNode::Parse(pevsched::kEmbeddedDefaultConfig,
                                           "<embedded config/paper_fig1.yaml>", overrides)
             : pevsched::ConfigNode::Load(config_path, overrides);
+    pevsched::ExpandSweeps(root, sweeps);
     config = pevsched::ReadSimConfig(root);
   } catch (const pevsched::ConfigError& e) {
     std::cerr << "pev-sim: " << e.what() << "\n";

@@ -45,16 +45,14 @@ class Bfs {
   explicit Bfs(const Adjacency& adj)
       : adj_(adj), dist_(adj.offset.size() - 1, -1), queue_(adj.offset.size() - 1) {}
 
-  // Eccentricity of `source`; dist() then holds the hop counts of this search.
+  // Eccentricity of `source`; dist() and farthest() then describe this search.
   int Eccentricity(int source) {
     std::fill(dist_.begin(), dist_.end(), -1);
     size_t head = 0, tail = 0;
     queue_[tail++] = source;
     dist_[source] = 0;
-    int ecc = 0;
     while (head < tail) {
       const int u = queue_[head++];
-      ecc = dist_[u];
       for (int k = adj_.offset[u]; k < adj_.offset[u + 1]; ++k) {
         const int v = adj_.neighbor[k];
         if (dist_[v] >= 0) continue;
@@ -62,38 +60,62 @@ class Bfs {
         queue_[tail++] = v;
       }
     }
-    return ecc;
+    farthest_ = queue_[tail - 1];
+    return dist_[farthest_];
   }
   const std::vector<int>& dist() const { return dist_; }
+  int farthest() const { return farthest_; }
+
+  // From `node`, `steps` hops back towards the last source along a shortest path.
+  int WalkBack(int node, int steps) const {
+    for (; steps > 0; --steps)
+      for (int k = adj_.offset[node]; k < adj_.offset[node + 1]; ++k)
+        if (dist_[adj_.neighbor[k]] == dist_[node] - 1) {
+          node = adj_.neighbor[k];
+          break;
+        }
+    return node;
+  }
 
  private:
   const Adjacency& adj_;
   std::vector<int> dist_;
   std::vector<int> queue_;
+  int farthest_ = 0;
 };
+
+int Degree(const Adjacency& adj, int v) { return adj.offset[v + 1] - adj.offset[v]; }
 
 int HighestDegreeNode(const Adjacency& adj) {
   int best = 0;
-  for (int i = 1; i + 1 < static_cast<int>(adj.offset.size()); ++i)
-    if (adj.offset[i + 1] - adj.offset[i] > adj.offset[best + 1] - adj.offset[best]) best = i;
+  for (int v = 1; v + 1 < static_cast<int>(adj.offset.size()); ++v)
+    if (Degree(adj, v) > Degree(adj, best)) best = v;
   return best;
+}
+
+bool IsTwoRegular(const Adjacency& adj) {
+  for (int v = 0; v + 1 < static_cast<int>(adj.offset.size()); ++v)
+    if (Degree(adj, v) != 2) return false;
+  return true;
 }
 
 // iFUB (Crescenzi et al., 2013): exact, but usually needs only a handful of searches instead
 // of one per node, which keeps the diameter affordable at 1e5 nodes. Once every node deeper
 // than `level` (from a root) has been searched from, the pairs left unmeasured both lie within
 // `level` of the root, hence at most 2*level apart: stop when the lower bound reaches that.
+// A double sweep picks the root in the middle of a long path, where the fringe is thin.
 int FringeDiameter(const Adjacency& adj) {
-  Bfs root_search(adj);
-  const int root = HighestDegreeNode(adj);
-  int level = root_search.Eccentricity(root);
-  const std::vector<int> depth = root_search.dist();
-
-  std::vector<std::vector<int>> fringe(level + 1);
-  for (int v = 0; v < static_cast<int>(depth.size()); ++v) fringe[depth[v]].push_back(v);
-
   Bfs search(adj);
-  int lower = level;
+  search.Eccentricity(HighestDegreeNode(adj));
+  int lower = search.Eccentricity(search.farthest());
+  const int root = search.WalkBack(search.farthest(), lower - lower / 2);
+
+  int level = search.Eccentricity(root);
+  std::vector<std::vector<int>> fringe(level + 1);
+  for (int v = 0; v < static_cast<int>(search.dist().size()); ++v)
+    fringe[search.dist()[v]].push_back(v);
+
+  lower = std::max(lower, level);
   for (; level > 0 && lower < 2 * level; --level)
     for (int v : fringe[level]) lower = std::max(lower, search.Eccentricity(v));
   return lower;
@@ -114,7 +136,11 @@ double Graph::MaxWeightedDegree() const {
 int Graph::Diameter() const {
   if (nodes <= 1) return 0;
   if (!IsConnected()) return -1;
-  return FringeDiameter(Adjacency(*this));
+  const Adjacency adj(*this);
+  // Every node of a cycle has the same eccentricity, which defeats any pruning by bounds
+  // (n BFS, O(n^2)); a connected 2-regular graph is a cycle, so use its closed form.
+  if (IsTwoRegular(adj)) return nodes / 2;
+  return FringeDiameter(adj);
 }
 
 bool Graph::IsConnected() const { return pevsched::IsConnected(nodes, edges); }
