@@ -1,10 +1,13 @@
 #include "centralised/ipopt_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -152,6 +155,32 @@ IpoptStatus MapStatus(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// Ipopt's own name for a return code, for messages.
+const char* IpoptReturnName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "unknown Ipopt return status";
+}
+
 // Sets every option; false (with the offending name) if Ipopt rejects one.
 bool ConfigureIpopt(Ipopt::IpoptApplication* app, const IpoptOptions& options,
                     std::string* error) {
@@ -167,7 +196,8 @@ bool ConfigureIpopt(Ipopt::IpoptApplication* app, const IpoptOptions& options,
     if (!set && ok && error) *error = std::string("Ipopt rejected option ") + name;
     ok = ok && set;
   };
-  if (Ipopt::IsValid(app->RegOptions()->GetOption("sb"))) check(o.SetStringValue("sb", "yes"), "sb");
+  if (Ipopt::IsValid(app->RegOptions()->GetOption("sb")))
+    check(o.SetStringValue("sb", "yes"), "sb");
   check(o.SetNumericValue("tol", options.tolerance), "tol");
   check(o.SetIntegerValue("max_iter", options.max_iterations), "max_iter");
   check(o.SetIntegerValue("print_level", options.print_level), "print_level");
@@ -179,18 +209,26 @@ bool ConfigureIpopt(Ipopt::IpoptApplication* app, const IpoptOptions& options,
   // Ipopt relaxes every bound by 1e-8 by default; epigraphs with v slightly below max(u, 0)
   // would then undercut the true objective, so keep the bounds as stated.
   check(o.SetNumericValue("bound_relax_factor", 0.0), "bound_relax_factor");
-  if (getenv("PEV_IPOPT_TIMING")) o.SetStringValue("print_timing_statistics", "yes");
-  if (getenv("PEV_ORDER")) o.SetIntegerValue("mumps_pivot_order", atoi(getenv("PEV_ORDER")));
-  if (getenv("PEV_SCAL")) o.SetIntegerValue("mumps_scaling", atoi(getenv("PEV_SCAL")));
-  if (getenv("PEV_PSCAL")) o.SetIntegerValue("mumps_permuting_scaling", atoi(getenv("PEV_PSCAL")));
-  if (getenv("PEV_MU")) o.SetStringValue("mu_strategy", getenv("PEV_MU"));
+  // MUMPS' automatic ordering picks SCOTCH, which segfaults in Debian 12's Scotch 7 on the
+  // dense coupling rows (e.g. n = 3000, T = 1); METIS there is Scotch's shim and crashes alike.
+  // AMF is robust and was the fastest of AMD/AMF/PORD/QAMD on n = 300, T = 96.
+  check(o.SetIntegerValue("mumps_pivot_order", 2), "mumps_pivot_order");
   return ok;
 }
 
-CentralisedSolution Fail(IpoptStatus status, std::string message) {
+// Callers index x_star and lambda_star by (i,t) even after a failure, so size them whenever
+// the problem's dimensions make sense.
+void SizeOutputs(const Problem& problem, CentralisedSolution* s) {
+  if (problem.slots < 1) return;
+  if (s->x_star.size() == 0) s->x_star = AgentMatrix::Zero(problem.agents(), problem.slots);
+  if (s->lambda_star.size() == 0) s->lambda_star = Eigen::VectorXd::Zero(problem.slots);
+}
+
+CentralisedSolution Fail(const Problem& problem, IpoptStatus status, std::string message) {
   CentralisedSolution s;
   s.status = status;
   s.message = std::move(message);
+  SizeOutputs(problem, &s);
   return s;
 }
 
@@ -263,22 +301,24 @@ std::string CentralisedSolution::BriefReport() const {
 
 CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) return Fail(IpoptStatus::kInvalidOptions, error);
+  if (!options.IsValid(&error)) return Fail(problem, IpoptStatus::kInvalidOptions, error);
   QpModel model;
-  if (!BuildQpModel(problem, &model, &error)) return Fail(IpoptStatus::kInvalidProblem, error);
-  if (!CheckEmptySlots(problem, model, &error)) return Fail(IpoptStatus::kInfeasible, error);
+  if (!BuildQpModel(problem, &model, &error))
+    return Fail(problem, IpoptStatus::kInvalidProblem, error);
+  if (!CheckEmptySlots(problem, model, &error))
+    return Fail(problem, IpoptStatus::kInfeasible, error);
 
   CentralisedSolution s;
   s.num_variables = model.num_vars();
   s.num_constraints = model.num_rows();
+  QpResult result;  // outlives the TNLP, which writes into it
   try {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     if (!ConfigureIpopt(Ipopt::GetRawPtr(app), options, &error))
-      return Fail(IpoptStatus::kInvalidOptions, error);
+      return Fail(problem, IpoptStatus::kInvalidOptions, error);
     if (app->Initialize("") != Ipopt::Solve_Succeeded)
-      return Fail(IpoptStatus::kInvalidOptions, "Ipopt failed to initialise");
+      return Fail(problem, IpoptStatus::kInvalidOptions, "Ipopt failed to initialise");
 
-    QpResult result;
     Ipopt::SmartPtr<Ipopt::TNLP> nlp =
         new QpTnlp(model, LiftToQp(model, EqualShareStart(problem)), &result);
     const auto start = std::chrono::steady_clock::now();
@@ -287,7 +327,7 @@ CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions&
 
     s.status = MapStatus(ipopt_status);
     if (Ipopt::IsValid(app->Statistics())) s.iterations = app->Statistics()->IterationCount();
-    if (!s.ok()) s.message = "Ipopt return status " + std::to_string(static_cast<int>(ipopt_status));
+    if (!s.ok()) s.message = std::string("Ipopt returned ") + IpoptReturnName(ipopt_status);
     if (result.finalized) FillSolution(problem, model, result, &s);
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge instance
     s.status = IpoptStatus::kError;
@@ -296,9 +336,7 @@ CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions&
     s.status = IpoptStatus::kError;
     s.message = "unknown exception from Ipopt";
   }
-  // Callers index x_star and lambda_star by (i,t) even after a failure.
-  if (s.x_star.size() == 0) s.x_star = AgentMatrix::Zero(problem.agents(), problem.slots);
-  if (s.lambda_star.size() == 0) s.lambda_star = Eigen::VectorXd::Zero(problem.slots);
+  SizeOutputs(problem, &s);
   return s;
 }
 

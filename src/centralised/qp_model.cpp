@@ -192,12 +192,13 @@ bool BuildQpModel(const Problem& problem, QpModel* model, std::string* error) {
   AssignAgentVariables(problem, model, &builder);
   AddCouplingRows(problem, model, &builder);
   for (int i = 0; i < problem.agents(); ++i) {
-    std::visit(Overloaded{
-                   [&](const QuadraticBoxCost& c) { AddQuadraticBox(c, i, problem, *model, &builder); },
-                   [&](const PevStationCost& c) { AddPevStation(c, i, problem, *model, &builder); },
-                   [&](const GridAgentCost& c) { AddGridAgent(c, i, problem, *model, &builder); },
-               },
-               problem.costs[i]);
+    std::visit(
+        Overloaded{
+            [&](const QuadraticBoxCost& c) { AddQuadraticBox(c, i, problem, *model, &builder); },
+            [&](const PevStationCost& c) { AddPevStation(c, i, problem, *model, &builder); },
+            [&](const GridAgentCost& c) { AddGridAgent(c, i, problem, *model, &builder); },
+        },
+        problem.costs[i]);
   }
   builder.Finish();
   return true;

@@ -35,7 +35,7 @@ struct QpModel {
   Eigen::VectorXd var_lower;
   Eigen::VectorXd var_upper;
 
-  // Constraint matrix as triplets sorted by row; row r owns triplets [row_start[r], row_start[r+1]).
+  // Constraint matrix as triplets sorted by row: row r owns [row_start[r], row_start[r+1]).
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<int> row_start;  // num_rows + 1
   Eigen::VectorXd row_lower;

@@ -43,7 +43,8 @@ inline Problem PaperInstance(unsigned seed, const PaperSpec& spec = {}) {
     c.penalty = Penalty{spec.penalty, spec.penalty_weight};
     p.costs.emplace_back(c);
   }
-  for (int t = 0; t < spec.slots; ++t) p.b[t] = spec.vary_b ? spec.b * Uniform(rng, 0.6, 1.4) : spec.b;
+  for (int t = 0; t < spec.slots; ++t)
+    p.b[t] = spec.vary_b ? spec.b * Uniform(rng, 0.6, 1.4) : spec.b;
   if (spec.participation < 1.0) {
     p.active.assign(static_cast<size_t>(spec.agents) * spec.slots, 0);
     std::bernoulli_distribution on(spec.participation);

@@ -50,7 +50,8 @@ TEST(IpoptSolver, MultiplierIsTheMarginalPriceWithPositiveSign) {
   p.a = Eigen::Vector2d(1.0, 2.0);
   p.b = Eigen::VectorXd::Constant(1, 5.0);
   for (int i = 0; i < 2; ++i)
-    p.costs.emplace_back(QuadraticBoxCost{.g = 1.0, .c = 0.0, .x_min = -10.0, .x_max = 10.0, .penalty = {}});
+    p.costs.emplace_back(
+        QuadraticBoxCost{.g = 1.0, .c = 0.0, .x_min = -10.0, .x_max = 10.0, .penalty = {}});
   const CentralisedSolution s = SolveOk(p);
   EXPECT_NEAR(s.lambda_star[0], 2.0, 1e-8);
   EXPECT_NEAR(s.x_star(0, 0), 1.0, 1e-8);
@@ -131,11 +132,16 @@ void ExpectKkt(const Problem& p, const CentralisedSolution& s) {
 }
 
 TEST(IpoptSolver, PevHorizonsSatisfyKktAndResistFeasiblePerturbations) {
+  // Near a squared-hinge kink that the optimum only just crosses (u* ~ 1e-6), the barrier leaves
+  // an error of about mu/u* in that agent's gradient: at the default tol = 1e-10 capacity seed 3
+  // shows a spread of 1e-5. The KKT check therefore solves at 1e-12; F* agrees at either.
+  const IpoptOptions tight{.tolerance = 1e-12};
   for (GridMode mode : {GridMode::kCapacity, GridMode::kTracking}) {
     for (unsigned seed = 1; seed <= 4; ++seed) {
       SCOPED_TRACE(::testing::Message() << ToString(mode) << " seed " << seed);
       const Problem p = PevInstance(seed, PevSpec{.grid_mode = mode});
-      const CentralisedSolution s = SolveOk(p);
+      const CentralisedSolution s = SolveCentralised(p, tight);
+      ASSERT_EQ(s.status, IpoptStatus::kSolved) << s.BriefReport();
       EXPECT_LE(BalanceErrorRel(p, s.x_star), 1e-8);
       EXPECT_NEAR(s.ipopt_objective, s.f_star, 1e-8 * std::max(1.0, std::abs(s.f_star)));
       ExpectKkt(p, s);
@@ -145,6 +151,12 @@ TEST(IpoptSolver, PevHorizonsSatisfyKktAndResistFeasiblePerturbations) {
           if (!p.IsActive(i, t)) {
             EXPECT_EQ(s.x_star(i, t), 0.0);
           }
+
+      const CentralisedSolution loose = SolveOk(p);
+      EXPECT_NEAR(loose.f_star, s.f_star, 1e-9 * std::abs(s.f_star));
+      EXPECT_LE((loose.lambda_star - s.lambda_star).cwiseAbs().maxCoeff(),
+                1e-6 * Scale(s.lambda_star));
+      ExpectNoImprovingFeasibleMove(p, loose.x_star, 1500 + seed);
     }
   }
 }
@@ -214,6 +226,7 @@ TEST(IpoptSolver, IterationBudgetIsReported) {
   EXPECT_EQ(s.status, IpoptStatus::kMaxIterations);
   EXPECT_STREQ(ToString(s.status), "max_iterations");
   EXPECT_EQ(s.iterations, 1);
+  EXPECT_NE(s.message.find("Maximum_Iterations_Exceeded"), std::string::npos) << s.message;
   EXPECT_EQ(s.x_star.rows(), p.agents());
 }
 

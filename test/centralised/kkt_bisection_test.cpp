@@ -88,7 +88,8 @@ TEST(KktBisection, SolvesTwoAgentInstanceByHand) {
   p.a = Eigen::Vector2d(1.0, 2.0);
   p.b = Eigen::VectorXd::Constant(1, 5.0);
   for (int i = 0; i < 2; ++i)
-    p.costs.emplace_back(QuadraticBoxCost{.g = 1.0, .c = 0.0, .x_min = -10.0, .x_max = 10.0, .penalty = {}});
+    p.costs.emplace_back(
+        QuadraticBoxCost{.g = 1.0, .c = 0.0, .x_min = -10.0, .x_max = 10.0, .penalty = {}});
   const KktBisectionSolution s = SolveKktBisection(p);
   ASSERT_TRUE(s.ok()) << s.BriefReport();
   EXPECT_NEAR(s.lambda[0], 2.0, 1e-14);

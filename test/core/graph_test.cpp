@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <queue>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -399,12 +400,40 @@ TEST(GraphDiameter, MatchesAllPairsSearch) {
     const Graph g = Make(Topology::kErdosRenyi, n, s, p);
     EXPECT_EQ(g.Diameter(), BruteDiameter(g)) << "seed " << s;
   }
+  // Denser graphs, where most eccentricities are equal and over a hundred sources remain to be
+  // searched after the bounds stop pruning.
+  for (int s = 1; s <= 4; ++s) {
+    const Graph g = Make(Topology::kErdosRenyi, 150 + 60 * s, 100 + s, 0.06);
+    EXPECT_EQ(g.Diameter(), BruteDiameter(g)) << "dense seed " << s;
+  }
   // A tree with a long arm off a star: the deepest node from the hub is not a diameter end.
   Graph lollipop;
   lollipop.nodes = 20;
   for (int k = 1; k < 10; ++k) lollipop.edges.push_back({0, k});
   for (int k = 10; k < 20; ++k) lollipop.edges.push_back({k - 1, k});
   EXPECT_EQ(lollipop.Diameter(), BruteDiameter(lollipop));
+}
+
+TEST(GraphDiameter, MatchesAllPairsSearchOnTreesAndCycles) {
+  // Random recursive trees (node k hangs off a random earlier node), and the same trees
+  // closed into one long cycle plus chords, which have many nodes of equal eccentricity.
+  std::mt19937_64 rng(2024);
+  for (int trial = 0; trial < 20; ++trial) {
+    Graph tree;
+    tree.nodes = 40 + 13 * trial;
+    for (int k = 1; k < tree.nodes; ++k) {
+      const int parent = static_cast<int>(rng() % static_cast<uint64_t>(k));
+      tree.edges.push_back({parent, k});
+    }
+    EXPECT_EQ(tree.Diameter(), BruteDiameter(tree)) << "tree " << trial;
+
+    Graph ring = Make(Topology::kRing, tree.nodes);
+    for (int c = 0; c < trial; ++c) {
+      const int i = static_cast<int>(rng() % static_cast<uint64_t>(ring.nodes - 2));
+      ring.edges.push_back({i, i + 2});
+    }
+    EXPECT_EQ(ring.Diameter(), BruteDiameter(ring)) << "ring with " << trial << " chords";
+  }
 }
 
 TEST(GraphConnectivity, FreeFunction) {
