@@ -208,7 +208,10 @@ TEST(GraphGenerators, OptionsRejectBadValues) {
   };
   EXPECT_TRUE(GraphOptions{}.IsValid(nullptr));
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.nodes = 1; }));
-  EXPECT_TRUE(rejects([](GraphOptions& o) { o.topology = Topology::kRing, o.nodes = 2; }));
+  EXPECT_TRUE(rejects([](GraphOptions& o) {
+    o.topology = Topology::kRing;
+    o.nodes = 2;
+  }));
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.p = 0.0; }));
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.p = 1.5; }));
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.p = std::nan(""); }));
@@ -216,15 +219,23 @@ TEST(GraphGenerators, OptionsRejectBadValues) {
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.weight = 0.0; }));
   EXPECT_TRUE(rejects([](GraphOptions& o) { o.weight = std::nan(""); }));
   EXPECT_TRUE(rejects([](GraphOptions& o) {
-    o.weights = WeightKind::kRandomRange, o.weight_lo = 2.0, o.weight_hi = 1.0;
+    o.weights = WeightKind::kRandomRange;
+    o.weight_lo = 2.0;
+    o.weight_hi = 1.0;
   }));
   EXPECT_TRUE(rejects([](GraphOptions& o) {
-    o.weights = WeightKind::kRandomRange, o.weight_lo = -0.5;
+    o.weights = WeightKind::kRandomRange;
+    o.weight_lo = -0.5;
   }));
   EXPECT_TRUE(rejects([](GraphOptions& o) {
-    o.topology = Topology::kGrid2d, o.nodes = 10, o.grid_rows = 3;
+    o.topology = Topology::kGrid2d;
+    o.nodes = 10;
+    o.grid_rows = 3;
   }));
-  EXPECT_TRUE(rejects([](GraphOptions& o) { o.topology = Topology::kComplete, o.nodes = 70000; }));
+  EXPECT_TRUE(rejects([](GraphOptions& o) {
+    o.topology = Topology::kComplete;
+    o.nodes = 70000;
+  }));
 
   // Fields of another topology or weight kind do not matter.
   GraphOptions ring;
@@ -287,6 +298,29 @@ TEST(GraphErdosRenyi, LargeSparseGraphHasMeanDegreeNearEight) {
   ExpectSimpleSorted(g);
   EXPECT_TRUE(g.IsConnected());
   EXPECT_NEAR(2.0 * g.edges.size() / n, 8.0, 0.2);
+}
+
+TEST(GraphErdosRenyi, UnconnectedDrawAtOneHundredThousandNodes) {
+  // require_connected = false keeps the first draw: the 1e5-node benchmark graph. Its mean
+  // degree has sd about 0.013, and ~34 isolated nodes are expected (Poisson, sd 5.8).
+  GraphOptions o;
+  o.nodes = 100000;
+  o.p = 8.0 / (o.nodes - 1);
+  o.require_connected = false;
+  o.seed = 3;
+  Graph g;
+  std::string error;
+  ASSERT_TRUE(MakeGraph(o, &g, &error)) << error;
+  ExpectSimpleSorted(g);
+  EXPECT_NEAR(2.0 * g.edges.size() / o.nodes, 8.0, 0.1);
+  const std::vector<int> d = Degrees(g);
+  const auto isolated = std::count(d.begin(), d.end(), 0);
+  EXPECT_GT(isolated, 5);
+  EXPECT_LT(isolated, 70);
+  EXPECT_FALSE(g.IsConnected());
+  Graph again;
+  ASSERT_TRUE(MakeGraph(o, &again, &error));
+  EXPECT_TRUE(SameStructure(g, again));
 }
 
 TEST(GraphErdosRenyi, HopelessParametersFailWithAMessage) {
