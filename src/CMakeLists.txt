@@ -14,8 +14,13 @@ file(GLOB_RECURSE PEV_CONFIG_SOURCES CONFIGURE_DEPENDS config/*.cpp)
 add_library(pevsched_config STATIC ${PEV_CONFIG_SOURCES})
 target_link_libraries(pevsched_config PUBLIC pevsched_core yaml-cpp fmt::fmt)
 
+# Files written atomically (temp file, fsync, rename) and staged output directories.
+add_library(pevsched_io STATIC io/output_dir.cpp)
+target_include_directories(pevsched_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_io PUBLIC fmt::fmt)
+
 # Simulator: experiments in one process, with their outputs.
 file(GLOB_RECURSE PEV_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(pevsched_sim STATIC ${PEV_SIM_SOURCES})
-target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config
+target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)

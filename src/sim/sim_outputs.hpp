@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/experiment.hpp"
-#include "sim/output_dir.hpp"
+#include "io/output_dir.hpp"
 
 namespace pevsched {
 

@@ -16,7 +16,7 @@
 #include "config/sim_config.hpp"
 #include "config/sweep.hpp"
 #include "sim/experiment.hpp"
-#include "sim/output_dir.hpp"
+#include "io/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
 
 #include "embedded_default_config.hpp"

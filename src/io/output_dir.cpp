@@ -1,4 +1,4 @@
-#include "sim/output_dir.hpp"
+#include "io/output_dir.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
