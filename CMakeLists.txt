@@ -35,9 +35,77 @@ if(NOT PEV_PLOT_PYTHON)
   set(PEV_PLOT_PYTHON ${Python3_EXECUTABLE})
 endif()
 
+# LCM (Debian 1.3.1 has no CMake package). The msgs/*.lcm types are generated at build time into
+# the build tree, never committed. liblcm.so carries its own glib dependency, so -llcm suffices.
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_library(LCM_LIBRARY lcm REQUIRED)
+find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+find_package(Threads REQUIRED)
+add_library(lcm_system INTERFACE)
+target_include_directories(lcm_system SYSTEM INTERFACE ${LCM_INCLUDE_DIR})
+target_link_libraries(lcm_system INTERFACE ${LCM_LIBRARY} Threads::Threads)
+
+file(GLOB PEV_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/msgs/*.lcm)
+set(PEV_MSGS_DIR ${CMAKE_BINARY_DIR}/msgs)
+set(PEV_MSGS_HEADERS)
+foreach(lcm_file ${PEV_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND PEV_MSGS_HEADERS ${PEV_MSGS_DIR}/pev/${type_name}.hpp)
+endforeach()
+# --cpp-std=c++11 makes the constants constexpr (implicitly inline), so odr-using them links.
+add_custom_command(
+  OUTPUT ${PEV_MSGS_HEADERS}
+  COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath ${PEV_MSGS_DIR} ${PEV_LCM_FILES}
+  DEPENDS ${PEV_LCM_FILES}
+  COMMENT "lcm-gen --cpp msgs/*.lcm"
+  VERBATIM)
+# The layout of every type as lcm-gen parsed it, for transport/message_layout.cpp.
+add_custom_command(
+  OUTPUT ${PEV_MSGS_DIR}/pev/lcm_layout.inc
+  COMMAND ${CMAKE_COMMAND} -DLCM_GEN=${LCM_GEN} -DOUT=${PEV_MSGS_DIR}/pev/lcm_layout.inc
+          "-DFILES=${PEV_LCM_FILES}" -P ${CMAKE_SOURCE_DIR}/tools/cmake/lcm_layout.cmake
+  DEPENDS ${PEV_LCM_FILES} ${CMAKE_SOURCE_DIR}/tools/cmake/lcm_layout.cmake
+  COMMENT "lcm-gen -d msgs/*.lcm -> pev/lcm_layout.inc"
+  VERBATIM)
+add_custom_target(pev_msgs_gen DEPENDS ${PEV_MSGS_HEADERS} ${PEV_MSGS_DIR}/pev/lcm_layout.inc)
+# Consumers: #include "pev/gradient_t.hpp". SYSTEM keeps generated code out of our warnings.
+add_library(pev_msgs INTERFACE)
+target_include_directories(pev_msgs SYSTEM INTERFACE ${PEV_MSGS_DIR})
+target_link_libraries(pev_msgs INTERFACE lcm_system)
+add_dependencies(pev_msgs pev_msgs_gen)
+
+# Java classes of the types, so the stock lcm-spy can decode our channels (see README).
+find_program(JAVAC_EXECUTABLE javac)
+find_program(JAR_EXECUTABLE jar)
+set(LCM_JAR /usr/share/java/lcm.jar CACHE FILEPATH "lcm.jar (liblcm-java), for bin/pev_types.jar")
+if(JAVAC_EXECUTABLE AND JAR_EXECUTABLE AND EXISTS ${LCM_JAR})
+  set(PEV_JAVA_DIR ${CMAKE_BINARY_DIR}/msgs-java)
+  set(PEV_TYPES_JAR ${CMAKE_BINARY_DIR}/bin/pev_types.jar)
+  set(PEV_JAVA_SOURCES)
+  foreach(lcm_file ${PEV_LCM_FILES})
+    get_filename_component(type_name ${lcm_file} NAME_WE)
+    list(APPEND PEV_JAVA_SOURCES ${PEV_JAVA_DIR}/src/pev/${type_name}.java)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${PEV_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${PEV_JAVA_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PEV_JAVA_DIR}/src ${PEV_JAVA_DIR}/classes
+            ${CMAKE_BINARY_DIR}/bin
+    COMMAND ${LCM_GEN} --java --jpath ${PEV_JAVA_DIR}/src ${PEV_LCM_FILES}
+    COMMAND ${JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR} -d ${PEV_JAVA_DIR}/classes ${PEV_JAVA_SOURCES}
+    COMMAND ${JAR_EXECUTABLE} cf ${PEV_TYPES_JAR} -C ${PEV_JAVA_DIR}/classes .
+    DEPENDS ${PEV_LCM_FILES}
+    COMMENT "lcm-gen --java msgs/*.lcm -> bin/pev_types.jar"
+    VERBATIM)
+  add_custom_target(pev_types_jar ALL DEPENDS ${PEV_TYPES_JAR})
+else()
+  message(STATUS "javac, jar or ${LCM_JAR} missing: bin/pev_types.jar (for lcm-spy) is not built")
+endif()
+
 enable_testing()
 include(GoogleTest)
 
 add_subdirectory(src)
+add_subdirectory(services)
 add_subdirectory(tools)
 add_subdirectory(test)

@@ -24,3 +24,25 @@ file(GLOB_RECURSE PEV_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(pevsched_sim STATIC ${PEV_SIM_SOURCES})
 target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
+
+# PEV application: config/data loading, tariffs, P(t), session sampling and files, the fleet
+# config and the horizon builder (pure maths apart from the loaders).
+file(GLOB PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
+add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
+target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config nlohmann_json::nlohmann_json
+                      yaml-cpp fmt::fmt)
+# pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
+target_link_libraries(pevsched_sim PUBLIC pevsched_pev)
+
+# Transport: the Bus over LCM (udpm/memq) and over LCM event logs, message codec and checks.
+file(GLOB PEV_TRANSPORT_SOURCES CONFIGURE_DEPENDS transport/*.cpp)
+add_library(pevsched_transport STATIC ${PEV_TRANSPORT_SOURCES})
+target_include_directories(pevsched_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_transport PUBLIC pev_msgs lcm_system)
+
+# The fleet: one agent's side of the negotiation over a Bus, the plan, states, services' common
+# start-up. Above the maths library, the PEV model and the transport.
+file(GLOB PEV_FLEET_SOURCES CONFIGURE_DEPENDS fleet/*.cpp)
+add_library(pevsched_fleet STATIC ${PEV_FLEET_SOURCES})
+target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_pev pevsched_transport pevsched_io
+                      nlohmann_json::nlohmann_json fmt::fmt)

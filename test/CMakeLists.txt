@@ -24,3 +24,39 @@ if(PEV_SIM_TESTS)
   pev_test(sim_tests SOURCES ${PEV_SIM_TESTS} LIBS pevsched_sim pevsched_centralised)
   add_dependencies(sim_tests pev-sim)
 endif()
+
+file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
+if(PEV_TRANSPORT_TESTS)
+  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport)
+  add_dependencies(transport_tests pev-record)
+  # Fallback when the binary is run by hand rather than by ctest (which sets PEV_BIN_DIR).
+  target_compile_definitions(transport_tests PRIVATE PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+endif()
+
+# PEV model: data loading, tariffs, P(t), sessions, fleet config, horizon builder, pev-sim and
+# pev-scenario on config/fleet.yaml.
+file(GLOB PEV_PEV_TESTS CONFIGURE_DEPENDS pev/*_test.cpp)
+if(PEV_PEV_TESTS)
+  pev_test(pev_tests SOURCES ${PEV_PEV_TESTS} LIBS pevsched_pev pevsched_centralised nlohmann_json::nlohmann_json)
+  add_dependencies(pev_tests pev-sim pev-scenario)
+  # gtest_discover_tests keeps only the first ENVIRONMENT entry, so the sources and binaries
+  # are also compiled in (the environment still wins when set).
+  target_compile_definitions(pev_tests PRIVATE PEV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+endif()
+
+# The fleet's properties: real processes on the real udpm bus, started by tools/run_horizon.sh.
+# Serial: two 42-process fleets at once on two cores would time each other out.
+file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
+if(PEV_FLEET_TESTS)
+  add_executable(fleet_tests ${PEV_FLEET_TESTS})
+  target_link_libraries(fleet_tests PRIVATE pevsched_transport nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_include_directories(fleet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(fleet_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+  add_dependencies(fleet_tests pev-station pev-grid pev-benchmark pev-record pev-sim)
+  target_compile_definitions(fleet_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
+                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(fleet_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
+                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

@@ -17,3 +17,13 @@ foreach(src ${PEV_BENCHES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pevsched_core pevsched_centralised benchmark::benchmark)
 endforeach()
+
+# pev-record: minimal LCM recorder (standard event logs), see README "LCM transport".
+add_executable(pev-record pev-record/main.cpp)
+target_link_libraries(pev-record PRIVATE pevsched_transport CLI11::CLI11 Threads::Threads)
+
+# pev-scenario: samples sessions from config/data into a scenario CSV.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pev-scenario/main.cpp)
+  add_executable(pev-scenario pev-scenario/main.cpp)
+  target_link_libraries(pev-scenario PRIVATE pevsched_pev pevsched_io CLI11::CLI11)
+endif()

@@ -1,5 +1,6 @@
 #pragma once
 // What pev-sim runs: one instance, one network, one noise model, and a list of dynamics runs.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "core/noise/noise_model.hpp"
 #include "core/problem/paper_instance.hpp"
 #include "core/termination/termination.hpp"
+#include "pev/fleet_horizon.hpp"
 
 namespace pevsched {
 
@@ -26,6 +28,9 @@ struct OutputOptions {
 struct SimConfig {
   uint64_t seed = 1;
   QuadraticBoxInstanceOptions instance;
+  // Set by ReadFleetSimConfig (sim/fleet_sim_config.hpp): run this PEV horizon (problem, graph,
+  // schedule, x0) instead of the quadratic_box instance; `instance` and `graph` are then unused.
+  std::optional<FleetHorizon> fleet;
   GraphOptions graph;
   EdgeScheduleOptions schedule;
   NoiseOptions noise;

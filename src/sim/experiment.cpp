@@ -12,7 +12,8 @@ std::vector<double> ResidualLevels() { return {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-
 namespace {
 
 RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const EdgeSchedule& schedule,
-                 const NoiseModel& noise, size_t index, const ProgressFn& progress) {
+                 const NoiseModel& noise, const AgentMatrix& x0, size_t index,
+                 const ProgressFn& progress) {
   RunResult run;
   run.spec = config.runs[index];
   const double f_star = ex.optimum.f_star;
@@ -43,7 +44,7 @@ RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const Edge
   AllocationSolver solver(ex.problem, ex.graph, schedule, noise, run.spec.dynamics,
                           config.termination);
   const auto start = std::chrono::steady_clock::now();
-  run.summary = solver.Solve(EqualShareStart(ex.problem), observe);
+  run.summary = solver.Solve(x0, observe);
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.final_relative_residual = (run.summary.cost - f_star) / scale;
   run.x_gap_inf = (run.summary.x - ex.optimum.x_star).cwiseAbs().maxCoeff();
@@ -54,10 +55,23 @@ RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const Edge
 
 bool RunExperiment(const SimConfig& config, const ProgressFn& progress, ExperimentResult* ex,
                    std::string* error) {
-  ex->problem = MakeQuadraticBoxInstance(config.instance);
-  if (!ex->problem.IsValid(error)) return false;
-  if (!MakeGraph(config.graph, &ex->graph, error)) return false;
-  const EdgeSchedule schedule(ex->graph, config.schedule);
+  // A PEV horizon comes built (its own graph with the grid hub, schedule and feasible x0:
+  // s = P, x = 0); the paper's instances start from the equal share.
+  EdgeSchedule schedule;
+  AgentMatrix x0;
+  if (config.fleet) {
+    ex->problem = config.fleet->problem;
+    ex->graph = config.fleet->graph;
+    schedule = config.fleet->schedule;
+    x0 = config.fleet->x0;
+    if (!ex->problem.IsValid(error)) return false;
+  } else {
+    ex->problem = MakeQuadraticBoxInstance(config.instance);
+    if (!ex->problem.IsValid(error)) return false;
+    if (!MakeGraph(config.graph, &ex->graph, error)) return false;
+    schedule = EdgeSchedule(ex->graph, config.schedule);
+    x0 = EqualShareStart(ex->problem);
+  }
   const NoiseModel noise(config.noise);
 
   for (const RunSpec& spec : config.runs) {
@@ -78,7 +92,7 @@ bool RunExperiment(const SimConfig& config, const ProgressFn& progress, Experime
   }
   ex->runs.clear();
   for (size_t r = 0; r < config.runs.size(); ++r)
-    ex->runs.push_back(RunOne(config, *ex, schedule, noise, r, progress));
+    ex->runs.push_back(RunOne(config, *ex, schedule, noise, x0, r, progress));
   return true;
 }
 

@@ -1,5 +1,6 @@
 #include "sim/sim_outputs.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <map>
@@ -85,6 +86,36 @@ nlohmann::json TunedJson(const ExperimentResult& result) {
   return tuned;
 }
 
+// A PEV horizon's identity and what the centralised optimum plans for it.
+nlohmann::json FleetJson(const FleetHorizon& h, const ExperimentResult& result) {
+  const Problem& p = result.problem;
+  const AgentMatrix& x = result.optimum.x_star;
+  const int n = h.stations;
+  double requested = 0.0, planned = 0.0, peak = 0.0;
+  int active_stations = 0, binding_slots = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& c = std::get<PevStationCost>(p.costs[i]);
+    requested += c.energy_kwh;
+    bool any = false;
+    for (int t = 0; t < p.slots; ++t) {
+      any = any || p.IsActive(i, t);
+      if (p.IsActive(i, t) && t < c.departure_slot) planned += c.eta * c.slot_h * x(i, t);
+    }
+    active_stations += any;
+  }
+  for (int t = 0; t < p.slots; ++t) {
+    double load = 0.0;
+    for (int i = 0; i < n; ++i) load += x(i, t);
+    peak = std::max(peak, load);
+    binding_slots += x(n, t) < 1e-3 * std::max(std::fabs(p.b[t]), 1.0);  // s* ~ 0: P is used up
+  }
+  return {{"fleet_id", h.fleet_id}, {"horizon", h.horizon_id}, {"stations", n},
+          {"active_stations", active_stations}, {"config_hash", fmt::format("{:016x}", h.config_hash)},
+          {"available_kw_min", p.b.minCoeff()}, {"available_kw_max", p.b.maxCoeff()},
+          {"energy_requested_kwh", requested}, {"energy_planned_kwh_star", planned},
+          {"peak_charging_kw_star", peak}, {"capacity_binding_slots_star", binding_slots}};
+}
+
 }  // namespace
 
 nlohmann::json SummaryJson(const SimConfig& config, const ExperimentResult& result) {
@@ -94,7 +125,7 @@ nlohmann::json SummaryJson(const SimConfig& config, const ExperimentResult& resu
     j["final_residual"] = r.summary.cost - result.optimum.f_star;
     runs.push_back(j);
   }
-  return {{"seed", config.seed},
+  nlohmann::json summary = {{"seed", config.seed},
           {"agents", result.problem.agents()},
           {"slots", result.problem.slots},
           {"edges", result.graph.edges.size()},
@@ -109,6 +140,8 @@ nlohmann::json SummaryJson(const SimConfig& config, const ExperimentResult& resu
           {"residual_definition", "relative residual = |F - F*| / |F*|"},
           {"runs", runs},
           {"tuned", TunedJson(result)}};
+  if (config.fleet) summary["fleet"] = FleetJson(*config.fleet, result);
+  return summary;
 }
 
 std::string TrajectoryCsv(const ExperimentResult& result) {

@@ -16,6 +16,7 @@
 #include "config/sim_config.hpp"
 #include "config/sweep.hpp"
 #include "sim/experiment.hpp"
+#include "sim/fleet_sim_config.hpp"
 #include "io/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
 
@@ -85,7 +86,10 @@ int main(int argc, char** argv) {
                                           "<embedded config/paper_fig1.yaml>", overrides)
             : pevsched::ConfigNode::Load(config_path, overrides);
     pevsched::ExpandSweeps(root, sweeps);
-    config = pevsched::ReadSimConfig(root);
+    // A fleet config (config/fleet.yaml) runs its PEV horizon fleet.horizon.
+    config = !config_path.empty() && pevsched::IsFleetConfig(root)
+                 ? pevsched::ReadFleetSimConfig(root, config_path)
+                 : pevsched::ReadSimConfig(root);
   } catch (const pevsched::ConfigError& e) {
     std::cerr << "pev-sim: " << e.what() << "\n";
     return Exit(ExitCode::kBadInput);

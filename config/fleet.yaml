@@ -1,0 +1,69 @@
+# The default fleet (DESIGN.md §3, §5): 40 charging stations on one feeder, one MPC horizon of
+# T = 96 slots of 15 min. Paths are relative to this file. README "config/fleet.yaml keys"
+# documents every key.
+fleet:
+  id: 1
+  stations: 40
+  horizon: 64                 # k: the horizon starts at 16:00 and covers the evening peak
+  slots: 96                   # T
+  start: "2023-06-05T00:00"   # local time (Amsterdam) of absolute slot 0, a Monday
+  seed: 7                     # master seed; graph, noise and sampling seeds derive from it
+  sessions_file: data/default_sessions.csv   # written by tools/pev-scenario from `sessions:`
+
+data:
+  dir: data
+
+# Every station; a list is cycled over the stations (station i takes entry i mod length).
+station:
+  p_max_kw: 11                # charger rating; the EV's own AC limit also applies
+  eta: 0.95
+  gamma: 0.002                # battery wear, per kW^2 and slot
+  energy_weight: 1.0          # per kWh^2 of energy still missing at departure
+  penalty: squared_hinge      # box 0 <= x <= p_max (DESIGN.md §3: prefer squared)
+  penalty_weight: 10          # x* stays within 0.12 kW of [0, p_max]
+  tariff: [nl_day_ahead, sce_tou_ev_4, sce_tou_ev_8, pge_a10]
+
+grid:
+  mode: capacity              # P is a cap; unused headroom s >= 0 is free
+  # eps must keep 2*eps*P far below price*slot_h (~0.02), or idle headroom would pay stations
+  # to draw power; 1e-6 gives 2*eps*P ~ 2e-4.
+  quadratic: 1.0e-6           # eps
+  # Overload penalty. 1 keeps the hub (40 links) from chattering into it: s* >= -0.5 kW.
+  sigma_g: 1
+  transformer_kw: 150         # unconstrained evening peak is ~196 kW (houses ~96 + EVs ~99)
+  households: 25
+
+# pev-scenario's sampler (the shipped sessions_file was drawn with these).
+sessions:
+  seed: 42
+  days: 1
+  charger_kind: private
+  arrivals_per_day: 2
+  stay_model: time_of_stay_given_arrival_hour
+
+network:
+  topology: erdos_renyi
+  p: 0.2
+  weights: uniform
+  weight: 1.0
+  hub_weight: 1.0             # the grid agent's link to every station
+
+noise:
+  kind: gaussian
+  std: 0.01                   # on every received gradient
+
+# With inactive slots masked and squared penalties, accel-sign reaches a relative residual of
+# 1e-3 in ~1450 iterations here (README "PEV horizon in pev-sim"); the chattering floor scales
+# with dt (dt 0.01 stalls near 1e-2, 0.003 reaches ~4e-4).
+dynamics:
+  dynamics: accel-sign
+  mode: edge
+  dt: 0.003
+  mu2_clip: 4                 # a faster start from s = P, x = 0 without Euler blow-up
+
+termination:
+  max_iterations: 3000
+
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=0"
+  channel_prefix: PEV_

@@ -1,0 +1,156 @@
+// pev-station: one charging station for one horizon. Loads the fleet config and its state,
+// publishes its problem, negotiates with its neighbours over LCM, publishes its allocation,
+// applies the committed plan to its state and exits (README "Fleet" lists the exit codes).
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "config/config_error.hpp"
+#include "fleet/fleet_process.hpp"
+#include "fleet/negotiation_agent.hpp"
+#include "fleet/problem_messages.hpp"
+#include "fleet/station_state.hpp"
+#include "transport/lcm_bus.hpp"
+
+using namespace pevsched;
+
+namespace {
+
+struct Args {
+  std::string config, state_dir = "state", out_dir, lcm_url;
+  std::vector<std::string> overrides;
+  int station = -1;
+  int64_t horizon = -1;
+  double loss = -1.0;
+  int64_t loss_seed = -1;
+  int round_timeout_ms = 0;
+};
+
+int Negotiate(const Args& args, FleetProcess& fp) {
+  FleetHorizon& h = fp.horizon;
+  const int self = args.station;
+  LcmBus bus(fp.lcm_url);
+  if (!bus.good()) {
+    std::cerr << "pev-station: cannot open LCM at " << fp.lcm_url << "\n";
+    return ExitWith(ServiceExit::kFailure);
+  }
+  const InboxIdentity id{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots};
+  FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
+  pev::agent_problem_t problem = AgentProblemMessage(h.problem, h.x0, self);
+  int64_t seq_problem = 0, seq_alloc = 0;
+
+  // Start-up: answer every announcement with our problem until the grid says start.
+  RetryTimer problem_retry(100), alloc_retry(100);
+  auto started = [&] {
+    const auto& a = inbox.LatestHorizon();
+    if (a && a->start == 0 && problem_retry.Due()) {
+      problem.header = MakeHeader(h, self, 0, &seq_problem);
+      PublishMessage(bus, fp.channels.problem, problem);
+    }
+    return a && a->start == 1;
+  };
+  if (!HandleUntil(bus, fp.negotiation.startup_timeout_ms, started)) {
+    std::cerr << "pev-station " << self << ": horizon " << h.horizon_id << " never started\n";
+    return ExitWith(ServiceExit::kNoHorizon);
+  }
+  const pev::horizon_t announce = *inbox.LatestHorizon();
+  if (static_cast<uint64_t>(announce.config_hash) != h.config_hash) {
+    std::cerr << "pev-station " << self << ": the grid runs another config (hash mismatch)\n";
+    return ExitWith(ServiceExit::kBadInput);
+  }
+  std::vector<int8_t> present(announce.present.begin(), announce.present.end());
+  present.push_back(1);  // the grid agent
+  if (!present[self]) {
+    std::cerr << "pev-station " << self << ": not admitted to horizon " << h.horizon_id << "\n";
+    return ExitWith(ServiceExit::kNoHorizon);
+  }
+
+  NegotiationAgent agent(h, self, bus, inbox, fp.channels, fp.negotiation);
+  const NegotiationResult r = agent.Run(present);
+
+  pev::allocation_t alloc;
+  alloc.header = MakeHeader(h, self, r.iterations, &seq_alloc);
+  alloc.slots = h.problem.slots;
+  alloc.x = r.x;
+  alloc.f = r.f;
+  alloc.iterations = static_cast<int32_t>(r.iterations);
+  alloc.termination = r.criterion;
+  for (size_t e = 0; e < r.edges.size(); ++e) {
+    alloc.peer.push_back(r.edges[e].peer);
+    alloc.owner.push_back(r.edges[e].owner ? 1 : 0);
+    alloc.applied.push_back(r.counters[e]);
+  }
+  alloc.num_edges = static_cast<int32_t>(alloc.peer.size());
+  // Repeat the allocation until the plan arrives: a lost one must not cost the horizon.
+  auto final_plan = [&] { return inbox.Plan() && inbox.Plan()->committed != pev::plan_t::PENDING; };
+  auto planned = [&] {
+    if (!final_plan() && alloc_retry.Due()) PublishMessage(bus, fp.channels.allocation, alloc);
+    return final_plan();
+  };
+  const bool got_plan = HandleUntil(bus, fp.negotiation.startup_timeout_ms, planned);
+
+  nlohmann::json stats = {{"station", self}, {"iterations", r.iterations},
+                          {"termination", r.criterion}, {"grid_heard", r.grid_heard},
+                          {"plan_received", got_plan}};
+  ServiceExit code = ServiceExit::kOk;
+  if (!got_plan && !r.grid_heard) code = ServiceExit::kGridSilent;
+  else if (!got_plan || inbox.Plan()->committed != pev::plan_t::COMMITTED) code = ServiceExit::kNotCommitted;
+  else {
+    // Apply slot k of the committed plan. Keyed by k: a rerun replaces, never adds.
+    StationState state = LoadStationState(args.state_dir, self);
+    const double power = inbox.Plan()->x[self][0];
+    const int session = h.session_of_station.empty() ? -1 : h.session_of_station[self];
+    double energy = 0.0;
+    if (const auto* c = std::get_if<PevStationCost>(&h.problem.costs[self]))
+      energy = session >= 0 ? c->eta * c->slot_h * power : 0.0;
+    state.committed[h.horizon_id] = {session, power, energy};
+    SaveStationState(args.state_dir, state);
+    stats["committed_kw"] = power;
+  }
+  stats["exit_code"] = static_cast<int>(code);
+  WriteServiceStats(args.out_dir, fmt::format("station_{}", self), inbox, stats.dump());
+  return ExitWith(code);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pev-station: one charging station negotiating one MPC horizon over LCM"};
+  Args args;
+  app.add_option("--config", args.config, "fleet config (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--station", args.station, "this station's index, 0..n-1")->required();
+  app.add_option("--horizon", args.horizon, "horizon k (first slot; default: the config's fleet.horizon)");
+  app.add_option("--state", args.state_dir, "state directory (station_<i>.json)");
+  app.add_option("--out", args.out_dir, "write station_<i>.json statistics here");
+  app.add_option("--set", args.overrides, "override a config key: key.path=value");
+  app.add_option("--lcm-url", args.lcm_url, "LCM URL (default: config, then LCM_DEFAULT_URL)");
+  app.add_option("--loss", args.loss, "inject seeded receive-path loss with this probability");
+  app.add_option("--loss-seed", args.loss_seed, "seed of the injected loss");
+  app.add_option("--round-timeout-ms", args.round_timeout_ms, "wait this long for one round's messages");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : ExitWith(ServiceExit::kBadInput);
+  }
+  try {
+    FleetProcess fp = LoadFleetProcess(args.config, args.overrides, args.horizon, args.state_dir);
+    if (args.station < 0 || args.station >= fp.horizon.stations)
+      throw ConfigError("--station", 0, "station",
+                        fmt::format("expected 0..{}", fp.horizon.stations - 1));
+    if (!args.lcm_url.empty()) fp.lcm_url = args.lcm_url;
+    if (args.loss >= 0.0) fp.negotiation.loss_probability = args.loss;
+    if (args.loss_seed >= 0) fp.negotiation.loss_seed = static_cast<uint64_t>(args.loss_seed);
+    if (args.round_timeout_ms > 0) fp.negotiation.round_timeout_ms = args.round_timeout_ms;
+    return Negotiate(args, fp);
+  } catch (const ConfigError& e) {
+    std::cerr << "pev-station: " << e.what() << "\n";
+    return ExitWith(ServiceExit::kBadInput);
+  } catch (const std::exception& e) {
+    std::cerr << "pev-station: " << e.what() << "\n";
+    return ExitWith(ServiceExit::kFailure);
+  }
+}

@@ -1,0 +1,103 @@
+#pragma once
+// Receives, validates and buffers a fleet's messages for one process. Anything from another
+// fleet or horizon, from an unknown sender, from a stale iteration, undecodable or carrying
+// non-finite numbers is dropped and counted here, before it can reach an allocation.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "fleet/fleet_channels.hpp"
+#include "fleet/negotiation_options.hpp"
+#include "transport/bus.hpp"
+
+#include "pev/agent_problem_t.hpp"
+#include "pev/allocation_t.hpp"
+#include "pev/benchmark_t.hpp"
+#include "pev/flux_t.hpp"
+#include "pev/gradient_t.hpp"
+#include "pev/horizon_t.hpp"
+#include "pev/plan_t.hpp"
+
+namespace pevsched {
+
+struct InboxIdentity {
+  int64_t fleet_id = 1;
+  int64_t horizon_id = 0;
+  int self = 0;    // this process's sender id
+  int agents = 1;  // n + 1: stations 0..n-1 and the grid agent n
+  int slots = 1;
+};
+
+class FleetInbox {
+ public:
+  FleetInbox(Bus& bus, const FleetChannels& channels, const InboxIdentity& id,
+             const NegotiationOptions& options);
+
+  // Gradient and flux messages from other senders are skipped before decoding: with every
+  // process hearing every multicast message, decoding only the neighbours' is what keeps a
+  // 40-station fleet fast. Default: every sender.
+  void SetRelevantSenders(const std::vector<int>& senders);
+  int64_t skipped() const { return skipped_; }
+
+  // Messages of iterations before `k - 1` are stale from now on, and their buffers are freed.
+  void AdvanceTo(int64_t k);
+
+  const pev::gradient_t* Gradient(int64_t k, int sender) const;
+  const pev::flux_t* Flux(int64_t k, int sender) const;
+  // The newest flux heard from an owner, however old: its cumulative counters let a peer
+  // catch up on every flux it missed, even when it lags more than one iteration behind.
+  const pev::flux_t* LatestFlux(int sender) const;
+  const pev::agent_problem_t* Problem(int sender) const;
+  const pev::allocation_t* Allocation(int sender) const;
+  const std::optional<pev::horizon_t>& LatestHorizon() const { return horizon_; }
+  const std::optional<pev::plan_t>& Plan() const { return plan_; }
+  const std::optional<pev::benchmark_t>& Benchmark() const { return benchmark_; }
+  // The newest gradient heard from a sender, whatever its iteration (for a crashed station).
+  const pev::gradient_t* LastGradient(int sender) const;
+
+  // When a gradient or flux from `sender` was last accepted (the inbox's creation if never).
+  std::chrono::steady_clock::time_point LastHeard(int sender) const;
+
+  const std::map<std::string, int64_t>& dropped() const { return dropped_; }
+  int64_t received() const { return received_; }
+  int64_t dropped_total() const;
+
+ private:
+  template <class T>
+  bool DecodeChecked(const ReceivedMessage& m, T* out);
+  bool CheckHeader(const pev::header_t& h, bool from_benchmark = false);
+  bool InjectedLoss(int sender, int64_t iteration, int channel) const;
+  bool Irrelevant(const ReceivedMessage& m);
+  void Drop(const std::string& reason) { ++dropped_[reason]; }
+
+  void OnHorizon(const ReceivedMessage& m);
+  void OnProblem(const ReceivedMessage& m);
+  void OnGradient(const ReceivedMessage& m);
+  void OnFlux(const ReceivedMessage& m);
+  void OnAllocation(const ReceivedMessage& m);
+  void OnPlan(const ReceivedMessage& m);
+  void OnBenchmark(const ReceivedMessage& m);
+
+  InboxIdentity id_;
+  NegotiationOptions options_;
+  int64_t oldest_ = 0;
+  std::map<std::pair<int64_t, int>, pev::gradient_t> gradients_;
+  std::map<std::pair<int64_t, int>, pev::flux_t> fluxes_;
+  std::map<int, pev::gradient_t> last_gradient_;
+  std::map<int, pev::flux_t> latest_flux_;
+  std::map<int, pev::agent_problem_t> problems_;
+  std::map<int, pev::allocation_t> allocations_;
+  std::optional<pev::horizon_t> horizon_;
+  std::optional<pev::plan_t> plan_;
+  std::optional<pev::benchmark_t> benchmark_;
+  std::map<std::string, int64_t> dropped_;
+  int64_t received_ = 0;
+  int64_t skipped_ = 0;
+  std::vector<char> relevant_;  // by sender id; empty = all
+  std::vector<std::chrono::steady_clock::time_point> last_heard_;
+};
+
+}  // namespace pevsched

@@ -1,0 +1,81 @@
+#include "fleet/fleet_process.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "config/config_error.hpp"
+#include "fleet/station_state.hpp"
+#include "io/output_dir.hpp"
+#include "pev/fleet_builder.hpp"
+#include "pev/fleet_config.hpp"
+
+namespace pevsched {
+
+const char* ToString(ServiceExit code) {
+  switch (code) {
+    case ServiceExit::kOk: return "ok";
+    case ServiceExit::kFailure: return "failure";
+    case ServiceExit::kBadInput: return "bad_input";
+    case ServiceExit::kNoHorizon: return "no_horizon";
+    case ServiceExit::kNotCommitted: return "not_committed";
+    case ServiceExit::kGridSilent: return "grid_silent";
+  }
+  return "?";
+}
+
+pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq) {
+  pev::header_t hd;
+  hd.fleet_id = h.fleet_id;
+  hd.horizon_id = h.horizon_id;
+  hd.sender_id = sender;
+  hd.iteration = static_cast<int32_t>(iteration);
+  hd.seq = (*seq)++;
+  return hd;
+}
+
+void WriteServiceStats(const std::string& dir, const std::string& name, const FleetInbox& inbox,
+                       const std::string& extra_json_object) {
+  if (dir.empty()) return;
+  nlohmann::json j = extra_json_object.empty() ? nlohmann::json::object()
+                                               : nlohmann::json::parse(extra_json_object);
+  j["messages_received"] = inbox.received();
+  j["messages_dropped"] = inbox.dropped();
+  std::filesystem::create_directories(dir);
+  WriteFileAtomic(std::filesystem::path(dir) / (name + ".json"), j.dump(1) + "\n");
+}
+
+}  // namespace pevsched
+
+namespace pevsched {
+
+FleetProcess LoadFleetProcess(const std::string& config_path,
+                              const std::vector<std::string>& overrides, int64_t k,
+                              const std::string& state_dir) {
+  FleetInputs in = LoadFleetInputs(LoadFleetConfig(config_path, overrides));
+  if (k < 0) k = in.config.horizon;  // the config's default horizon
+  // Energy already delivered to each session, from every station's committed slots before k.
+  FleetState state;
+  state.next_slot = k;
+  state.delivered_kwh.assign(in.sessions.size(), 0.0);
+  for (int i = 0; i < in.config.stations; ++i) {
+    const StationState s = LoadStationState(state_dir, i);
+    for (size_t j = 0; j < in.sessions.size(); ++j)
+      state.delivered_kwh[j] += s.DeliveredBefore(static_cast<int>(j), k);
+  }
+  FleetProcess fp;
+  std::string error;
+  if (!BuildFleetHorizon(in.config, in.data, in.sessions, state, k, &fp.horizon, &error))
+    throw ConfigError(config_path, 0, "", error);
+  // Processes started with different overrides run different instances: make the hash say so.
+  std::string joined;
+  for (const std::string& o : overrides) joined += o + "\n";
+  fp.horizon.config_hash ^= Fnv1a64(joined);
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  fp.lcm_url = !in.config.lcm.url.empty() ? in.config.lcm.url : env ? env : "";
+  fp.channels = FleetChannels(in.config.lcm.channel_prefix);
+  return fp;
+}
+
+}  // namespace pevsched

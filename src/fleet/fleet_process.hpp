@@ -1,0 +1,84 @@
+#pragma once
+// What every fleet service does the same way: read the fleet config and the state directory
+// into horizon k, publish LCM types on a Bus, report exit codes and message statistics.
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fleet/fleet_channels.hpp"
+#include "fleet/fleet_inbox.hpp"
+#include "fleet/negotiation_options.hpp"
+#include "pev/fleet_horizon.hpp"
+#include "transport/bus.hpp"
+
+namespace pevsched {
+
+// Documented exit codes of pev-station, pev-grid and pev-benchmark (README "Fleet").
+enum class ServiceExit {
+  kOk = 0,
+  kFailure = 1,          // runtime failure (bus unusable, Ipopt failed, cannot write)
+  kBadInput = 2,         // config, state file or command line
+  kNoHorizon = 3,        // the horizon never started (grid or stations silent at start-up)
+  kNotCommitted = 4,     // no balanced plan: the previous plan stays in force
+  kGridSilent = 5,       // a station lost the grid agent mid-horizon
+};
+const char* ToString(ServiceExit code);
+inline int ExitWith(ServiceExit code) { return static_cast<int>(code); }
+
+struct FleetProcess {
+  FleetHorizon horizon;
+  std::string lcm_url;
+  FleetChannels channels;
+  NegotiationOptions negotiation;
+};
+
+// Reads the fleet config (with key=value overrides), every station state in state_dir, and
+// builds horizon k (k < 0: the config's fleet.horizon). Throws ConfigError on bad input.
+FleetProcess LoadFleetProcess(const std::string& config_path,
+                              const std::vector<std::string>& overrides, int64_t k,
+                              const std::string& state_dir);
+
+template <class T>
+bool PublishMessage(Bus& bus, const std::string& channel, const T& msg) {
+  std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
+  if (msg.encode(buf.data(), 0, static_cast<int>(buf.size())) < 0) return false;
+  return bus.Publish(channel, buf.data(), buf.size());
+}
+
+pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq);
+
+// Writes DIR/NAME.json with the inbox's counters and the given extra fields (JSON text).
+void WriteServiceStats(const std::string& dir, const std::string& name, const FleetInbox& inbox,
+                       const std::string& extra_json_object);
+
+// Handles the bus until `done()` or the timeout; returns done().
+template <class Done>
+bool HandleUntil(Bus& bus, int timeout_ms, Done done);
+
+}  // namespace pevsched
+
+#include "fleet/fleet_process_inl.hpp"
+
+namespace pevsched {
+
+// True at most once per period: for messages repeated while waiting (announcements, problems,
+// allocations), so a busy bus does not turn a retry into a flood.
+class RetryTimer {
+ public:
+  explicit RetryTimer(int period_ms) : period_(period_ms) {}
+  bool Due() {
+    const auto now = std::chrono::steady_clock::now();
+    if (fired_ && now - last_ < std::chrono::milliseconds(period_)) return false;
+    fired_ = true;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  int period_;
+  bool fired_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace pevsched

@@ -1,0 +1,371 @@
+#include "fleet/negotiation_agent.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "core/dynamics/accel_linear_tuning.hpp"
+#include "core/termination/termination.hpp"
+
+namespace pevsched {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class T>
+bool PublishLcm(Bus& bus, const std::string& channel, const T& msg) {
+  std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
+  if (msg.encode(buf.data(), 0, static_cast<int>(buf.size())) < 0) return false;
+  return bus.Publish(channel, buf.data(), buf.size());
+}
+
+}  // namespace
+
+NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus,
+                                   FleetInbox& inbox, const FleetChannels& channels,
+                                   const NegotiationOptions& options)
+    : h_(horizon),
+      self_(self),
+      bus_(bus),
+      inbox_(inbox),
+      channels_(channels),
+      options_(options),
+      T_(horizon.problem.slots),
+      a_(horizon.problem.a[self]),
+      inv_a_(1.0 / horizon.problem.a[self]),
+      psi_(horizon.dynamics) {
+  const Problem& p = h_.problem;
+  mask_.resize(T_);
+  for (int t = 0; t < T_; ++t) mask_[t] = p.IsActive(self_, t) ? 1.0 : 0.0;
+  for (size_t e = 0; e < h_.graph.edges.size(); ++e) {
+    const Edge& edge = h_.graph.edges[e];
+    if (edge.i == self_) edges_.push_back({static_cast<int>(e), edge.j, edge.w, true});
+    if (edge.j == self_) edges_.push_back({static_cast<int>(e), edge.i, edge.w, false});
+  }
+  counters_.assign(edges_.size(), std::vector<double>(T_, 0.0));
+  applied_through_.assign(edges_.size(), -1);
+  step_ = h_.dynamics.dt;
+  if (h_.dynamics.kind == DynamicsKind::kAccelLinear) {
+    HeavyBallTuning tuning;
+    if (h_.dynamics.alpha <= 0.0 || h_.dynamics.beta < 0.0) tuning = TuneHeavyBall(p, h_.graph);
+    step_ = h_.dynamics.alpha > 0.0 ? h_.dynamics.alpha : tuning.alpha;
+    beta_ = h_.dynamics.beta >= 0.0 ? h_.dynamics.beta : tuning.beta;
+  }
+  if (h_.dynamics.kind == DynamicsKind::kAdaptiveSign) {
+    step_state_[0].assign(edges_.size(), std::vector<double>(T_, h_.dynamics.dt));
+    sign_state_[0].assign(edges_.size(), std::vector<signed char>(T_, 0));
+  }
+  window_ = h_.termination.spread_window > 0
+                ? h_.termination.spread_window
+                : std::max(1, h_.schedule.groups() * std::max(h_.graph.Diameter(), 1) + 1);
+  x_.assign(h_.x0.row(self_).data(), h_.x0.row(self_).data() + T_);
+  x_prev_ = x_;
+  x_before_ = x_;
+  hi_.assign(T_, 0.0);
+  lo_.assign(T_, 0.0);
+  if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
+}
+
+pev::header_t NegotiationAgent::Header(int64_t k, int64_t* seq) const {
+  pev::header_t hd;
+  hd.fleet_id = h_.fleet_id;
+  hd.horizon_id = h_.horizon_id;
+  hd.sender_id = self_;
+  hd.iteration = static_cast<int32_t>(k);
+  hd.seq = (*seq)++;
+  return hd;
+}
+
+void NegotiationAgent::ComputeGradient() {
+  z_.resize(T_);
+  CostGradient(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_, z_.data());
+  for (int t = 0; t < T_; ++t) z_[t] *= inv_a_;
+}
+
+void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
+  pev::gradient_t g;
+  g.header = Header(k, &seq_gradient_);
+  g.slots = T_;
+  g.z = z_;
+  g.x = x_;
+  g.f = CostValue(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_);
+  g.spread_hi = hi_;
+  g.spread_lo = lo_;
+  g.finished = finished;
+  g.criterion = criterion;
+  // The grid agent's counters never leave it: the plan is built where they are.
+  for (size_t e = 0; e < edges_.size() && !IsGrid(); ++e) {
+    if (edges_[e].owner) continue;
+    g.echo_owner.push_back(edges_[e].peer);
+    g.echo_applied.push_back(counters_[e]);
+  }
+  g.num_echoes = static_cast<int32_t>(g.echo_owner.size());
+  PublishLcm(bus_, channels_.gradient, g);
+}
+
+bool NegotiationAgent::Alive(int agent) const {
+  return present_[agent] && Clock::now() - inbox_.LastHeard(agent) <
+                                std::chrono::milliseconds(options_.dead_after_ms);
+}
+
+void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
+  std::vector<int> expected;
+  for (int s : from)
+    if (Alive(s)) expected.push_back(s);
+  // Stations' messages get one round timeout. The grid agent speaks last, after waiting up to
+  // that long for every station, so a station waits up to three for the grid: otherwise, under
+  // loss, it would always give up just before the grid's decision arrives.
+  const int grid = h_.stations;
+  const auto start = Clock::now();
+  const auto station_deadline = start + std::chrono::milliseconds(options_.round_timeout_ms);
+  const auto grid_deadline = start + std::chrono::milliseconds(3 * options_.round_timeout_ms);
+  auto next_deadline = [&]() -> std::optional<Clock::time_point> {
+    if (!IsGrid() && inbox_.Plan()) return std::nullopt;  // the grid has finished
+    const auto now = Clock::now();
+    std::optional<Clock::time_point> wait;
+    for (int s : expected) {
+      if (inbox_.Gradient(k, s)) continue;
+      const auto deadline = s == grid ? grid_deadline : station_deadline;
+      if (now < deadline && (!wait || deadline > *wait)) wait = deadline;
+    }
+    return wait;
+  };
+  while (const auto deadline = next_deadline()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*deadline - Clock::now());
+    bus_.Handle(static_cast<int>(std::max<int64_t>(left.count(), 1)));
+  }
+}
+
+void NegotiationAgent::AwaitFluxes(int64_t k) {
+  std::vector<int> owners;
+  for (const IncidentEdge& e : edges_)
+    if (!e.owner && Alive(e.peer)) owners.push_back(e.peer);
+  const auto deadline = Clock::now() + std::chrono::milliseconds(options_.round_timeout_ms);
+  auto missing = [&] {
+    for (int s : owners)
+      if (!inbox_.Flux(k, s)) return true;
+    return false;
+  };
+  while (missing()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) break;
+    bus_.Handle(static_cast<int>(left.count()));
+  }
+}
+
+int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion) {
+  const Problem& p = h_.problem;
+  const TerminationOptions& term = h_.termination;
+  const int n = p.agents();
+  // The whole fleet's state as this agent heard it: own x, and every station's gradient(k).
+  AgentMatrix x = h_.x0;
+  std::vector<const pev::gradient_t*> heard(n, nullptr);
+  for (int i = 0; i < n; ++i) {
+    if (i == self_) continue;
+    heard[i] = inbox_.Gradient(k, i);
+    if (!heard[i]) heard[i] = inbox_.LastGradient(i);
+    if (heard[i]) std::copy(heard[i]->x.begin(), heard[i]->x.end(), x.row(i).data());
+  }
+  std::copy(x_.begin(), x_.end(), x.row(self_).data());
+  if (term.drift_tolerance > 0.0 && k > 0 &&
+      BalanceErrorRel(p, x) - balance0_ > term.drift_tolerance) {
+    *criterion = ToString(TerminationCriterion::kFeasibilityDrift);
+    return pev::gradient_t::FINISH_PREVIOUS;
+  }
+  if (term.spread_tolerance > 0.0 && k > 0 && k % window_ == 0) {
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double>* hi = i == self_ ? &hi_ : heard[i] ? &heard[i]->spread_hi : nullptr;
+      const std::vector<double>* lo = i == self_ ? &lo_ : heard[i] ? &heard[i]->spread_lo : nullptr;
+      if (!hi) continue;
+      double best = 0.0;
+      for (int t = 0; t < T_; ++t)
+        if (p.IsActive(i, t)) best = std::max(best, (*hi)[t] - (*lo)[t]);
+      worst = std::max(worst, best);
+    }
+    if (worst < term.spread_tolerance) {
+      *criterion = ToString(TerminationCriterion::kGradientSpread);
+      return pev::gradient_t::FINISH_HERE;
+    }
+  }
+  if (k >= term.max_iterations) {
+    *criterion = ToString(TerminationCriterion::kIterationBudget);
+    return pev::gradient_t::FINISH_HERE;
+  }
+  if (term.max_time > 0.0 && static_cast<double>(k) * h_.dynamics.dt >= term.max_time) {
+    *criterion = ToString(TerminationCriterion::kTimeBudget);
+    return pev::gradient_t::FINISH_HERE;
+  }
+  return pev::gradient_t::GOING_ON;
+}
+
+void NegotiationAgent::UpdateConsensus(int64_t k) {
+  if (k % window_ == 0) {
+    hi_ = z_;
+    lo_ = z_;
+    return;
+  }
+  for (const IncidentEdge& e : edges_) {
+    if (!present_[e.peer] || !h_.schedule.IsActive(e.edge, k)) continue;
+    const pev::gradient_t* g = inbox_.Gradient(k, e.peer);
+    if (!g) continue;
+    for (int t = 0; t < T_; ++t) {
+      if (mask_[t] == 0.0 || !h_.problem.IsActive(e.peer, t)) continue;
+      hi_[t] = std::max(hi_[t], g->spread_hi[t]);
+      lo_[t] = std::min(lo_[t], g->spread_lo[t]);
+    }
+  }
+}
+
+void NegotiationAgent::Step(int64_t k) {
+  const DynamicsOptions& o = h_.dynamics;
+  const bool edge_mode = o.mode == Accounting::kEdge;
+  const bool adaptive = o.kind == DynamicsKind::kAdaptiveSign;
+  const NoiseModel noise(h_.noise);
+  x_before_ = x_;
+  std::vector<double> momentum;
+  if (o.kind == DynamicsKind::kAccelLinear) {
+    momentum.resize(T_);
+    for (int t = 0; t < T_; ++t) momentum[t] = beta_ * (x_[t] - x_prev_[t]);
+    x_prev_ = x_;
+  }
+  // Each incident edge's contribution to x, applied below in global edge order.
+  std::vector<std::vector<double>> delta(edges_.size());
+  pev::flux_t flux;
+  for (size_t n = 0; n < edges_.size(); ++n) {
+    const IncidentEdge& e = edges_[n];
+    const bool computes = e.owner || !edge_mode;
+    if (!computes) continue;
+    if (edge_mode) {
+      flux.peer.push_back(e.peer);
+      flux.last.emplace_back(T_, 0.0);
+    }
+    const pev::gradient_t* g = inbox_.Gradient(k, e.peer);
+    if (!present_[e.peer] || !g || !h_.schedule.IsActive(e.edge, k)) {
+      if (edge_mode) flux.cumulative.push_back(counters_[n]);
+      continue;
+    }
+    std::vector<double>& d = delta[n];
+    d.assign(T_, 0.0);
+    const double wdt = e.w * step_;
+    const int i = e.owner ? self_ : e.peer, j = e.owner ? e.peer : self_;
+    for (int t = 0; t < T_; ++t) {
+      const double m = (h_.problem.IsActive(i, t) ? 1.0 : 0.0) * (h_.problem.IsActive(j, t) ? 1.0 : 0.0);
+      const double zi = e.owner ? z_[t] : g->z[t];
+      const double zj = e.owner ? g->z[t] : z_[t];
+      const double u = zi - zj;
+      const double view = e.owner ? u : -u;
+      const double nu = noise.enabled() ? noise.Draw(self_, e.peer, k, t) : 0.0;
+      if (adaptive) {
+        if (m == 0.0) continue;
+        const double s = Sgn(view + nu);
+        d[t] = e.w * AdaptStep(o, s, &step_state_[0][n][t], &sign_state_[0][n][t]) * s;
+      } else {
+        d[t] = m * wdt * psi_(view + nu);
+      }
+    }
+    if (edge_mode) {
+      for (int t = 0; t < T_; ++t) counters_[n][t] += d[t];
+      flux.last.back() = d;
+      flux.cumulative.push_back(counters_[n]);
+    }
+  }
+  if (edge_mode) {
+    flux.header = Header(k, &seq_flux_);
+    flux.slots = T_;
+    flux.num_edges = static_cast<int32_t>(flux.peer.size());
+    if (flux.num_edges > 0) PublishLcm(bus_, channels_.flux, flux);
+    AwaitFluxes(k);
+    for (size_t n = 0; n < edges_.size(); ++n) {
+      const IncidentEdge& e = edges_[n];
+      if (e.owner) continue;
+      // Exactly this iteration's flux when every earlier one was applied (no loss: the
+      // simulator's arithmetic); otherwise catch up to the newest cumulative counter heard.
+      const pev::flux_t* f = inbox_.Flux(k, e.peer);
+      const bool in_step = f != nullptr && applied_through_[n] == k - 1;
+      if (!in_step) f = inbox_.LatestFlux(e.peer);
+      if (!f || f->header.iteration <= applied_through_[n]) continue;
+      for (int r = 0; r < f->num_edges; ++r) {
+        if (f->peer[r] != self_) continue;
+        std::vector<double>& d = delta[n];
+        d.assign(T_, 0.0);
+        for (int t = 0; t < T_; ++t) d[t] = in_step ? f->last[r][t] : f->cumulative[r][t] - counters_[n][t];
+        counters_[n] = f->cumulative[r];
+        applied_through_[n] = f->header.iteration;
+      }
+    }
+  }
+  // Apply in global edge order: the owner subtracts, the peer adds (edge); each end subtracts
+  // its own view (node). This is the simulator's order of floating-point operations.
+  for (size_t n = 0; n < edges_.size(); ++n) {
+    if (delta[n].empty()) continue;
+    const bool subtract = edges_[n].owner || !edge_mode;
+    for (int t = 0; t < T_; ++t) {
+      if (subtract) x_[t] -= delta[n][t] * inv_a_;
+      else x_[t] += delta[n][t] * inv_a_;
+    }
+  }
+  if (!momentum.empty())
+    for (int t = 0; t < T_; ++t) x_[t] += momentum[t];
+}
+
+NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
+  present_ = present;
+  NegotiationResult result;
+  if (!IsGrid()) {
+    std::vector<int> relevant;
+    for (const IncidentEdge& e : edges_) relevant.push_back(e.peer);
+    inbox_.SetRelevantSenders(relevant);
+  }
+  std::vector<int> stations, neighbours;
+  for (int i = 0; i < h_.stations; ++i) stations.push_back(i);
+  for (const IncidentEdge& e : edges_) neighbours.push_back(e.peer);
+  const int grid = h_.stations;
+  for (int64_t k = 0;; ++k) {
+    inbox_.AdvanceTo(k);
+    ComputeGradient();
+    int8_t finished = pev::gradient_t::GOING_ON;
+    std::string criterion;
+    if (IsGrid()) {
+      AwaitGradients(k, stations);
+      finished = DecideTermination(k, &criterion);
+      PublishGradient(k, finished, criterion);
+    } else {
+      PublishGradient(k, finished, criterion);
+      AwaitGradients(k, neighbours);
+      const pev::gradient_t* g = inbox_.Gradient(k, grid);
+      if (g) {
+        finished = g->finished;
+        criterion = g->criterion;
+        last_grid_iteration_ = k;
+      } else if (inbox_.Plan()) {  // we missed its decision, but the grid is done
+        finished = pev::gradient_t::FINISH_HERE;
+        criterion = "grid_finished";
+      } else if (k >= h_.termination.max_iterations) {
+        finished = pev::gradient_t::FINISH_HERE;
+        criterion = ToString(TerminationCriterion::kIterationBudget);
+      } else if (!Alive(grid)) {
+        finished = pev::gradient_t::FINISH_HERE;
+        criterion = "grid_silent";
+        result.grid_heard = false;
+      }
+    }
+    if (finished != pev::gradient_t::GOING_ON) {
+      result.iterations = k;
+      result.criterion = criterion;
+      result.result_iteration = finished == pev::gradient_t::FINISH_PREVIOUS ? k - 1 : k;
+      if (finished == pev::gradient_t::FINISH_PREVIOUS) x_ = x_before_;
+      break;
+    }
+    UpdateConsensus(k);
+    Step(k);
+  }
+  result.x = x_;
+  result.f = CostValue(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_);
+  result.edges = edges_;
+  result.counters = counters_;
+  return result;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,94 @@
+#include "fleet/plan_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace pevsched {
+namespace {
+
+// What the peer of edge `e` has applied, by slot: from the peer's allocation, its last
+// gradient's echoes, or (the peer is the grid agent) the grid's own counters.
+const std::vector<double>* PeerApplied(const FleetHorizon& h, const FleetInbox& inbox,
+                                       const NegotiationResult& grid, int e) {
+  const Edge& edge = h.graph.edges[e];
+  const int owner = edge.i, peer = edge.j;
+  if (peer == h.stations) {
+    for (size_t n = 0; n < grid.edges.size(); ++n)
+      if (grid.edges[n].edge == e) return &grid.counters[n];
+    return nullptr;
+  }
+  if (const pev::allocation_t* a = inbox.Allocation(peer))
+    for (int r = 0; r < a->num_edges; ++r)
+      if (a->peer[r] == owner && !a->owner[r]) return &a->applied[r];
+  if (const pev::gradient_t* g = inbox.LastGradient(peer))
+    for (int r = 0; r < g->num_echoes; ++r)
+      if (g->echo_owner[r] == owner) return &g->echo_applied[r];
+  return nullptr;
+}
+
+}  // namespace
+
+PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid) {
+  const Problem& p = h.problem;
+  const int n = h.stations, T = p.slots;
+  PlanResult plan;
+  plan.x = AgentMatrix::Zero(n + 1, T);
+  std::vector<std::string> notes;
+  for (int i = 0; i < n; ++i) {
+    if (const pev::allocation_t* a = inbox.Allocation(i)) {
+      std::copy(a->x.begin(), a->x.end(), plan.x.row(i).data());
+    } else {
+      plan.missing.push_back(i);
+      if (const pev::gradient_t* g = inbox.LastGradient(i))
+        std::copy(g->x.begin(), g->x.end(), plan.x.row(i).data());
+    }
+  }
+  std::copy(grid.x.begin(), grid.x.end(), plan.x.row(n).data());
+
+  if (h.dynamics.mode == Accounting::kEdge) {
+    AgentMatrix rebuilt = h.x0;
+    for (size_t e = 0; e < h.graph.edges.size(); ++e) {
+      const std::vector<double>* applied = PeerApplied(h, inbox, grid, static_cast<int>(e));
+      if (!applied) continue;
+      const Edge& edge = h.graph.edges[e];
+      for (int t = 0; t < T; ++t) {
+        rebuilt(edge.i, t) -= (*applied)[t] / p.a[edge.i];
+        rebuilt(edge.j, t) += (*applied)[t] / p.a[edge.j];
+      }
+    }
+    for (int i = 0; i <= n; ++i)
+      if (std::find(plan.missing.begin(), plan.missing.end(), i) == plan.missing.end())
+        plan.reconciliation_max =
+            std::max(plan.reconciliation_max, (rebuilt.row(i) - plan.x.row(i)).cwiseAbs().maxCoeff());
+    plan.x = rebuilt;
+  }
+  // A station that did not finish cannot be trusted to charge: its share goes to the grid.
+  for (int i : plan.missing) {
+    for (int t = 0; t < T; ++t) {
+      plan.x(n, t) += p.a[i] * plan.x(i, t) / p.a[n];
+      plan.x(i, t) = 0.0;
+    }
+    notes.push_back(fmt::format("station {} sent no final allocation: its share moved to the grid agent", i));
+  }
+  // Close the balance through the grid agent: round-off in edge accounting, drift in node.
+  double correction = 0.0;
+  for (int t = 0; t < T; ++t) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+      if (p.IsActive(i, t)) sum += p.a[i] * plan.x(i, t);
+    const double s = (p.b[t] - sum) / p.a[n];
+    correction = std::max(correction, std::fabs(s - plan.x(n, t)));
+    plan.x(n, t) = s;
+  }
+  if (correction > 1e-9 * std::max(p.b.cwiseAbs().maxCoeff(), 1.0))
+    notes.push_back(fmt::format("grid agent absorbed an imbalance of {:.3g} kW", correction));
+  plan.balance_error_rel = BalanceErrorRel(p, plan.x);
+  plan.committed = plan.x.allFinite() && plan.balance_error_rel <= 1e-9;
+  if (!plan.committed) notes.push_back("plan does not balance: the previous plan stays in force");
+  for (const std::string& note : notes) plan.reason += (plan.reason.empty() ? "" : "; ") + note;
+  return plan;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,28 @@
+#pragma once
+// pev-grid's last step: from the agents' final allocations (and, for a station that died, its
+// last gradient message) build a plan that balances Σ a_i x_i + s = P exactly, or say why not.
+#include <string>
+#include <vector>
+
+#include "fleet/fleet_inbox.hpp"
+#include "fleet/negotiation_agent.hpp"
+#include "pev/fleet_horizon.hpp"
+
+namespace pevsched {
+
+struct PlanResult {
+  AgentMatrix x;            // n + 1 rows (grid agent last), T columns
+  bool committed = false;
+  std::string reason;       // why it was not committed, or what was repaired
+  double balance_error_rel = 0.0;     // of the plan as committed
+  double reconciliation_max = 0.0;    // largest change the edge counters made to a reported x
+  std::vector<int> missing;           // stations without a final allocation
+};
+
+// In edge accounting every x_i is rebuilt from x0 and what each edge's peer applied, which
+// balances by construction; the reported x only serve as a check. A station that died has its
+// share handed to the grid agent (x = 0, s absorbs it), so the plan stays balanced. In node
+// accounting the grid agent's s closes whatever imbalance the noise left.
+PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid);
+
+}  // namespace pevsched

@@ -1,0 +1,54 @@
+#include "fleet/station_state.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "config/config_error.hpp"
+#include "io/output_dir.hpp"
+
+namespace pevsched {
+
+double StationState::DeliveredBefore(int session, int64_t k) const {
+  double sum = 0.0;
+  for (const auto& [slot, c] : committed)
+    if (slot < k && c.session == session) sum += c.energy_kwh;
+  return sum;
+}
+
+std::string StationStatePath(const std::string& dir, int station) {
+  return (std::filesystem::path(dir) / fmt::format("station_{}.json", station)).string();
+}
+
+StationState LoadStationState(const std::string& dir, int station) {
+  StationState state;
+  state.station = station;
+  const std::string path = StationStatePath(dir, station);
+  std::ifstream in(path);
+  if (!in) return state;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("station").get<int>() != station)
+      throw ConfigError(path, 0, "station", fmt::format("expected station {}", station));
+    for (const auto& [k, c] : j.at("committed").items())
+      state.committed[std::stoll(k)] = {c.at("session").get<int>(), c.at("power_kw").get<double>(),
+                                        c.at("energy_kwh").get<double>()};
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(path, 0, "", std::string("corrupt station state: ") + e.what());
+  }
+  return state;
+}
+
+void SaveStationState(const std::string& dir, const StationState& state) {
+  nlohmann::json committed = nlohmann::json::object();
+  for (const auto& [k, c] : state.committed)
+    committed[std::to_string(k)] = {{"session", c.session}, {"power_kw", c.power_kw},
+                                    {"energy_kwh", c.energy_kwh}};
+  const nlohmann::json j = {{"station", state.station}, {"committed", committed}};
+  std::filesystem::create_directories(dir);
+  WriteFileAtomic(StationStatePath(dir, state.station), j.dump(1) + "\n");
+}
+
+}  // namespace pevsched

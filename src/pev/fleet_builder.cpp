@@ -1,0 +1,136 @@
+#include "pev/fleet_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/graph/generators.hpp"
+#include "core/noise/counter_rng.hpp"
+#include "pev/grid_power.hpp"
+#include "pev/tariff.hpp"
+
+namespace pevsched {
+namespace {
+
+bool Fail(std::string* error, const std::string& why) {
+  if (error) *error = why;
+  return false;
+}
+
+// The station's cost over the horizon and its row of the activity mask.
+PevStationCost StationCost(const FleetConfig& config, const FleetData& data, const StationSpec& spec,
+                           const std::vector<Session>& sessions, const std::vector<int>& in_horizon,
+                           const FleetState& state, int64_t k, unsigned char* active) {
+  const int T = config.slots;
+  PevStationCost c;
+  c.price_per_kwh.resize(T);
+  for (int t = 0; t < T; ++t) c.price_per_kwh[t] = PricePerKwh(data, spec.tariff, config.clock, k + t);
+  c.slot_h = kSlotHours;
+  c.gamma = spec.gamma;
+  c.eta = spec.eta;
+  c.energy_weight = spec.energy_weight;
+  c.penalty = config.station_penalty;
+  c.p_max_kw = spec.p_max_kw;
+  for (int index : in_horizon) {
+    const Session& s = sessions[index];
+    c.p_max_kw = std::min(c.p_max_kw, s.max_power_kw);
+    const int64_t from = std::max<int64_t>(s.arrival_slot - k, 0);
+    const int64_t to = std::min<int64_t>(s.departure_slot - k, T);
+    for (int64_t t = from; t < to; ++t) active[t] = 1;
+  }
+  if (!in_horizon.empty()) {
+    const int first = in_horizon.front();
+    const double delivered = state.delivered_kwh.empty() ? 0.0 : state.delivered_kwh[first];
+    c.energy_kwh = std::max(sessions[first].energy_kwh - delivered, 0.0);
+    c.departure_slot = static_cast<int>(std::min<int64_t>(sessions[first].departure_slot - k, INT32_MAX));
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k, int slots) {
+  std::vector<int> out;
+  for (size_t s = 0; s < sessions.size(); ++s)
+    if (sessions[s].station == station && sessions[s].departure_slot > k && sessions[s].arrival_slot < k + slots)
+      out.push_back(static_cast<int>(s));
+  std::stable_sort(out.begin(), out.end(),
+                   [&](int a, int b) { return sessions[a].arrival_slot < sessions[b].arrival_slot; });
+  return out;
+}
+
+bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                       const FleetState& state, int64_t k, FleetHorizon* h, std::string* error) {
+  if (!config.IsValid(error)) return false;
+  const int n = config.stations;
+  const int T = config.slots;
+  if (!state.delivered_kwh.empty() && state.delivered_kwh.size() != sessions.size())
+    return Fail(error, fmt::format("fleet state has {} delivered energies for {} sessions",
+                                   state.delivered_kwh.size(), sessions.size()));
+  for (const Session& s : sessions)
+    if (s.station < 0 || s.station >= n) return Fail(error, fmt::format("a session names station {} of {}", s.station, n));
+  for (const StationSpec& spec : config.station_specs)
+    if (!data.HasTariff(spec.tariff)) return Fail(error, "no data for tariff '" + spec.tariff + "'");
+  if (config.supply.households > 0 && data.house_loads.houses.empty()) return Fail(error, "no house loads");
+  if (data.day_ahead.index.empty()) return Fail(error, "no day-ahead prices");
+
+  FleetHorizon out;
+  out.fleet_id = config.fleet_id;
+  out.horizon_id = k;
+  out.stations = n;
+  Problem& p = out.problem;
+  p.slots = T;
+  p.a = Eigen::VectorXd::Ones(n + 1);
+  p.b.resize(T);
+  for (int t = 0; t < T; ++t) p.b[t] = AvailablePowerKw(config.supply, data.house_loads, config.clock, k + t);
+  p.active.assign(static_cast<size_t>(n + 1) * T, 0);
+  out.session_of_station.assign(n, -1);
+  out.energy_session_of_station.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T);
+    p.costs.push_back(StationCost(config, data, config.station_specs[i], sessions, in_horizon, state, k,
+                                  p.active.data() + static_cast<size_t>(i) * T));
+    if (in_horizon.empty()) continue;
+    out.energy_session_of_station[i] = in_horizon.front();
+    if (sessions[in_horizon.front()].arrival_slot <= k) out.session_of_station[i] = in_horizon.front();
+  }
+  p.costs.push_back(config.grid);
+  std::fill(p.active.begin() + static_cast<ptrdiff_t>(n) * T, p.active.end(), 1);
+  for (int i = 0; i < n; ++i) {
+    const auto& price = std::get<PevStationCost>(p.costs[i]).price_per_kwh;
+    if (!price.allFinite()) return Fail(error, fmt::format("station {}: tariff gives no price in the horizon", i));
+  }
+  if (!p.IsValid(error)) return false;
+
+  out.x0 = AgentMatrix::Zero(n + 1, T);
+  out.x0.row(n) = p.b.transpose();
+
+  GraphOptions graph = config.graph;
+  graph.nodes = n;
+  if (!MakeGraph(graph, &out.graph, error)) return false;
+  AddHub(&out.graph, config.hub_weight);
+  out.schedule = EdgeSchedule(out.graph, config.schedule);
+
+  out.noise = config.noise;
+  out.noise.seed = Mix64(config.noise.seed ^ Mix64(static_cast<uint64_t>(k)));
+  out.dynamics = config.dynamics;
+  out.termination = config.termination;
+  out.seed = Mix64(config.seed ^ Mix64(static_cast<uint64_t>(k) + 0x5EEDULL));
+  out.config_hash = config.config_hash;
+  *h = std::move(out);
+  return true;
+}
+
+FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                               const FleetState& state, int64_t k) {
+  FleetHorizon h;
+  std::string error;
+  if (!BuildFleetHorizon(config, data, sessions, state, k, &h, &error))
+    throw std::invalid_argument("BuildFleetHorizon: " + error);
+  return h;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,243 @@
+#include "pev/fleet_config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/noise/counter_rng.hpp"
+
+namespace pevsched {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Independent seeds per concern, as in sim_config.cpp (the same salts for network and noise).
+uint64_t SubSeed(uint64_t seed, uint64_t salt) { return Mix64(seed ^ (salt * 0x9e3779b97f4a7c15ULL)); }
+
+std::string ReadBytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file, 0, "", "cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Resolve(const fs::path& base, const std::string& p) {
+  if (p.empty()) return p;
+  const fs::path path(p);
+  return (path.is_absolute() ? path : base / path).lexically_normal().string();
+}
+
+// A scalar or a list of scalars, cycled over the stations.
+std::vector<std::string> Names(const ConfigNode& node, const std::string& key) {
+  if (!node.IsSequence(key)) return {node.String(key)};
+  std::vector<std::string> out;
+  for (const auto& item : node.yaml()[key]) {
+    if (!item.IsScalar()) node.Fail(key, "expected a name or a list of names");
+    out.push_back(item.Scalar());
+  }
+  if (out.empty()) node.Fail(key, "expected a non-empty list");
+  return out;
+}
+
+std::vector<double> Numbers(const ConfigNode& node, const std::string& key, double fallback) {
+  if (!node.Has(key)) return {fallback};
+  std::vector<double> v = node.Doubles(key);
+  if (v.empty()) node.Fail(key, "expected a number or a non-empty list of numbers");
+  return v;
+}
+
+void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c) {
+  c->fleet_id = n.Int("id", c->fleet_id);
+  c->stations = static_cast<int>(n.Int("stations", c->stations));
+  if (c->stations < 1) n.Fail("stations", "expected an integer >= 1");
+  c->horizon = n.Int("horizon", c->horizon);
+  if (c->horizon < 0) n.Fail("horizon", "expected a slot >= 0");
+  c->slots = static_cast<int>(n.Int("slots", c->slots));
+  if (c->slots < 1) n.Fail("slots", "expected an integer >= 1");
+  LocalTime start;
+  std::string error;
+  if (!ParseLocalTime(n.String("start", "2023-06-05"), &start, &error)) n.Fail("start", error);
+  if (start.minute_of_day % kSlotMinutes != 0) n.Fail("start", "expected a time on a 15-min boundary");
+  c->clock = ScenarioClock(start);
+  c->seed = static_cast<uint64_t>(n.Int("seed", static_cast<int64_t>(c->seed)));
+  c->sessions_file = Resolve(base, n.String("sessions_file", ""));
+  n.RejectUnknownKeys();
+}
+
+void ReadDataSection(const ConfigNode& n, const fs::path& base, DataFiles* d) {
+  d->dir = n.String("dir", d->dir);
+  d->day_ahead = n.String("day_ahead", d->day_ahead);
+  d->house_loads = n.String("house_loads", d->house_loads);
+  d->house_loads_year = static_cast<int>(n.Int("house_loads_year", d->house_loads_year));
+  d->ev_specs = n.String("ev_specs", d->ev_specs);
+  d->arrival_weekday = n.String("arrival_weekday", d->arrival_weekday);
+  d->arrival_weekend = n.String("arrival_weekend", d->arrival_weekend);
+  d->energy_demand = n.String("energy_demand", d->energy_demand);
+  d->connection_time = n.String("connection_time", d->connection_time);
+  d->time_of_stay = n.String("time_of_stay", d->time_of_stay);
+  if (n.Has("tariffs")) {
+    const ConfigNode t = n.Child("tariffs");
+    d->tariffs.clear();
+    for (const auto& kv : t.yaml()) {
+      const std::string name = kv.first.as<std::string>();
+      if (name == kDayAheadTariff) t.Fail(name, "expected a TOU tariff name; nl_day_ahead is built in");
+      d->tariffs[name] = t.String(name);
+    }
+  }
+  n.RejectUnknownKeys();
+  d->dir = Resolve(base, d->dir);
+}
+
+void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
+  const StationSpec defaults;
+  const auto p_max = Numbers(n, "p_max_kw", defaults.p_max_kw);
+  const auto eta = Numbers(n, "eta", defaults.eta);
+  const auto gamma = Numbers(n, "gamma", defaults.gamma);
+  const auto weight = Numbers(n, "energy_weight", defaults.energy_weight);
+  const auto tariffs = n.Has("tariff") ? Names(n, "tariff") : std::vector<std::string>{kDayAheadTariff};
+  for (double v : p_max) if (!(v > 0)) n.Fail("p_max_kw", "expected powers > 0 (kW)");
+  for (double v : eta) if (!(v > 0 && v <= 1)) n.Fail("eta", "expected efficiencies in (0, 1]");
+  for (double v : gamma) if (!(v > 0)) n.Fail("gamma", "expected weights > 0 (strict convexity)");
+  for (double v : weight) if (!(v >= 0)) n.Fail("energy_weight", "expected weights >= 0");
+  for (const auto& t : tariffs)
+    if (t != kDayAheadTariff && !c->data.tariffs.count(t))
+      n.Fail("tariff", "expected nl_day_ahead or a tariff of data.tariffs, got '" + t + "'");
+  const std::string penalty = n.String("penalty", ToString(c->station_penalty.kind));
+  if (penalty == "hinge") c->station_penalty.kind = PenaltyKind::kHinge;
+  else if (penalty == "squared_hinge") c->station_penalty.kind = PenaltyKind::kSquaredHinge;
+  else n.Fail("penalty", "expected 'hinge' or 'squared_hinge'");
+  c->station_penalty.weight = n.Double("penalty_weight", c->station_penalty.weight);
+  if (!(c->station_penalty.weight > 0)) n.Fail("penalty_weight", "expected a weight > 0");
+  n.RejectUnknownKeys();
+  c->station_specs.clear();
+  for (int i = 0; i < c->stations; ++i)
+    c->station_specs.push_back({p_max[i % p_max.size()], eta[i % eta.size()], gamma[i % gamma.size()],
+                                tariffs[i % tariffs.size()], weight[i % weight.size()]});
+}
+
+void ReadGridSection(const ConfigNode& n, FleetConfig* c) {
+  const std::string mode = n.String("mode", ToString(c->grid.mode));
+  if (mode == "capacity") c->grid.mode = GridMode::kCapacity;
+  else if (mode == "tracking") c->grid.mode = GridMode::kTracking;
+  else n.Fail("mode", "expected 'capacity' or 'tracking'");
+  c->grid.quadratic = n.Double("quadratic", c->grid.quadratic);
+  if (!(c->grid.quadratic > 0)) n.Fail("quadratic", "expected a weight > 0 (strict convexity)");
+  c->grid.sigma_g = n.Double("sigma_g", c->grid.mode == GridMode::kCapacity ? 10.0 : 0.0);
+  if (c->grid.sigma_g < 0) n.Fail("sigma_g", "expected a weight >= 0");
+  if (c->grid.mode == GridMode::kTracking && n.Has("sigma_g") && c->grid.sigma_g != 0)
+    n.Fail("sigma_g", "tracking mode has no sigma_g (it is capacity mode's penalty on s < 0)");
+  c->supply.transformer_kw = n.Double("transformer_kw", c->supply.transformer_kw);
+  c->supply.households = static_cast<int>(n.Int("households", c->supply.households));
+  n.RejectUnknownKeys();
+  std::string error;
+  if (!c->supply.IsValid(&error)) n.Fail("", error);
+}
+
+void ReadSessionsSection(const ConfigNode& n, FleetConfig* c) {
+  SessionSamplingOptions& s = c->sampling;
+  s.days = static_cast<int>(n.Int("days", s.days));
+  s.charger_kind = n.String("charger_kind", s.charger_kind);
+  s.arrivals_per_day = static_cast<int>(n.Int("arrivals_per_day", s.arrivals_per_day));
+  if (!ParseStayModel(n.String("stay_model", ToString(s.stay_model)), &s.stay_model))
+    n.Fail("stay_model", "expected time_of_stay_given_arrival_hour or connection_time");
+  s.seed = static_cast<uint64_t>(n.Int("seed", static_cast<int64_t>(s.seed)));
+  n.RejectUnknownKeys();
+  std::string error;
+  if (!s.IsValid(&error)) n.Fail("", error);
+}
+
+RunSpec ReadRun(const ConfigNode& n, const DynamicsOptions& defaults) {
+  RunSpec run;
+  run.dynamics = ReadDynamics(n, defaults);
+  run.label = n.String("label", fmt::format("{}/{}", ToString(run.dynamics.kind), ToString(run.dynamics.mode)));
+  n.RejectUnknownKeys();
+  return run;
+}
+
+void ReadSimOnlySections(const ConfigNode& root, FleetConfig* c) {
+  if (root.Has("runs"))
+    for (const ConfigNode& item : root.Items("runs")) c->runs.push_back(ReadRun(item, c->dynamics));
+  if (root.Has("output")) {
+    const ConfigNode out = root.Child("output");
+    c->output.record_every = static_cast<int>(out.Int("record_every", c->output.record_every));
+    c->output.states_max_agents = static_cast<int>(out.Int("states_max_agents", c->output.states_max_agents));
+    if (c->output.record_every < 1) out.Fail("record_every", "expected an integer >= 1");
+    out.RejectUnknownKeys();
+  }
+  if (root.Has("ipopt")) {
+    const ConfigNode ip = root.Child("ipopt");
+    c->ipopt_tolerance = ip.Double("tolerance", c->ipopt_tolerance);
+    if (!(c->ipopt_tolerance > 0)) ip.Fail("tolerance", "expected a number > 0");
+    ip.RejectUnknownKeys();
+  }
+}
+
+}  // namespace
+
+uint64_t Fnv1a64(std::string_view bytes) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+FleetConfig LoadFleetConfig(const std::string& file, const std::vector<std::string>& overrides) {
+  const std::string text = ReadBytes(file);
+  return ReadFleetConfig(ConfigNode::Parse(text, file, overrides), file);
+}
+
+FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
+  FleetConfig c;
+  c.config_file = file;
+  c.config_hash = Fnv1a64(ReadBytes(file));
+  const fs::path base = fs::path(file).parent_path();
+  ReadFleetSection(root.Child("fleet"), base, &c);
+  if (root.Has("data")) ReadDataSection(root.Child("data"), base, &c.data);
+  else c.data.dir = Resolve(base, c.data.dir);
+  // Without a station: section every station takes the defaults.
+  ReadStationSection(root.Has("station") ? root.Child("station")
+                                         : ConfigNode::Parse("station: {}", file, {}).Child("station"),
+                     &c);
+  if (root.Has("grid")) ReadGridSection(root.Child("grid"), &c);
+  c.sampling.seed = SubSeed(c.seed, 5) >> 1;
+  if (root.Has("sessions")) ReadSessionsSection(root.Child("sessions"), &c);
+
+  c.graph.nodes = c.stations;
+  c.graph.seed = SubSeed(c.seed, 2) >> 1;
+  if (root.Has("network")) {
+    const ConfigNode net = root.Child("network");
+    c.hub_weight = net.Double("hub_weight", c.hub_weight);  // read first: ReadNetwork rejects unknown keys
+    if (!(c.hub_weight > 0)) net.Fail("hub_weight", "expected a weight > 0 (the grid agent must reach every station)");
+    ReadNetwork(net, c.seed, &c.graph, &c.schedule);
+    std::string error;
+    if (!c.graph.IsValid(&error)) net.Fail("", error);
+  }
+  c.noise.seed = SubSeed(c.seed, 4) >> 1;
+  if (root.Has("noise")) c.noise = ReadNoise(root.Child("noise"), c.seed);
+  if (root.Has("dynamics")) {
+    const RunSpec run = ReadRun(root.Child("dynamics"), DynamicsOptions{});
+    c.dynamics = run.dynamics;
+    c.dynamics_label = run.label;
+  } else {
+    c.dynamics_label = fmt::format("{}/{}", ToString(c.dynamics.kind), ToString(c.dynamics.mode));
+  }
+  if (root.Has("termination")) c.termination = ReadTermination(root.Child("termination"));
+  ReadSimOnlySections(root, &c);
+  if (root.Has("lcm")) {
+    const ConfigNode lcm = root.Child("lcm");
+    c.lcm.url = lcm.String("url", c.lcm.url);
+    c.lcm.channel_prefix = lcm.String("channel_prefix", c.lcm.channel_prefix);
+    lcm.RejectUnknownKeys();
+  }
+  root.RejectUnknownKeys();
+  std::string error;
+  if (!c.IsValid(&error)) root.Fail("", error);
+  return c;
+}
+
+}  // namespace pevsched

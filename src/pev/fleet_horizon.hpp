@@ -1,0 +1,62 @@
+#pragma once
+// The contract between the PEV model and everything that runs a horizon (pev-sim, pev-station,
+// pev-grid, pev-benchmark): the same config, state and k give the same instance everywhere.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/dynamics/dynamics_options.hpp"
+#include "core/graph/edge_schedule.hpp"
+#include "core/graph/graph.hpp"
+#include "core/noise/noise_model.hpp"
+#include "core/problem/problem.hpp"
+#include "core/termination/termination.hpp"
+
+namespace pevsched {
+
+// One charging session (an EV plugged into one station), in absolute slots of the day/scenario.
+struct Session {
+  int station = 0;
+  int64_t arrival_slot = 0;    // plugged in from this slot
+  int64_t departure_slot = 0;  // gone at this slot (exclusive)
+  double energy_kwh = 0.0;     // requested energy
+  double battery_kwh = 0.0;
+  double max_power_kw = 0.0;   // the EV's AC limit
+  std::string ev_model;
+};
+
+struct StationSpec {
+  double p_max_kw = 11.0;  // charger rating (the session's EV limit also applies)
+  double eta = 0.95;
+  double gamma = 0.002;    // battery wear weight, > 0
+  std::string tariff;      // name of a tariff in FleetData
+  double energy_weight = 1.0;  // w_i of the unmet-energy term (per kWh^2)
+};
+
+// What the MPC has done so far: energy delivered per session (index into sessions).
+struct FleetState {
+  int64_t next_slot = 0;  // the first slot not yet committed
+  std::vector<double> delivered_kwh;
+};
+
+// Everything needed to run one horizon, identical in the simulator and in the fleet.
+struct FleetHorizon {
+  int64_t fleet_id = 1;
+  int64_t horizon_id = 0;  // = k, the first slot
+  int stations = 0;        // n; agent n is the grid agent
+  Problem problem;         // n + 1 agents, T slots, b = P(t); inactive station slots masked
+  AgentMatrix x0;          // feasible start: s = P, x = 0 (or warm start)
+  Graph graph;             // stations + the grid hub, edges sorted (i, j), hub edges last
+  EdgeSchedule schedule;
+  NoiseOptions noise;
+  DynamicsOptions dynamics;
+  TerminationOptions termination;
+  uint64_t seed = 1;
+  uint64_t config_hash = 0;
+  std::vector<int> session_of_station;  // index into sessions of the EV plugged at slot k, or -1
+  // The session whose energy term station i's cost carries: the one plugged at k, else the
+  // first to arrive within the horizon, or -1 (see pev/fleet_builder.hpp).
+  std::vector<int> energy_session_of_station;
+};
+
+}  // namespace pevsched

@@ -1,0 +1,33 @@
+#include "sim/fleet_sim_config.hpp"
+
+#include "pev/fleet_builder.hpp"
+#include "pev/fleet_config.hpp"
+
+namespace pevsched {
+
+bool IsFleetConfig(const ConfigNode& root) { return root.Has("fleet"); }
+
+SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file) {
+  const FleetConfig fleet = ReadFleetConfig(root, file);
+  const FleetInputs inputs = LoadFleetInputs(fleet);
+  FleetHorizon horizon;
+  std::string error;
+  // pev-sim has no MPC state: nothing has been delivered before slot k.
+  if (!BuildFleetHorizon(fleet, inputs.data, inputs.sessions, FleetState{}, fleet.horizon, &horizon, &error))
+    throw ConfigError(file, 0, "fleet", "a horizon that can be built: " + error);
+
+  SimConfig c;
+  c.seed = fleet.seed;
+  c.graph = fleet.graph;
+  c.schedule = fleet.schedule;
+  c.noise = horizon.noise;  // seeded per horizon
+  c.termination = fleet.termination;
+  c.runs = fleet.runs;
+  if (c.runs.empty()) c.runs.push_back({fleet.dynamics, fleet.dynamics_label});
+  c.output = fleet.output;
+  c.ipopt_tolerance = fleet.ipopt_tolerance;
+  c.fleet = std::move(horizon);
+  return c;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,178 @@
+#include "transport/message_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pevsched {
+namespace {
+
+bool Finite(double v) { return std::isfinite(v); }
+bool Finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+bool Finite(const std::vector<std::vector<double>>& v) {
+  return std::all_of(v.begin(), v.end(), [](const auto& row) { return Finite(row); });
+}
+template <class V>
+bool Sized(const V& v, int32_t n) {
+  return n >= 0 && v.size() == static_cast<size_t>(n);
+}
+template <class V>
+bool Sized(const std::vector<V>& v, int32_t rows, int32_t cols) {
+  return Sized(v, rows) && std::all_of(v.begin(), v.end(), [&](const V& r) { return Sized(r, cols); });
+}
+
+}  // namespace
+
+std::string_view ToString(DropReason reason) {
+  switch (reason) {
+    case DropReason::kNone: return "none";
+    case DropReason::kUndecodable: return "undecodable";
+    case DropReason::kForeignFleet: return "foreign_fleet";
+    case DropReason::kForeignHorizon: return "foreign_horizon";
+    case DropReason::kUnknownSender: return "unknown_sender";
+    case DropReason::kStaleIteration: return "stale_iteration";
+    case DropReason::kNonFinite: return "non_finite";
+    case DropReason::kDuplicate: return "duplicate";
+  }
+  return "unknown";
+}
+
+DropReason CheckHeader(const pev::header_t& h, const HeaderFilter& f) {
+  if (h.fleet_id != f.fleet_id) return DropReason::kForeignFleet;
+  if (h.horizon_id != f.horizon_id) return DropReason::kForeignHorizon;
+  const bool in_range = h.sender_id >= f.sender_min && h.sender_id <= f.sender_max;
+  if (!in_range && std::find(f.extra_senders.begin(), f.extra_senders.end(), h.sender_id) ==
+                       f.extra_senders.end())
+    return DropReason::kUnknownSender;
+  if (h.iteration < f.min_iteration) return DropReason::kStaleIteration;
+  return DropReason::kNone;
+}
+
+bool AllFinite(const pev::header_t&) { return true; }
+bool AllFinite(const pev::horizon_t& m) { return Finite(m.available_kw); }
+bool AllFinite(const pev::agent_problem_t& m) {
+  return Finite(m.a) && Finite(m.x0) && Finite(m.price_per_kwh) && Finite(m.slot_h) &&
+         Finite(m.gamma) && Finite(m.energy_kwh) && Finite(m.eta) && Finite(m.energy_weight) &&
+         Finite(m.p_max_kw) && Finite(m.penalty_weight) && Finite(m.grid_quadratic) &&
+         Finite(m.grid_sigma);
+}
+bool AllFinite(const pev::gradient_t& m) {
+  return Finite(m.z) && Finite(m.x) && Finite(m.f) && Finite(m.spread_hi) &&
+         Finite(m.spread_lo) && Finite(m.echo_applied);
+}
+bool AllFinite(const pev::flux_t& m) { return Finite(m.cumulative) && Finite(m.last); }
+bool AllFinite(const pev::allocation_t& m) {
+  return Finite(m.x) && Finite(m.f) && Finite(m.applied);
+}
+bool AllFinite(const pev::plan_t& m) {
+  return Finite(m.x) && Finite(m.s) && Finite(m.balance_error_rel);
+}
+bool AllFinite(const pev::benchmark_t& m) {
+  return Finite(m.f_star) && Finite(m.x_star) && Finite(m.lambda) && Finite(m.solve_s);
+}
+
+bool ShapeOk(const pev::header_t&) { return true; }
+bool ShapeOk(const pev::horizon_t& m) {
+  return Sized(m.available_kw, m.slots) && Sized(m.present, m.stations);
+}
+bool ShapeOk(const pev::agent_problem_t& m) {
+  return Sized(m.active, m.slots) && Sized(m.x0, m.slots) && Sized(m.price_per_kwh, m.slots);
+}
+bool ShapeOk(const pev::gradient_t& m) {
+  return Sized(m.z, m.slots) && Sized(m.x, m.slots) && Sized(m.spread_hi, m.slots) &&
+         Sized(m.spread_lo, m.slots) && Sized(m.echo_owner, m.num_echoes) &&
+         Sized(m.echo_applied, m.num_echoes, m.slots);
+}
+bool ShapeOk(const pev::flux_t& m) {
+  return Sized(m.peer, m.num_edges) && Sized(m.cumulative, m.num_edges, m.slots) &&
+         Sized(m.last, m.num_edges, m.slots);
+}
+bool ShapeOk(const pev::allocation_t& m) {
+  return Sized(m.x, m.slots) && Sized(m.peer, m.num_edges) && Sized(m.owner, m.num_edges) &&
+         Sized(m.applied, m.num_edges, m.slots);
+}
+bool ShapeOk(const pev::plan_t& m) {
+  return Sized(m.x, m.stations, m.slots) && Sized(m.s, m.slots);
+}
+bool ShapeOk(const pev::benchmark_t& m) {
+  return Sized(m.x_star, m.agents, m.slots) && Sized(m.lambda, m.slots);
+}
+
+void DropCounters::Add(DropReason reason) {
+  switch (reason) {
+    case DropReason::kNone: break;
+    case DropReason::kUndecodable: ++undecodable; break;
+    case DropReason::kForeignFleet: ++foreign_fleet; break;
+    case DropReason::kForeignHorizon: ++foreign_horizon; break;
+    case DropReason::kUnknownSender: ++unknown_sender; break;
+    case DropReason::kStaleIteration: ++stale_iteration; break;
+    case DropReason::kNonFinite: ++non_finite; break;
+    case DropReason::kDuplicate: ++duplicate; break;
+  }
+}
+
+int64_t DropCounters::Get(DropReason reason) const {
+  switch (reason) {
+    case DropReason::kNone: return 0;
+    case DropReason::kUndecodable: return undecodable;
+    case DropReason::kForeignFleet: return foreign_fleet;
+    case DropReason::kForeignHorizon: return foreign_horizon;
+    case DropReason::kUnknownSender: return unknown_sender;
+    case DropReason::kStaleIteration: return stale_iteration;
+    case DropReason::kNonFinite: return non_finite;
+    case DropReason::kDuplicate: return duplicate;
+  }
+  return 0;
+}
+
+int64_t DropCounters::total() const {
+  return undecodable + foreign_fleet + foreign_horizon + unknown_sender + stale_iteration +
+         non_finite + duplicate;
+}
+
+DropCounters& DropCounters::operator+=(const DropCounters& o) {
+  undecodable += o.undecodable;
+  foreign_fleet += o.foreign_fleet;
+  foreign_horizon += o.foreign_horizon;
+  unknown_sender += o.unknown_sender;
+  stale_iteration += o.stale_iteration;
+  non_finite += o.non_finite;
+  duplicate += o.duplicate;
+  return *this;
+}
+
+std::map<std::string, int64_t> DropCounters::ToMap() const {
+  std::map<std::string, int64_t> out;
+  for (DropReason r : {DropReason::kUndecodable, DropReason::kForeignFleet,
+                       DropReason::kForeignHorizon, DropReason::kUnknownSender,
+                       DropReason::kStaleIteration, DropReason::kNonFinite,
+                       DropReason::kDuplicate})
+    out.emplace(ToString(r), Get(r));
+  return out;
+}
+
+bool SeqTracker::Accept(const std::string& channel, const pev::header_t& header) {
+  const int64_t seq = header.seq;
+  if (seq < 0) return false;
+  Window& w = windows_[{channel, header.sender_id}];
+  if (seq > w.max_seq) {
+    const int64_t shift = seq - w.max_seq;
+    w.seen = (shift >= 64 ? 0 : w.seen << shift) | 1u;
+    w.max_seq = seq;
+  } else {
+    const int64_t age = w.max_seq - seq;
+    if (age >= 64 || (w.seen >> age) & 1u) return false;
+    w.seen |= uint64_t{1} << age;
+  }
+  ++w.accepted;
+  return true;
+}
+
+int64_t SeqTracker::missing() const {
+  int64_t n = 0;
+  for (const auto& [key, w] : windows_) n += w.max_seq + 1 - w.accepted;
+  return n;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,92 @@
+#pragma once
+// Runs real fleets from the shell (tools/run_horizon.sh) and pev-sim, and reads back what they
+// wrote: the summary, the plan, the state files and the recorded LCM log.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "transport/codec.hpp"
+#include "transport/event_log.hpp"
+
+#include "pev/gradient_t.hpp"
+
+namespace pevsched::fleet_test {
+
+namespace fs = std::filesystem;
+
+// ctest passes only the first ENVIRONMENT entry through gtest_discover_tests, so the paths
+// are compiled in; the environment still wins when set.
+inline std::string SourceDir() {
+  const char* s = std::getenv("PEV_SOURCE_DIR");
+  return s ? s : PEV_SOURCE_DIR_DEFAULT;
+}
+inline std::string BinDir() {
+  const char* b = std::getenv("PEV_BIN_DIR");
+  return b ? b : PEV_BIN_DIR_DEFAULT;
+}
+
+inline fs::path Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("pev_fleet_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct ShellRun {
+  int code = -1;
+  std::string output;
+};
+
+inline ShellRun Shell(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  ShellRun r;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// Settings every fleet test shares: a short horizon so the suite stays quick.
+inline std::string CommonSets(int iterations) {
+  return " --set termination.max_iterations=" + std::to_string(iterations);
+}
+
+inline ShellRun RunHorizon(const fs::path& out, int port, const std::string& extra) {
+  return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
+               SourceDir() + "/config/fleet.yaml --out " + out.string() + " --port " +
+               std::to_string(port) + " --timeout-s 240 " + extra);
+}
+
+inline nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << p;
+  return nlohmann::json::parse(in);
+}
+
+// Every gradient_t in the log, by (iteration, sender).
+inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::path& log) {
+  std::map<std::pair<int, int>, pev::gradient_t> out;
+  LogReader reader(log.string());
+  EXPECT_TRUE(reader.good()) << reader.error();
+  LogRecord rec;
+  while (reader.Next(&rec)) {
+    if (rec.channel != "PEV_GRADIENT") continue;
+    pev::gradient_t g;
+    if (!Decode(rec.data.data(), rec.data.size(), &g)) continue;
+    out.emplace(std::make_pair(g.header.iteration, g.header.sender_id), g);
+  }
+  return out;
+}
+
+}  // namespace pevsched::fleet_test

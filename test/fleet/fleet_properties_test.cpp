@@ -1,0 +1,196 @@
+// The fleet's required properties (DESIGN.md §5), each on the real udpm bus between real
+// processes started from the shell, one port per test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "fleet_harness.hpp"
+
+namespace pevsched::fleet_test {
+namespace {
+
+// Per-iteration F(x_k) of the fleet, summed from the f every agent reported in gradient(k).
+std::map<int, double> FleetCostByIteration(const std::map<std::pair<int, int>, pev::gradient_t>& g,
+                                           int agents) {
+  std::map<int, std::pair<int, double>> acc;
+  for (const auto& [key, msg] : g) {
+    acc[key.first].first += 1;
+    acc[key.first].second += msg.f;
+  }
+  std::map<int, double> out;
+  for (const auto& [k, v] : acc)
+    if (v.first == agents) out[k] = v.second;
+  return out;
+}
+
+struct SimTrajectory {
+  std::map<int, double> cost;
+  std::map<int, std::vector<double>> states;  // slot 0 per agent
+};
+
+SimTrajectory ReadSim(const fs::path& dir) {
+  SimTrajectory s;
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    s.cost[std::stoi(f[2])] = std::stod(f[9]);
+  }
+  std::ifstream states(dir / "states.csv");
+  std::getline(states, line);
+  while (std::getline(states, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    std::vector<double> x;
+    for (size_t k = 2; k < f.size(); ++k) x.push_back(std::stod(f[k]));
+    s.states[std::stoi(f[1])] = x;
+  }
+  return s;
+}
+
+TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
+  const fs::path dir = Scratch("same_as_sim");
+  const int iterations = 150;
+  const ShellRun fleet = RunHorizon(dir / "fleet", 7811, CommonSets(iterations) + " --round-timeout-ms 20000");
+  ASSERT_EQ(fleet.code, 0) << fleet.output;
+  const ShellRun sim = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " +
+                        (dir / "sim").string() + " --no-plots" + CommonSets(iterations));
+  ASSERT_EQ(sim.code, 0) << sim.output;
+
+  const nlohmann::json summary = ReadJson(dir / "fleet" / "summary.json");
+  const nlohmann::json sim_summary = ReadJson(dir / "sim" / "summary.json");
+  const int agents = summary["stations"].get<int>() + 1;
+  const auto gradients = GradientsInLog(summary["log"].get<std::string>());
+  const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, agents);
+  const SimTrajectory traj = ReadSim(dir / "sim");
+  ASSERT_EQ(fleet_cost.size(), static_cast<size_t>(iterations + 1)) << "the log must hold every iteration";
+  double worst_cost = 0.0, worst_state = 0.0;
+  for (const auto& [k, f] : fleet_cost) {
+    ASSERT_TRUE(traj.cost.count(k)) << k;
+    worst_cost = std::max(worst_cost, std::fabs(f - traj.cost.at(k)) / std::fabs(traj.cost.at(k)));
+    for (int i = 0; i < agents; ++i)
+      worst_state = std::max(worst_state, std::fabs(gradients.at({k, i}).x[0] - traj.states.at(k)[i]));
+  }
+  EXPECT_LE(worst_cost, 1e-9);
+  EXPECT_LE(worst_state, 1e-9);
+  // The trajectory moved, so equality is not trivial.
+  EXPECT_GT(std::fabs(fleet_cost.begin()->second - fleet_cost.rbegin()->second), 1.0);
+
+  // pev-benchmark solved the same problem pev-sim's Ipopt did, from the messages alone.
+  EXPECT_NEAR(summary["f_star"].get<double>(), sim_summary["f_star"].get<double>(),
+              1e-6 * std::fabs(sim_summary["f_star"].get<double>()));
+  // And the fleet ends exactly as far from it as the simulator measured.
+  EXPECT_NEAR(summary["x_gap_inf_kw"].get<double>(), sim_summary["runs"][0]["x_gap_inf"].get<double>(), 1e-6);
+  EXPECT_LE(summary["balance_error_max"].get<double>(), 1e-9);
+  EXPECT_EQ(summary["messages_dropped"].size(), 0u) << summary["messages_dropped"].dump();
+}
+
+TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging) {
+  const fs::path dir = Scratch("loss");
+  const ShellRun fleet = RunHorizon(dir, 7812, CommonSets(300) + " --loss 0.3 --loss-seed 11 --round-timeout-ms 20");
+  ASSERT_EQ(fleet.code, 0) << fleet.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_TRUE(s["committed"].get<bool>());
+  EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
+  EXPECT_GT(s["messages_dropped"]["injected_loss"].get<int64_t>(), 1000);
+  // Recompute the balance of the committed plan from plan.json, independently of the grid.
+  const nlohmann::json plan = ReadJson(dir / "plan.json");
+  const auto& x = plan["x_kw"];
+  const auto& P = plan["available_kw"];
+  const auto& sv = plan["s_kw"];
+  double worst = 0.0, scale = 1.0;
+  for (size_t t = 0; t < P.size(); ++t) {
+    double sum = sv[t].get<double>();
+    for (const auto& row : x) sum += row[t].get<double>();
+    worst = std::max(worst, std::fabs(sum - P[t].get<double>()));
+    scale = std::max(scale, std::fabs(P[t].get<double>()));
+  }
+  EXPECT_LE(worst / scale, 1e-9);
+  // Converging: the gap shrank well below the start's (x = 0, s = P).
+  const auto gradients = GradientsInLog(s["log"].get<std::string>());
+  double f0 = 0.0;
+  for (const auto& [key, g] : gradients)
+    if (key.first == 0) f0 += g.f;
+  const double f_star = s["f_star"].get<double>();
+  EXPECT_LT(s["f_final"].get<double>() - f_star, 0.5 * (f0 - f_star));
+}
+
+TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
+  const fs::path dir = Scratch("kill");
+  const ShellRun fleet = RunHorizon(dir, 7813, CommonSets(400) + " --round-timeout-ms 200 --kill-station 5 --kill-after-s 3");
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["exit_codes"]["station_5"].get<int>(), 137) << fleet.output;  // SIGKILL
+  if (s["committed"].get<bool>()) {
+    EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
+    EXPECT_NE(s["reason"].get<std::string>().find("station 5"), std::string::npos) << s["reason"];
+    const nlohmann::json plan = ReadJson(dir / "plan.json");
+    for (const auto& v : plan["x_kw"][5]) EXPECT_EQ(v.get<double>(), 0.0);
+  } else {
+    EXPECT_FALSE(s["reason"].get<std::string>().empty());
+  }
+  // The others finished.
+  for (const auto& [name, code] : s["exit_codes"].items()) {
+    if (name != "station_5") {
+      EXPECT_EQ(code.get<int>(), 0) << name;
+    }
+  }
+  // Every state file that exists is complete JSON (written by temp file, fsync, rename).
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "state")) {
+    ++files;
+    EXPECT_NO_THROW(ReadJson(entry.path())) << entry.path();
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left-over temp file";
+  }
+  EXPECT_GE(files, 40);  // 39 stations + grid.json
+}
+
+TEST(FleetProperty4, RerunningHorizonKIsIdempotent) {
+  const fs::path dir = Scratch("rerun");
+  const std::string extra = CommonSets(120) + " --state " + (dir / "state").string() + " --round-timeout-ms 20000";
+  ASSERT_EQ(RunHorizon(dir / "first", 7814, extra).code, 0);
+  const nlohmann::json first = ReadJson(dir / "state" / "station_3.json");
+  const nlohmann::json plan1 = ReadJson(dir / "first" / "plan.json");
+  ASSERT_EQ(RunHorizon(dir / "second", 7815, extra).code, 0);
+  const nlohmann::json second = ReadJson(dir / "state" / "station_3.json");
+  const nlohmann::json plan2 = ReadJson(dir / "second" / "plan.json");
+  EXPECT_EQ(first, second);  // the same entry for k, not a second one, not a doubled energy
+  EXPECT_EQ(first["committed"].size(), 1u);
+  EXPECT_EQ(plan1["x_kw"], plan2["x_kw"]);
+}
+
+TEST(FleetProperty6, NodeModeUnderNoiseHoldsBalanceUntilDriftTerminates) {
+  const fs::path dir = Scratch("node");
+  const ShellRun fleet = RunHorizon(dir, 7816, CommonSets(3000) +
+                                   " --set dynamics.mode=node --set termination.drift_tolerance=1e-6"
+                                   " --set noise.std=0.05 --round-timeout-ms 20000");
+  ASSERT_EQ(fleet.code, 0) << fleet.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  ASSERT_EQ(s["termination"]["criterion"].get<std::string>(), "feasibility_drift");
+  const int stop = s["termination"]["iteration"].get<int>();
+  const int agents = s["stations"].get<int>() + 1;
+  const auto gradients = GradientsInLog(s["log"].get<std::string>());
+  const nlohmann::json plan = ReadJson(dir / "plan.json");
+  const auto& P = plan["available_kw"];
+  // Balance from the logged states: exact up to the returned iterate, lost right after it.
+  auto balance = [&](int k) {
+    double worst = 0.0;
+    for (size_t t = 0; t < P.size(); ++t) {
+      double sum = -P[t].get<double>();
+      for (int i = 0; i < agents; ++i) sum += gradients.at({k, i}).x[t];
+      worst = std::max(worst, std::fabs(sum));
+    }
+    return worst / 150.0;
+  };
+  for (int k = 0; k <= stop; ++k) EXPECT_LE(balance(k), 1e-6 + 1e-12) << k;
+  EXPECT_GT(balance(stop + 1), 1e-6);
+  EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);  // the committed plan is balanced
+}
+
+}  // namespace
+}  // namespace pevsched::fleet_test

@@ -1,0 +1,213 @@
+// The horizon builder on the shipped default fleet: the activity mask recomputed from the
+// sessions, the feasible start, the per-station cost data, the graph, determinism, and the
+// centralised optimum's physical sanity (Ipopt).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "centralised/ipopt_solver.hpp"
+#include "pev/fleet_builder.hpp"
+#include "pev/fleet_config.hpp"
+#include "pev/grid_power.hpp"
+#include "pev/tariff.hpp"
+#include "pev_test_util.hpp"
+
+namespace pevsched {
+namespace {
+
+const FleetInputs& Inputs() {
+  static const FleetInputs inputs = LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(), {}));
+  return inputs;
+}
+
+FleetHorizon Build(int64_t k, const FleetState& state = {}) {
+  const FleetInputs& in = Inputs();
+  return BuildFleetHorizon(in.config, in.data, in.sessions, state, k);
+}
+
+bool PluggedAt(int station, int64_t slot) {
+  for (const Session& s : Inputs().sessions)
+    if (s.station == station && s.arrival_slot <= slot && slot < s.departure_slot) return true;
+  return false;
+}
+
+TEST(HorizonBuilder, MasksExactlyThePluggedSlots) {
+  for (int64_t k : {0, 40, 64, 95}) {
+    const FleetHorizon h = Build(k);
+    const int n = h.stations, T = h.problem.slots;
+    ASSERT_EQ(h.problem.agents(), n + 1);
+    int active = 0;
+    for (int i = 0; i < n; ++i)
+      for (int t = 0; t < T; ++t) {
+        EXPECT_EQ(h.problem.IsActive(i, t), PluggedAt(i, k + t)) << "k " << k << " station " << i << " slot " << t;
+        active += h.problem.IsActive(i, t);
+      }
+    for (int t = 0; t < T; ++t) EXPECT_TRUE(h.problem.IsActive(n, t)) << "the grid agent takes part in every slot";
+    EXPECT_GT(active, 0);
+  }
+}
+
+TEST(HorizonBuilder, StartsBalancedWithTheGridHoldingP) {
+  const FleetInputs& in = Inputs();
+  const FleetHorizon h = Build(64);
+  const int n = h.stations;
+  EXPECT_EQ(BalanceErrorAbs(h.problem, h.x0), 0.0);
+  for (int t = 0; t < h.problem.slots; ++t) {
+    EXPECT_DOUBLE_EQ(h.problem.b[t], AvailablePowerKw(in.config.supply, in.data.house_loads, in.config.clock, 64 + t));
+    EXPECT_EQ(h.x0(n, t), h.problem.b[t]);
+    for (int i = 0; i < n; ++i) EXPECT_EQ(h.x0(i, t), 0.0);
+  }
+  EXPECT_EQ(h.problem.a, Eigen::VectorXd::Ones(n + 1));
+  EXPECT_EQ(h.horizon_id, 64);
+  EXPECT_EQ(h.config_hash, in.config.config_hash);
+}
+
+TEST(HorizonBuilder, FirstSessionCarriesTheEnergyTerm) {
+  const FleetInputs& in = Inputs();
+  const int64_t k = 64;
+  // A station plugged in at k with a second session later in the horizon.
+  int station = -1, first = -1, second = -1;
+  for (int i = 0; i < in.config.stations && station < 0; ++i) {
+    const auto list = SessionsInHorizon(in.sessions, i, k, in.config.slots);
+    if (list.size() >= 2 && in.sessions[list[0]].arrival_slot <= k) station = i, first = list[0], second = list[1];
+  }
+  ASSERT_GE(station, 0) << "the default scenario should have one";
+  FleetState state;
+  state.delivered_kwh.assign(in.sessions.size(), 0.0);
+  state.delivered_kwh[first] = 0.75;
+  const FleetHorizon h = Build(k, state);
+  const auto& c = std::get<PevStationCost>(h.problem.costs[station]);
+  const Session& s1 = in.sessions[first];
+  const Session& s2 = in.sessions[second];
+  EXPECT_DOUBLE_EQ(c.energy_kwh, std::max(s1.energy_kwh - 0.75, 0.0));
+  EXPECT_EQ(c.departure_slot, s1.departure_slot - k);
+  const StationSpec& spec = in.config.station_specs[station];
+  EXPECT_DOUBLE_EQ(c.p_max_kw, std::min({spec.p_max_kw, s1.max_power_kw, s2.max_power_kw}));
+  EXPECT_DOUBLE_EQ(c.gamma, spec.gamma);
+  EXPECT_DOUBLE_EQ(c.eta, spec.eta);
+  EXPECT_DOUBLE_EQ(c.energy_weight, spec.energy_weight);
+  EXPECT_DOUBLE_EQ(c.slot_h, 0.25);
+  EXPECT_EQ(c.penalty.kind, PenaltyKind::kSquaredHinge);
+  for (int t = 0; t < h.problem.slots; t += 5)
+    EXPECT_DOUBLE_EQ(c.price_per_kwh[t], PricePerKwh(in.data, spec.tariff, in.config.clock, k + t));
+  EXPECT_EQ(h.session_of_station[station], first);
+  EXPECT_EQ(h.energy_session_of_station[station], first);
+  // Fully delivered: no energy term left.
+  state.delivered_kwh[first] = s1.energy_kwh + 1.0;
+  EXPECT_EQ(std::get<PevStationCost>(Build(k, state).problem.costs[station]).energy_kwh, 0.0);
+}
+
+TEST(HorizonBuilder, LaterArrivalHasNoPluggedSessionButTheEnergyTerm) {
+  const FleetInputs& in = Inputs();
+  const int64_t k = 0;
+  const FleetHorizon h = Build(k);
+  int checked = 0;
+  for (int i = 0; i < h.stations; ++i) {
+    const auto list = SessionsInHorizon(in.sessions, i, k, in.config.slots);
+    if (list.empty()) {
+      EXPECT_EQ(h.energy_session_of_station[i], -1);
+      continue;
+    }
+    const Session& s = in.sessions[list[0]];
+    EXPECT_EQ(h.energy_session_of_station[i], list[0]);
+    EXPECT_EQ(h.session_of_station[i], s.arrival_slot <= k ? list[0] : -1);
+    EXPECT_DOUBLE_EQ(std::get<PevStationCost>(h.problem.costs[i]).energy_kwh, s.energy_kwh);
+    checked += s.arrival_slot > k;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(HorizonBuilder, GraphIsStationsPlusAHubAndTheSameForEveryHorizon) {
+  const FleetInputs& in = Inputs();
+  const FleetHorizon a = Build(64), b = Build(65);
+  const int n = a.stations;
+  ASSERT_EQ(a.graph.nodes, n + 1);
+  EXPECT_TRUE(a.graph.IsConnected());
+  ASSERT_GE(a.graph.edges.size(), static_cast<size_t>(n));
+  const size_t station_edges = a.graph.edges.size() - n;
+  for (size_t e = 0; e < a.graph.edges.size(); ++e) {
+    const Edge& edge = a.graph.edges[e];
+    EXPECT_LT(edge.i, edge.j);
+    if (e < station_edges) {
+      EXPECT_LT(edge.j, n) << "station edges first";
+      if (e > 0) {
+        EXPECT_TRUE(std::make_pair(a.graph.edges[e - 1].i, a.graph.edges[e - 1].j) < std::make_pair(edge.i, edge.j));
+      }
+    } else {
+      EXPECT_EQ(edge.i, static_cast<int>(e - station_edges));
+      EXPECT_EQ(edge.j, n);
+      EXPECT_EQ(edge.w, in.config.hub_weight);
+    }
+  }
+  // Erdős–Rényi p = 0.2 on 40 nodes: about 156 edges expected.
+  EXPECT_GT(station_edges, 100u);
+  EXPECT_LT(station_edges, 220u);
+  ASSERT_EQ(a.graph.edges.size(), b.graph.edges.size());
+  for (size_t e = 0; e < a.graph.edges.size(); ++e) EXPECT_EQ(a.graph.edges[e].j, b.graph.edges[e].j);
+  EXPECT_NE(a.noise.seed, b.noise.seed) << "horizons draw independent noise";
+  const FleetHorizon again = Build(64);
+  EXPECT_EQ(again.noise.seed, a.noise.seed);
+  EXPECT_EQ(again.problem.active, a.problem.active);
+  EXPECT_EQ(again.problem.b, a.problem.b);
+}
+
+TEST(HorizonBuilder, InputsThatDoNotFitAreReported) {
+  const FleetInputs& in = Inputs();
+  FleetHorizon h;
+  std::string error;
+  FleetState state;
+  state.delivered_kwh = {1.0};
+  EXPECT_FALSE(BuildFleetHorizon(in.config, in.data, in.sessions, state, 0, &h, &error));
+  EXPECT_NE(error.find("delivered"), std::string::npos) << error;
+  std::vector<Session> sessions = in.sessions;
+  sessions.push_back({in.config.stations, 0, 4, 1, 40, 11, "X"});
+  EXPECT_FALSE(BuildFleetHorizon(in.config, in.data, sessions, {}, 0, &h, &error));
+  EXPECT_NE(error.find("station"), std::string::npos) << error;
+  FleetConfig config = in.config;
+  config.station_specs[3].tariff = "nowhere";
+  EXPECT_FALSE(BuildFleetHorizon(config, in.data, in.sessions, {}, 0, &h, &error));
+  EXPECT_THROW(BuildFleetHorizon(config, in.data, in.sessions, {}, 0), std::invalid_argument);
+}
+
+TEST(HorizonBuilder, IpoptOptimumOfTheDefaultHorizonIsPhysical) {
+  const FleetHorizon h = Build(Inputs().config.horizon);
+  const Problem& p = h.problem;
+  const int n = h.stations;
+  const CentralisedSolution opt = SolveCentralised(p, IpoptOptions{});
+  ASSERT_TRUE(opt.ok()) << opt.BriefReport();
+  EXPECT_TRUE(std::isfinite(opt.f_star));
+  EXPECT_LT(BalanceErrorRel(p, opt.x_star), 1e-8);
+  // KKT (Lemma 1): every active agent's gradient is the same in each slot. The costs are C^1
+  // (squared penalties), so there is no kink to excuse a spread.
+  AgentMatrix z;
+  ScaledGradients(p, opt.x_star, &z);
+  EXPECT_LT(GradientSpread(p, z), 1e-5);
+  double deficit = 0.0;
+  int binding = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& c = std::get<PevStationCost>(p.costs[i]);
+    double delivered = 0.0;
+    for (int t = 0; t < p.slots; ++t) {
+      if (!p.IsActive(i, t)) {
+        EXPECT_EQ(opt.x_star(i, t), 0.0) << "power while unplugged, station " << i << " slot " << t;
+        continue;
+      }
+      // Soft box (squared penalty, weight 10): within 2 % of the limits.
+      EXPECT_LE(opt.x_star(i, t), 1.02 * c.p_max_kw) << "station " << i << " slot " << t;
+      EXPECT_GE(opt.x_star(i, t), -0.01 * c.p_max_kw) << "station " << i << " slot " << t;
+      if (t < c.departure_slot) delivered += c.eta * c.slot_h * opt.x_star(i, t);
+    }
+    EXPECT_LE(delivered, c.energy_kwh + 1e-6) << "station " << i;
+    deficit += c.energy_kwh - delivered;
+  }
+  for (int t = 0; t < p.slots; ++t) {
+    EXPECT_GE(opt.x_star(n, t), -1.0) << "capacity overshoot at slot " << t;
+    binding += opt.x_star(n, t) < 1e-3 * std::fabs(p.b[t]);
+  }
+  EXPECT_GT(binding, 0) << "the default transformer rating should bind at the evening peak";
+  EXPECT_GT(deficit, 0.0) << "a binding cap leaves some energy undelivered";
+}
+
+}  // namespace
+}  // namespace pevsched

@@ -1,0 +1,115 @@
+// pev-sim and pev-scenario on config/fleet.yaml, run as a user runs them (binaries from
+// PEV_BIN_DIR): a short horizon run converges and writes the documented files; bad input
+// exits 2 naming the file, line and key; the scenario generator reproduces the shipped file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pev_test_util.hpp"
+
+namespace pevsched {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result RunTool(const std::string& tool, const std::string& args) {
+  const std::string cmd = testing::BinDir() + "/" + tool + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(testing::ReadText(p)); }
+
+TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
+  const fs::path out = testing::TempDir("sim_fleet") / "out";
+  // 1200 iterations reach 1e-2 (the full budget of 3000 reaches ~4e-4) and keep this short.
+  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() +
+                                      " --no-plots --set termination.max_iterations=1200");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "trajectory.csv", "problem.json", "states.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const nlohmann::json s = ReadJson(out / "summary.json");
+  const double f_star = s["f_star"].get<double>();
+  EXPECT_TRUE(std::isfinite(f_star));
+  EXPECT_GT(f_star, 0.0);
+  EXPECT_EQ(s["ipopt_status"], "solved");
+  EXPECT_EQ(s["agents"], 41);
+  EXPECT_EQ(s["slots"], 96);
+  ASSERT_EQ(s["runs"].size(), 1u);
+  const auto& run = s["runs"][0];
+  EXPECT_EQ(run["dynamics"], "accel-sign");
+  EXPECT_EQ(run["mode"], "edge");
+  EXPECT_LT(std::fabs(run["final_relative_residual"].get<double>()), 1e-2);
+  EXPECT_LT(run["max_feasibility_error"].get<double>(), 1e-9) << "edge accounting stays balanced under noise";
+  EXPECT_EQ(s["noise"]["kind"], "gaussian");
+  EXPECT_EQ(s["fleet"]["horizon"], 64);
+  EXPECT_EQ(s["fleet"]["stations"], 40);
+  EXPECT_GT(s["fleet"]["capacity_binding_slots_star"].get<int>(), 0);
+
+  const nlohmann::json p = ReadJson(out / "problem.json");
+  ASSERT_EQ(p["agents"].size(), 41u);
+  EXPECT_EQ(p["agents"][0]["family"], "pev_station");
+  EXPECT_TRUE(p["agents"][0].contains("active_slots"));
+  EXPECT_EQ(p["agents"][0]["price_per_kwh"].size(), 96u);
+  EXPECT_EQ(p["agents"][40]["family"], "grid");
+  EXPECT_EQ(p["agents"][40]["mode"], "capacity");
+  EXPECT_EQ(p["agents"][40]["active_slots"].size(), 96u);
+  EXPECT_EQ(p["graph"]["nodes"], 41);
+}
+
+TEST(PevSimFleet, HorizonOverride) {
+  const fs::path out = testing::TempDir("sim_fleet_k") / "out";
+  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() +
+                                      " --no-plots --set fleet.horizon=72 --set termination.max_iterations=50");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ReadJson(out / "summary.json")["fleet"]["horizon"], 72);
+}
+
+TEST(PevSimFleet, BadFleetKeyExitsTwoNamingFileLineAndKey) {
+  const fs::path dir = testing::TempDir("sim_fleet_bad");
+  std::string text = testing::ReadText(testing::FleetYaml());
+  text.replace(text.find("  stations: 40\n"), 15, "  stations: 40\n  horizon_slot: 3\n");
+  const fs::path cfg = dir / "fleet.yaml";
+  testing::WriteText(cfg, text);
+  const Result r = RunTool("pev-sim", "--config " + cfg.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("horizon_slot"), '\n'));
+  EXPECT_NE(r.output.find(cfg.string() + ":" + std::to_string(line)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'fleet.horizon_slot'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(PevSimFleet, ScenarioGeneratorReproducesTheShippedSessions) {
+  const fs::path out = testing::TempDir("scenario") / "sessions.csv";
+  Result r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto fresh = testing::NaiveCsvRows(out);
+  const auto shipped = testing::NaiveCsvRows(testing::DataDir() / "default_sessions.csv");
+  EXPECT_FALSE(shipped.empty());
+  EXPECT_EQ(fresh, shipped);
+  r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string() +
+                              " --set sessions.charger_kind=garage");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sessions.charger_kind"), std::string::npos) << r.output;
+  r = RunTool("pev-scenario", "--bogus");
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace pevsched

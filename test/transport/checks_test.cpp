@@ -1,0 +1,191 @@
+// Receiver checks: header filter, finiteness, duplicates, and the drop counters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "messages.hpp"
+#include "transport/codec.hpp"
+#include "transport/lcm_bus.hpp"
+
+namespace pevsched {
+namespace {
+
+using namespace pevsched::testing;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(Checks, HeaderFilterNamesEachReason) {
+  const HeaderFilter f = Filter();
+  EXPECT_EQ(CheckHeader(Header(0, 0, 0), f), DropReason::kNone);
+  EXPECT_EQ(CheckHeader(Header(5, 3, 0), f), DropReason::kNone);
+  EXPECT_EQ(CheckHeader(Header(-2, 0, 0), f), DropReason::kNone);  // the benchmark
+  pev::header_t h = Header(1, 0, 0);
+  h.fleet_id = kFleet + 1;
+  EXPECT_EQ(CheckHeader(h, f), DropReason::kForeignFleet);
+  h = Header(1, 0, 0);
+  h.horizon_id = kHorizon - 1;
+  EXPECT_EQ(CheckHeader(h, f), DropReason::kForeignHorizon);
+  EXPECT_EQ(CheckHeader(Header(6, 0, 0), f), DropReason::kUnknownSender);
+  EXPECT_EQ(CheckHeader(Header(-1, 0, 0), f), DropReason::kUnknownSender);
+  HeaderFilter later = f;
+  later.min_iteration = 4;
+  EXPECT_EQ(CheckHeader(Header(1, 3, 0), later), DropReason::kStaleIteration);
+  EXPECT_EQ(CheckHeader(Header(1, 4, 0), later), DropReason::kNone);
+  // Fleet is checked first: a foreign, stale message from an unknown sender is foreign.
+  h = Header(99, -5, 0);
+  h.fleet_id = 1;
+  EXPECT_EQ(CheckHeader(h, later), DropReason::kForeignFleet);
+}
+
+TEST(Checks, EveryDoubleOfEveryTypeIsCheckedForFiniteness) {
+  EXPECT_TRUE(AllFinite(MakeHorizon()) && AllFinite(MakeAgentProblem()) &&
+              AllFinite(MakeGradient()) && AllFinite(MakeFlux()) &&
+              AllFinite(MakeAllocation()) && AllFinite(MakePlan()) &&
+              AllFinite(MakeBenchmark()));
+  auto horizon = MakeHorizon();
+  horizon.available_kw[3] = kNaN;
+  EXPECT_FALSE(AllFinite(horizon));
+  const std::vector<void (*)(pev::agent_problem_t&)> problem_edits = {
+      [](auto& m) { m.a = kNaN; }, [](auto& m) { m.x0[1] = kInf; },
+      [](auto& m) { m.price_per_kwh[2] = -kInf; }, [](auto& m) { m.slot_h = kNaN; },
+      [](auto& m) { m.gamma = kNaN; }, [](auto& m) { m.energy_kwh = kNaN; },
+      [](auto& m) { m.eta = kNaN; }, [](auto& m) { m.energy_weight = kNaN; },
+      [](auto& m) { m.p_max_kw = kNaN; }, [](auto& m) { m.penalty_weight = kNaN; },
+      [](auto& m) { m.grid_quadratic = kNaN; }, [](auto& m) { m.grid_sigma = kNaN; }};
+  for (size_t i = 0; i < problem_edits.size(); ++i) {
+    auto m = MakeAgentProblem();
+    problem_edits[i](m);
+    EXPECT_FALSE(AllFinite(m)) << "agent_problem_t edit " << i;
+  }
+  const std::vector<void (*)(pev::gradient_t&)> gradient_edits = {
+      [](auto& m) { m.z[0] = kNaN; }, [](auto& m) { m.x[2] = kInf; },
+      [](auto& m) { m.f = kNaN; }, [](auto& m) { m.spread_hi[1] = kNaN; },
+      [](auto& m) { m.spread_lo[1] = -kInf; }, [](auto& m) { m.echo_applied[1][2] = kNaN; }};
+  for (size_t i = 0; i < gradient_edits.size(); ++i) {
+    auto m = MakeGradient();
+    gradient_edits[i](m);
+    EXPECT_FALSE(AllFinite(m)) << "gradient_t edit " << i;
+  }
+  auto flux = MakeFlux();
+  flux.cumulative[2][1] = kNaN;
+  EXPECT_FALSE(AllFinite(flux));
+  flux = MakeFlux();
+  flux.last[0][0] = kInf;
+  EXPECT_FALSE(AllFinite(flux));
+  const std::vector<void (*)(pev::allocation_t&)> allocation_edits = {
+      [](auto& m) { m.x[1] = kNaN; }, [](auto& m) { m.f = kInf; },
+      [](auto& m) { m.applied[1][0] = kNaN; }};
+  for (auto edit : allocation_edits) {
+    auto m = MakeAllocation();
+    edit(m);
+    EXPECT_FALSE(AllFinite(m));
+  }
+  const std::vector<void (*)(pev::plan_t&)> plan_edits = {
+      [](auto& m) { m.x[2][1] = kNaN; }, [](auto& m) { m.s[0] = kInf; },
+      [](auto& m) { m.balance_error_rel = kNaN; }};
+  for (auto edit : plan_edits) {
+    auto m = MakePlan();
+    edit(m);
+    EXPECT_FALSE(AllFinite(m));
+  }
+  const std::vector<void (*)(pev::benchmark_t&)> benchmark_edits = {
+      [](auto& m) { m.f_star = kNaN; }, [](auto& m) { m.x_star[0][1] = kInf; },
+      [](auto& m) { m.lambda[1] = kNaN; }, [](auto& m) { m.solve_s = kNaN; }};
+  for (auto edit : benchmark_edits) {
+    auto m = MakeBenchmark();
+    edit(m);
+    EXPECT_FALSE(AllFinite(m));
+  }
+}
+
+// What a service does with each message: Screen, then the duplicate check, counting drops.
+TEST(Checks, ScreeningOverMemqCountsEveryReason) {
+  LcmBus bus("memq://");
+  ASSERT_TRUE(bus.good());
+  HeaderFilter filter = Filter();
+  filter.min_iteration = 9;
+  DropCounters drops;
+  SeqTracker seqs;
+  std::vector<int64_t> accepted;
+  bus.Subscribe("GRADIENT", [&](const ReceivedMessage& m) {
+    pev::gradient_t g;
+    DropReason r = Screen(m, filter, &g);
+    if (r == DropReason::kNone && !seqs.Accept(m.channel, g.header)) r = DropReason::kDuplicate;
+    drops.Add(r);
+    if (r == DropReason::kNone) accepted.push_back(g.header.seq);
+  });
+  auto send = [&](pev::gradient_t g) { ASSERT_TRUE(PublishMessage(bus, "GRADIENT", g)); };
+  send(MakeGradient(1, 9, 0));  // accepted
+  send(MakeGradient(1, 9, 1));  // accepted
+  send(MakeGradient(1, 9, 1));  // duplicate
+  auto g = MakeGradient(1, 9, 2);
+  g.header.fleet_id = 8;
+  send(g);  // foreign fleet
+  g = MakeGradient(1, 9, 3);
+  g.header.horizon_id = 41;
+  send(g);  // foreign horizon
+  send(MakeGradient(17, 9, 0));  // unknown sender
+  send(MakeGradient(2, 8, 0));   // stale
+  g = MakeGradient(2, 9, 1);
+  g.z[1] = kNaN;
+  send(g);  // non-finite
+  g = MakeGradient(2, 9, 2);
+  g.echo_applied[0][0] = kInf;
+  send(g);  // non-finite
+  const std::vector<uint8_t> junk = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  ASSERT_TRUE(bus.Publish("GRADIENT", junk.data(), junk.size()));  // undecodable
+  const auto flux = Encode(MakeFlux());
+  ASSERT_TRUE(bus.Publish("GRADIENT", flux.data(), flux.size()));  // wrong type: undecodable
+  send(MakeGradient(0, 10, 0));  // accepted
+  EXPECT_EQ(bus.Handle(100), 12);
+
+  EXPECT_EQ(accepted, (std::vector<int64_t>{0, 1, 0}));
+  EXPECT_EQ(drops.undecodable, 2);
+  EXPECT_EQ(drops.foreign_fleet, 1);
+  EXPECT_EQ(drops.foreign_horizon, 1);
+  EXPECT_EQ(drops.unknown_sender, 1);
+  EXPECT_EQ(drops.stale_iteration, 1);
+  EXPECT_EQ(drops.non_finite, 2);
+  EXPECT_EQ(drops.duplicate, 1);
+  EXPECT_EQ(drops.total(), 9);
+  const auto map = drops.ToMap();
+  EXPECT_EQ(map.size(), 7u);
+  EXPECT_EQ(map.at("undecodable"), 2);
+  EXPECT_EQ(map.at("foreign_fleet"), 1);
+  EXPECT_EQ(map.at("foreign_horizon"), 1);
+  EXPECT_EQ(map.at("unknown_sender"), 1);
+  EXPECT_EQ(map.at("stale_iteration"), 1);
+  EXPECT_EQ(map.at("non_finite"), 2);
+  EXPECT_EQ(map.at("duplicate"), 1);
+  DropCounters sum;
+  sum += drops;
+  sum += drops;
+  EXPECT_EQ(sum.total(), 18);
+  EXPECT_EQ(sum.Get(DropReason::kNonFinite), 4);
+  EXPECT_EQ(ToString(DropReason::kStaleIteration), "stale_iteration");
+}
+
+TEST(Checks, SeqTrackerAcceptsReorderingAndRejectsRepeats) {
+  SeqTracker t;
+  auto h = [](int32_t sender, int64_t seq) { return Header(sender, 0, seq); };
+  EXPECT_TRUE(t.Accept("A", h(1, 0)));
+  EXPECT_TRUE(t.Accept("A", h(1, 2)));
+  EXPECT_EQ(t.missing(), 1);  // seq 1 not yet seen
+  EXPECT_TRUE(t.Accept("A", h(1, 1)));  // late, but new
+  EXPECT_EQ(t.missing(), 0);
+  EXPECT_FALSE(t.Accept("A", h(1, 1)));
+  EXPECT_FALSE(t.Accept("A", h(1, 2)));
+  EXPECT_TRUE(t.Accept("A", h(2, 1)));  // another sender has its own sequence
+  EXPECT_TRUE(t.Accept("B", h(1, 1)));  // and so has another channel
+  EXPECT_TRUE(t.Accept("A", h(1, 100)));
+  EXPECT_FALSE(t.Accept("A", h(1, 30)));  // older than the 64-message window
+  EXPECT_TRUE(t.Accept("A", h(1, 40)));
+  EXPECT_FALSE(t.Accept("A", h(1, -1)));
+  EXPECT_EQ(t.missing(), (100 + 1 - 5) + 1 + 1);  // A/1: 96 gaps; A/2 and B/1: seq 0
+}
+
+}  // namespace
+}  // namespace pevsched

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# Runs one MPC horizon of the fleet as separate processes on the LCM bus: a recorder, the
+# benchmark, the grid and one pev-station per station, each started from this shell. Waits for
+# them (with a timeout), then writes OUT/summary.json (README "Fleet").
+#
+#   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
+#                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
+#                        [--kill-station I --kill-after-s T] [--set key=value]...
+set -uo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+bin="${PEV_BIN_DIR:-$here/build/bin}"
+config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
+timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --config) config="$2"; shift 2 ;;
+    --horizon) horizon="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --state) state="$2"; shift 2 ;;
+    --port) port="$2"; shift 2 ;;
+    --timeout-s) timeout_s="$2"; shift 2 ;;
+    --loss) loss="$2"; shift 2 ;;
+    --loss-seed) loss_seed="$2"; shift 2 ;;
+    --round-timeout-ms) round_ms="$2"; shift 2 ;;
+    --kill-station) kill_station="$2"; shift 2 ;;
+    --kill-after-s) kill_after="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    *) echo "run_horizon: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[ -x "$bin/pev-grid" ] || { echo "run_horizon: $bin/pev-grid not built" >&2; exit 2; }
+mkdir -p "$out"
+state="${state:-$out/state}"
+describe=$("$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
+stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
+[ -n "$horizon" ] || horizon=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["horizon"])')
+url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
+common=(--config "$config" --horizon "$horizon" --state "$state" --out "$out" --lcm-url "$url" "${sets[@]}")
+extra=()
+[ -n "$loss" ] && extra+=(--loss "$loss")
+[ -n "$loss_seed" ] && extra+=(--loss-seed "$loss_seed")
+[ -n "$round_ms" ] && extra+=(--round-timeout-ms "$round_ms")
+
+start_ns=$(date +%s%N)
+log="$out/horizon_${horizon}.lcmlog"
+"$bin/pev-record" --url "$url" --out "$log" > "$out/record.txt" 2> "$out/record.err" &
+rec=$!
+for _ in $(seq 100); do grep -q recording "$out/record.err" 2>/dev/null && break; sleep 0.05; done
+
+declare -A pids
+"$bin/pev-benchmark" "${common[@]}" > "$out/benchmark.log" 2>&1 & pids[benchmark]=$!
+# The benchmark must be subscribed before the stations publish their problems.
+for _ in $(seq 600); do grep -q "ready" "$out/benchmark.log" 2>/dev/null && break; sleep 0.05; done
+"$bin/pev-grid" "${common[@]}" "${extra[@]}" > "$out/grid.log" 2>&1 & pids[grid]=$!
+for i in $(seq 0 $((stations - 1))); do
+  "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
+  pids[station_$i]=$!
+done
+if [ -n "$kill_station" ]; then
+  ( sleep "${kill_after:-1}"; kill -KILL "${pids[station_$kill_station]}" 2>/dev/null ) &
+fi
+
+declare -A codes
+deadline=$(( $(date +%s) + timeout_s ))
+for name in "${!pids[@]}"; do
+  pid=${pids[$name]}
+  while kill -0 "$pid" 2>/dev/null && [ "$(date +%s)" -lt "$deadline" ]; do sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then kill -KILL "$pid" 2>/dev/null; codes[$name]=124; wait "$pid" 2>/dev/null
+  else wait "$pid"; codes[$name]=$?; fi
+done
+kill -INT "$rec" 2>/dev/null; wait "$rec" 2>/dev/null
+wall_s=$(python3 -c "print(($(date +%s%N) - $start_ns) / 1e9)")
+
+codes_json=$(for n in "${!codes[@]}"; do printf '"%s": %s,' "$n" "${codes[$n]}"; done)
+python3 - "$out" "$stations" "$wall_s" "{${codes_json%,}}" "$log" <<'PY'
+import json, os, sys
+out, stations, wall_s, codes, log = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), json.loads(sys.argv[4]), sys.argv[5]
+def load(name):
+    try:
+        with open(os.path.join(out, name + ".json")) as f: return json.load(f)
+    except (OSError, ValueError): return None
+grid = load("grid") or {}
+received, dropped = 0, {}
+for name in ["grid", "benchmark"] + [f"station_{i}" for i in range(stations)]:
+    s = load(name)
+    if not s: continue
+    received += s.get("messages_received", 0)
+    for reason, n in s.get("messages_dropped", {}).items():
+        if reason != "own_message": dropped[reason] = dropped.get(reason, 0) + n
+summary = {
+    "stations": stations, "exit_codes": codes,
+    "iterations": grid.get("iterations"), "termination": grid.get("termination"),
+    "committed": grid.get("committed"), "reason": grid.get("reason"),
+    "balance_error_max": grid.get("balance_error_max"), "f_final": grid.get("f_final"),
+    "f_star": grid.get("f_star"), "relative_gap": grid.get("relative_gap"),
+    "x_gap_inf_kw": grid.get("x_gap_inf_kw"), "epsilon_bound": grid.get("epsilon_bound"),
+    "missing_stations": grid.get("missing_stations"), "negotiate_s": grid.get("negotiate_s"),
+    "ipopt_solve_s": grid.get("ipopt_solve_s"), "wall_s": wall_s,
+    "messages_received": received, "messages_dropped": dropped,
+    "log": log, "plan": os.path.join(out, "plan.json"),
+}
+tmp = os.path.join(out, "summary.json.tmp")
+with open(tmp, "w") as f:
+    json.dump(summary, f, indent=1); f.flush(); os.fsync(f.fileno())
+os.replace(tmp, os.path.join(out, "summary.json"))
+print(f"horizon: exit codes grid={codes.get('grid')} benchmark={codes.get('benchmark')}, "
+      f"{grid.get('iterations')} iterations, relative gap {grid.get('relative_gap')}, "
+      f"balance {grid.get('balance_error_max')}, {wall_s:.1f} s -> {out}/summary.json")
+PY
+[ "${codes[grid]}" = 0 ]
