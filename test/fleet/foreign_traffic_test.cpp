@@ -1,0 +1,92 @@
+// Property 5: foreign traffic on the fleet's bus (another fleet, another horizon, a stale
+// iteration, an unknown sender, undecodable bytes, NaN payloads) is dropped and counted and
+// moves no allocation: the plan equals a clean run's.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "fleet_harness.hpp"
+#include "transport/lcm_bus.hpp"
+
+#include "pev/flux_t.hpp"
+
+namespace pevsched::fleet_test {
+namespace {
+
+pev::gradient_t Forged(int64_t fleet, int64_t horizon, int sender, int iteration) {
+  pev::gradient_t g;
+  g.header.fleet_id = fleet;
+  g.header.horizon_id = horizon;
+  g.header.sender_id = sender;
+  g.header.iteration = iteration;
+  g.header.seq = 0;
+  g.slots = 96;
+  g.z.assign(96, 1e3);  // would yank any allocation that accepted it
+  g.x.assign(96, 50.0);
+  g.spread_hi.assign(96, 0.0);
+  g.spread_lo.assign(96, 0.0);
+  g.f = 0.0;
+  g.finished = 0;
+  g.num_echoes = 0;
+  return g;
+}
+
+void Publish(Bus& bus, const std::string& channel, const pev::gradient_t& g) {
+  std::vector<uint8_t> buf(g.getEncodedSize());
+  g.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  bus.Publish(channel, buf.data(), buf.size());
+}
+
+TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
+  const fs::path dir = Scratch("foreign");
+  const std::string sets = CommonSets(200) + " --round-timeout-ms 20000";
+  ASSERT_EQ(RunHorizon(dir / "clean", 7817, sets).code, 0);
+
+  const int port = 7818;
+  std::atomic<bool> done{false};
+  std::atomic<int> newest_iteration{-1};
+  std::thread intruder([&] {
+    LcmBus bus("udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0");
+    bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
+      pev::gradient_t g;
+      if (Decode(m, &g) && g.header.fleet_id == 1) newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
+    });
+    std::mt19937 rng(5);
+    while (!done) {
+      bus.Handle(5);
+      const int k = newest_iteration;
+      if (k < 0) continue;
+      Publish(bus, "PEV_GRADIENT", Forged(99, 64, 3, k));      // another fleet
+      Publish(bus, "PEV_GRADIENT", Forged(1, 65, 3, k));       // another horizon
+      Publish(bus, "PEV_GRADIENT", Forged(1, 64, 999, k));     // unknown sender
+      if (k >= 5) Publish(bus, "PEV_GRADIENT", Forged(1, 64, 3, 1));  // stale iteration
+      pev::gradient_t nan = Forged(1, 64, 7, k + 1);
+      nan.z[10] = std::nan("");
+      Publish(bus, "PEV_GRADIENT", nan);                        // non-finite payload
+      std::vector<uint8_t> junk(200 + rng() % 3000);
+      for (auto& b : junk) b = static_cast<uint8_t>(rng());
+      bus.Publish("PEV_GRADIENT", junk.data(), junk.size());   // undecodable bytes
+      bus.Publish("PEV_FLUX", junk.data(), junk.size() / 2);
+    }
+  });
+  const ShellRun dirty = RunHorizon(dir / "dirty", port, sets);
+  done = true;
+  intruder.join();
+  ASSERT_EQ(dirty.code, 0) << dirty.output;
+
+  const nlohmann::json clean = ReadJson(dir / "clean" / "summary.json");
+  const nlohmann::json s = ReadJson(dir / "dirty" / "summary.json");
+  for (const char* reason : {"foreign_fleet", "foreign_horizon", "unknown_sender", "stale_iteration",
+                             "non_finite", "undecodable"})
+    EXPECT_GT(s["messages_dropped"].value(reason, 0), 0) << reason << " in " << s["messages_dropped"].dump();
+  // Nothing moved: the plan is the clean run's, bit for bit.
+  EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
+  EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
+  EXPECT_EQ(s["iterations"], clean["iterations"]);
+}
+
+}  // namespace
+}  // namespace pevsched::fleet_test
