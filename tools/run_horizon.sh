@@ -107,4 +107,6 @@ print(f"horizon: exit codes grid={codes.get('grid')} benchmark={codes.get('bench
       f"{grid.get('iterations')} iterations, relative gap {grid.get('relative_gap')}, "
       f"balance {grid.get('balance_error_max')}, {wall_s:.1f} s -> {out}/summary.json")
 PY
+# A picture of the plan (Debian's matplotlib lives in the system interpreter).
+/usr/bin/python3 "$here/tools/plots/plot_horizon.py" "$out" 2>/dev/null || echo "run_horizon: plot skipped (python3-matplotlib missing?)" >&2
 [ "${codes[grid]}" = 0 ]
