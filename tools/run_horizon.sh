@@ -96,6 +96,9 @@ summary = {
     "x_gap_inf_kw": grid.get("x_gap_inf_kw"), "epsilon_bound": grid.get("epsilon_bound"),
     "missing_stations": grid.get("missing_stations"), "negotiate_s": grid.get("negotiate_s"),
     "ipopt_solve_s": grid.get("ipopt_solve_s"), "wall_s": wall_s,
+    "iterations_per_s": grid.get("iterations_per_s"),
+    "seconds_to_relative_gap": grid.get("seconds_to_relative_gap"),
+    "iterations_to_relative_gap": grid.get("iterations_to_relative_gap"),
     "messages_received": received, "messages_dropped": dropped,
     "log": log, "plan": os.path.join(out, "plan.json"),
 }

@@ -157,7 +157,22 @@ int Run(const Args& args, FleetProcess& fp) {
     for (int i = 0; i <= n; ++i)
       for (int t = 0; t < T; ++t) gap = std::max(gap, std::fabs(plan.x(i, t) - b->x_star[i][t]));
     summary["x_gap_inf_kw"] = gap;
+    // When the fleet first got within each relative gap, by the grid's clock (from iteration 0).
+    nlohmann::json to_gap = nlohmann::json::object(), it_gap = nlohmann::json::object();
+    for (double level : {1e-1, 1e-2, 1e-3, 1e-4}) {
+      for (size_t k = 0; k < r.cost_by_iteration.size(); ++k) {
+        if (std::fabs(r.cost_by_iteration[k] - b->f_star) <= level * std::fabs(b->f_star)) {
+          to_gap[fmt::format("{:.0e}", level)] = r.seconds_by_iteration[k];
+          it_gap[fmt::format("{:.0e}", level)] = k;
+          break;
+        }
+      }
+    }
+    summary["seconds_to_relative_gap"] = to_gap;
+    summary["iterations_to_relative_gap"] = it_gap;
   }
+  if (!r.seconds_by_iteration.empty() && r.seconds_by_iteration.back() > 0)
+    summary["iterations_per_s"] = static_cast<double>(r.iterations) / r.seconds_by_iteration.back();
   summary["epsilon_bound"] = h.dynamics.dt / (2.0 * h.problem.a.minCoeff()) * h.graph.MaxWeightedDegree();
   if (!args.out_dir.empty()) {
     std::filesystem::create_directories(args.out_dir);

@@ -154,7 +154,7 @@ void NegotiationAgent::AwaitFluxes(int64_t k) {
   }
 }
 
-int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion) {
+int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, double* heard_cost) {
   const Problem& p = h_.problem;
   const TerminationOptions& term = h_.termination;
   const int n = p.agents();
@@ -168,6 +168,9 @@ int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion) {
     if (heard[i]) std::copy(heard[i]->x.begin(), heard[i]->x.end(), x.row(i).data());
   }
   std::copy(x_.begin(), x_.end(), x.row(self_).data());
+  *heard_cost = CostValue(p.costs[self_], x_.data(), p.ActiveRow(self_), T_);
+  for (int i = 0; i < n; ++i)
+    if (heard[i]) *heard_cost += heard[i]->f;
   if (term.drift_tolerance > 0.0 && k > 0 &&
       BalanceErrorRel(p, x) - balance0_ > term.drift_tolerance) {
     *criterion = ToString(TerminationCriterion::kFeasibilityDrift);
@@ -322,6 +325,7 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
   for (int i = 0; i < h_.stations; ++i) stations.push_back(i);
   for (const IncidentEdge& e : edges_) neighbours.push_back(e.peer);
   const int grid = h_.stations;
+  const auto run_start = Clock::now();
   for (int64_t k = 0;; ++k) {
     inbox_.AdvanceTo(k);
     ComputeGradient();
@@ -329,7 +333,10 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
     std::string criterion;
     if (IsGrid()) {
       AwaitGradients(k, stations);
-      finished = DecideTermination(k, &criterion);
+      double cost = 0.0;
+      finished = DecideTermination(k, &criterion, &cost);
+      result.cost_by_iteration.push_back(cost);
+      result.seconds_by_iteration.push_back(std::chrono::duration<double>(Clock::now() - run_start).count());
       PublishGradient(k, finished, criterion);
     } else {
       PublishGradient(k, finished, criterion);

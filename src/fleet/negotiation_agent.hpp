@@ -34,6 +34,8 @@ struct NegotiationResult {
   // Per incident edge: owner: cumulative flux sent; peer: cumulative flux applied.
   std::vector<IncidentEdge> edges;
   std::vector<std::vector<double>> counters;
+  // Grid agent only: F(x_k) as heard (every agent's f in gradient(k)) and seconds since Run().
+  std::vector<double> cost_by_iteration, seconds_by_iteration;
 };
 
 class NegotiationAgent {
@@ -53,7 +55,7 @@ class NegotiationAgent {
   void AwaitGradients(int64_t k, const std::vector<int>& from);
   void AwaitFluxes(int64_t k);
   // The grid agent's termination decision at the start of iteration k (as AllocationSolver).
-  int8_t DecideTermination(int64_t k, std::string* criterion);
+  int8_t DecideTermination(int64_t k, std::string* criterion, double* heard_cost);
   void UpdateConsensus(int64_t k);
   void Step(int64_t k);
   bool Alive(int agent) const;
