@@ -14,6 +14,13 @@ namespace {
 
 std::string LevelKey(double level) { return fmt::format("{:.0e}", level); }
 
+// Labels carry sweep parameters such as "[dt=0.1,mu2_clip=5]": quote them (RFC 4180).
+std::string CsvField(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 nlohmann::json ParamsJson(const DynamicsOptions& d) {
   nlohmann::json p = {{"dt", d.dt}};
   switch (d.kind) {
@@ -150,7 +157,7 @@ std::string TrajectoryCsv(const ExperimentResult& result) {
     for (const TrajectoryRow& row : r.trajectory)
       out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g}\n",
                          ToString(r.summary.dynamics), ToString(r.summary.mode), row.iteration,
-                         row.time, row.residual, row.balance_error, row.spread, r.spec.label,
+                         row.time, row.residual, row.balance_error, row.spread, CsvField(r.spec.label),
                          row.relative_residual, row.cost);
   return out;
 }
@@ -161,7 +168,7 @@ std::string StatesCsv(const ExperimentResult& result) {
   out += "\n";
   for (const RunResult& r : result.runs)
     for (size_t k = 0; k < r.states.size(); ++k) {
-      out += fmt::format("{},{}", r.spec.label, r.state_iterations[k]);
+      out += fmt::format("{},{}", CsvField(r.spec.label), r.state_iterations[k]);
       for (double v : r.states[k]) out += fmt::format(",{:.12g}", v);
       out += "\n";
     }

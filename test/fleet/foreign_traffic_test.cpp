@@ -16,13 +16,16 @@
 namespace pevsched::fleet_test {
 namespace {
 
+// Marks our own forgeries: LCM delivers them back to us, and they must not pace the intruder.
+constexpr int64_t kForgedSeq = -7777;
+
 pev::gradient_t Forged(int64_t fleet, int64_t horizon, int sender, int iteration) {
   pev::gradient_t g;
   g.header.fleet_id = fleet;
   g.header.horizon_id = horizon;
   g.header.sender_id = sender;
   g.header.iteration = iteration;
-  g.header.seq = 0;
+  g.header.seq = kForgedSeq;
   g.slots = 96;
   g.z.assign(96, 1e3);  // would yank any allocation that accepted it
   g.x.assign(96, 50.0);
@@ -52,7 +55,8 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
     LcmBus bus("udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0");
     bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
       pev::gradient_t g;
-      if (Decode(m, &g) && g.header.fleet_id == 1) newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
+      if (Decode(m, &g) && g.header.seq != kForgedSeq)
+        newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
     });
     std::mt19937 rng(5);
     while (!done) {
@@ -62,7 +66,8 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
       Publish(bus, "PEV_GRADIENT", Forged(99, 64, 3, k));      // another fleet
       Publish(bus, "PEV_GRADIENT", Forged(1, 65, 3, k));       // another horizon
       Publish(bus, "PEV_GRADIENT", Forged(1, 64, 999, k));     // unknown sender
-      if (k >= 5) Publish(bus, "PEV_GRADIENT", Forged(1, 64, 3, 1));  // stale iteration
+      // Stale iteration: the fleet runs in lock step, so when anyone is at 10 nobody is at 2.
+      if (k >= 10) Publish(bus, "PEV_GRADIENT", Forged(1, 64, 3, 1));
       pev::gradient_t nan = Forged(1, 64, 7, k + 1);
       nan.z[10] = std::nan("");
       Publish(bus, "PEV_GRADIENT", nan);                        // non-finite payload

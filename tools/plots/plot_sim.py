@@ -243,6 +243,17 @@ def main(argv):
                  ylabel=FEASIBILITY_LABEL + "  (worst slot)",
                  title="Feasibility error against time (anytime feasibility)", term_key="time")
 
+    # With sweeps: each dynamics at its best setting only (summary.json "tuned").
+    tuned = summary.get("tuned") or {}
+    if len(summary.get("runs", [])) > len(tuned) >= 1:
+        best = {entry["label"] for entry in tuned.values()}
+        plot_per_run({k: v for k, v in traj.items() if k in best},
+                     dict(summary, runs=[r for r in summary["runs"] if r.get("label") in best]),
+                     directory / "tuned_iterations.png", xcol="iteration",
+                     ycol="relative_residual", floor=RESIDUAL_FLOOR,
+                     ylabel="$|F - F^*| / |F^*|$",
+                     title="Each dynamics at its best setting", term_key="iteration")
+
     noisy = (summary.get("noise", {}) or {}).get("kind", "none") != "none"
     states_path = directory / "states.csv"
     if noisy and states_path.is_file():
