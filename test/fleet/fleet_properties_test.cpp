@@ -54,13 +54,14 @@ SimTrajectory ReadSim(const fs::path& dir) {
   return s;
 }
 
-TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
-  const fs::path dir = Scratch("same_as_sim");
+void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::string& dynamics_sets) {
+  const fs::path dir = Scratch(name);
   const int iterations = 150;
-  const ShellRun fleet = RunHorizon(dir / "fleet", 7811, CommonSets(iterations) + " --round-timeout-ms 20000");
+  const ShellRun fleet =
+      RunHorizon(dir / "fleet", port, CommonSets(iterations) + dynamics_sets + " --round-timeout-ms 20000");
   ASSERT_EQ(fleet.code, 0) << fleet.output;
   const ShellRun sim = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " +
-                        (dir / "sim").string() + " --no-plots" + CommonSets(iterations));
+                        (dir / "sim").string() + " --no-plots" + CommonSets(iterations) + dynamics_sets);
   ASSERT_EQ(sim.code, 0) << sim.output;
 
   const nlohmann::json summary = ReadJson(dir / "fleet" / "summary.json");
@@ -89,6 +90,18 @@ TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
   EXPECT_NEAR(summary["x_gap_inf_kw"].get<double>(), sim_summary["runs"][0]["x_gap_inf"].get<double>(), 1e-6);
   EXPECT_LE(summary["balance_error_max"].get<double>(), 1e-9);
   EXPECT_EQ(summary["messages_dropped"].size(), 0u) << summary["messages_dropped"].dump();
+}
+
+TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
+  ExpectFleetEqualsSimulator("same_as_sim", 7811, "");
+}
+
+// The same for adaptive-sign: the edge's owner holds the step, so the fleet needs no extra
+// messages and still reproduces the simulator.
+TEST(FleetProperty1, AdaptiveSignFleetEqualsSimulator) {
+  ExpectFleetEqualsSimulator("same_as_sim_adaptive", 7819,
+                             " --set dynamics.dynamics=adaptive-sign --set dynamics.step_min=1e-3"
+                             " --set dynamics.step_max=1 --set dynamics.step_grow=1.5");
 }
 
 TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging) {
