@@ -46,3 +46,8 @@ file(GLOB PEV_FLEET_SOURCES CONFIGURE_DEPENDS fleet/*.cpp)
 add_library(pevsched_fleet STATIC ${PEV_FLEET_SOURCES})
 target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_pev pevsched_transport pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt)
+
+# pev-spy's library: the lcm-spy table and JSON decoding of our types (README "pev-spy").
+file(GLOB PEV_SPY_SOURCES CONFIGURE_DEPENDS spy/*.cpp)
+add_library(pevsched_spy STATIC ${PEV_SPY_SOURCES})
+target_link_libraries(pevsched_spy PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)

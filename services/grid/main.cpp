@@ -222,6 +222,8 @@ int main(int argc, char** argv) {
     if (args.loss >= 0.0) fp.negotiation.loss_probability = args.loss;
     if (args.loss_seed >= 0) fp.negotiation.loss_seed = static_cast<uint64_t>(args.loss_seed);
     if (args.round_timeout_ms > 0) fp.negotiation.round_timeout_ms = args.round_timeout_ms;
+    if (std::string error; !fp.negotiation.IsValid(&error))
+      throw ConfigError("command line", 0, "--loss/--round-timeout-ms", error);
     return Run(args, fp);
   } catch (const ConfigError& e) {
     std::cerr << "pev-grid: " << e.what() << "\n";

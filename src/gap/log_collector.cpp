@@ -1,0 +1,84 @@
+#include "gap/log_collector.hpp"
+
+#include "transport/codec.hpp"
+#include "transport/event_log.hpp"
+
+namespace pevsched {
+namespace {
+
+// Keeps the message if it decodes; returns whether the fingerprint was T's at all.
+template <class T>
+bool Take(const LogRecord& r, int64_t fingerprint, CollectedLog* log, std::optional<T>* out) {
+  if (fingerprint != T::getHash()) return false;
+  T msg;
+  if (Decode(r.data.data(), r.data.size(), &msg)) {
+    *out = std::move(msg);
+  } else {
+    ++log->undecodable;
+  }
+  return true;
+}
+
+void Store(const LogRecord& r, CollectedLog* log) {
+  int64_t fp = 0;
+  if (!ReadFingerprint(r.data.data(), r.data.size(), &fp)) {
+    ++log->foreign;
+    return;
+  }
+  std::optional<pev::gradient_t> g;
+  std::optional<pev::horizon_t> h;
+  std::optional<pev::agent_problem_t> p;
+  std::optional<pev::benchmark_t> b;
+  std::optional<pev::plan_t> plan;
+  std::optional<pev::allocation_t> a;
+  if (!Take(r, fp, log, &g) && !Take(r, fp, log, &h) && !Take(r, fp, log, &p) &&
+      !Take(r, fp, log, &b) && !Take(r, fp, log, &plan) && !Take(r, fp, log, &a)) {
+    ++log->foreign;  // flux_t and anything else: not needed for the gap
+    return;
+  }
+  auto slot = [&](const pev::header_t& hd) -> HorizonLog& {
+    HorizonLog& hl = log->horizons[hd.horizon_id];
+    hl.horizon_id = hd.horizon_id;
+    return hl;
+  };
+  if (g) {
+    GradientSample s{g->x, g->z, g->f, g->finished, g->criterion};
+    slot(g->header).gradients[g->header.iteration][g->header.sender_id] = std::move(s);
+  } else if (h) {
+    HorizonLog& hl = slot(h->header);
+    if (!hl.announcement || h->start != 0) hl.announcement = std::move(*h);
+  } else if (p) {
+    slot(p->header).problems[p->header.sender_id] = std::move(*p);
+  } else if (b) {
+    slot(b->header).benchmark = std::move(*b);
+  } else if (plan) {
+    HorizonLog& hl = slot(plan->header);
+    // A PENDING plan never replaces a decided one: the grid republishes the decision.
+    if (!hl.plan || plan->committed != pev::plan_t::PENDING) hl.plan = std::move(*plan);
+  } else if (a) {
+    slot(a->header).allocations[a->header.sender_id] = std::move(*a);
+  }
+}
+
+}  // namespace
+
+bool CollectLog(const std::string& path, CollectedLog* out, std::string* error) {
+  LogReaderOptions options;
+  options.resync = true;
+  LogReader reader(path, options);
+  if (!reader.good()) {
+    *error = reader.error().empty() ? "cannot open " + path : reader.error();
+    return false;
+  }
+  LogRecord r;
+  while (reader.Next(&r)) Store(r, out);
+  out->events = reader.events_read();
+  out->damaged = reader.damaged();
+  out->damage = reader.error();
+  out->damage_count = reader.damage_count();
+  out->skipped_bytes = reader.skipped_bytes();
+  out->file_bytes = reader.file_size();
+  return true;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,113 @@
+#include "spy/channel_stats.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "spy/spy_types.hpp"
+#include "transport/codec.hpp"
+
+namespace pevsched {
+namespace {
+// Messages shorter than a fingerprint are filed under this (it is no LCM type's hash).
+constexpr int64_t kNoFingerprint = 0;
+}  // namespace
+
+ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
+  if (last_ != nullptr && channel == last_name_) return last_;
+  last_ = &channels_[channel];  // std::map: pointers stay valid as channels are added
+  last_name_ = channel;
+  return last_;
+}
+
+void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const void* data,
+                       size_t size) {
+  Channel* c = Find(channel);
+  ++messages_;
+  if (c->msgs == 0) {
+    c->first_us = timestamp_us;
+  } else {
+    const double dt = static_cast<double>(timestamp_us - c->last_us);
+    const auto n = static_cast<double>(c->msgs);  // number of intervals after this one
+    const double delta = dt - c->dt_mean;
+    c->dt_mean += delta / n;
+    c->dt_m2 += delta * (dt - c->dt_mean);
+  }
+  c->last_us = timestamp_us;
+  ++c->msgs;
+  c->bytes += static_cast<int64_t>(size);
+
+  int64_t hash = kNoFingerprint;
+  if (!ReadFingerprint(data, size, &hash)) hash = kNoFingerprint;
+  PerHash* h = nullptr;
+  for (PerHash& p : c->hashes)
+    if (p.hash == hash) h = &p;
+  if (h == nullptr) h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
+  ++h->msgs;
+  if (hash != kNoFingerprint && CheaplyDecodable(hash, data, size)) ++h->plausible;
+}
+
+std::vector<ChannelRow> ChannelStats::Rows() const {
+  std::vector<ChannelRow> rows;
+  for (const auto& [name, c] : channels_) {
+    ChannelRow r;
+    r.channel = name;
+    r.msgs = c.msgs;
+    // The channel's type is its commonest known fingerprint (else its commonest one), so a
+    // few corrupt fingerprints do not relabel a channel; every other message is undecodable.
+    const PerHash* best = nullptr;
+    for (const PerHash& p : c.hashes) {
+      const bool known = !TypeNameForHash(p.hash).empty();
+      const bool best_known = best != nullptr && !TypeNameForHash(best->hash).empty();
+      if (best == nullptr || (known && !best_known) || (known == best_known && p.msgs > best->msgs))
+        best = &p;
+    }
+    if (best != nullptr) {
+      const std::string_view type = TypeNameForHash(best->hash);
+      r.type = type.empty() ? UnknownTypeLabel(best->hash) : std::string(type);
+      // An unknown type cannot be checked: only its other fingerprints count as undecodable.
+      r.undecodable = c.msgs - (type.empty() ? best->msgs : best->plausible);
+    }
+    const double span_s = static_cast<double>(c.last_us - c.first_us) * 1e-6;
+    if (c.msgs >= 2 && span_s > 0) {
+      r.hz = static_cast<double>(c.msgs - 1) / span_s;
+      r.period_ms = 1000.0 / r.hz;
+      r.bandwidth_kbs = static_cast<double>(c.bytes) / 1024.0 / span_s;
+    }
+    if (c.msgs >= 2) r.jitter_ms = std::sqrt(c.dt_m2 / static_cast<double>(c.msgs - 1)) * 1e-3;
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string FormatTable(const std::vector<ChannelRow>& rows) {
+  size_t wc = 7, wt = 4;
+  for (const ChannelRow& r : rows) {
+    wc = std::max(wc, r.channel.size());
+    wt = std::max(wt, r.type.size());
+  }
+  std::string out = fmt::format("{:<{}}  {:<{}}  {:>9}  {:>9}  {:>10}  {:>11}  {:>16}  {:>11}\n",
+                                "Channel", wc, "Type", wt, "Msgs", "Hz", "1/Hz (ms)",
+                                "Jitter (ms)", "Bandwidth (KB/s)", "Undecodable");
+  for (const ChannelRow& r : rows)
+    out += fmt::format("{:<{}}  {:<{}}  {:>9}  {:>9.2f}  {:>10.3f}  {:>11.3f}  {:>16.2f}  {:>11}\n",
+                       r.channel, wc, r.type, wt, r.msgs, r.hz, r.period_ms, r.jitter_ms,
+                       r.bandwidth_kbs, r.undecodable);
+  return out;
+}
+
+nlohmann::json RowsToJson(const std::vector<ChannelRow>& rows) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const ChannelRow& r : rows)
+    j.push_back({{"channel", r.channel},
+                 {"type", r.type},
+                 {"msgs", r.msgs},
+                 {"hz", r.hz},
+                 {"period_ms", r.period_ms},
+                 {"jitter_ms", r.jitter_ms},
+                 {"bandwidth_kbs", r.bandwidth_kbs},
+                 {"undecodable", r.undecodable}});
+  return j;
+}
+
+}  // namespace pevsched

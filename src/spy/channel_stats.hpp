@@ -1,0 +1,59 @@
+#pragma once
+// The lcm-spy table: per-channel counts, rate, jitter and bandwidth, accumulated one message at
+// a time with no per-message allocation (a few words per channel and per fingerprint seen).
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace pevsched {
+
+struct ChannelRow {
+  std::string channel;
+  std::string type;  // "gradient_t", or "?? <hex>" for an unknown fingerprint
+  int64_t msgs = 0;
+  double hz = 0;            // (msgs - 1) / span; 0 with fewer than two messages
+  double period_ms = 0;     // 1000 / hz; 0 when hz is 0
+  double jitter_ms = 0;     // standard deviation of the inter-arrival times
+  double bandwidth_kbs = 0; // bytes / 1024 / span; 0 when the span is 0
+  int64_t undecodable = 0;  // messages whose bytes are not a well-formed `type`
+};
+
+class ChannelStats {
+ public:
+  // timestamp_us: the log's (or the bus's) receive time.
+  void Add(const std::string& channel, int64_t timestamp_us, const void* data, size_t size);
+  std::vector<ChannelRow> Rows() const;  // sorted by channel name
+  int64_t messages() const { return messages_; }
+
+ private:
+  struct PerHash {
+    int64_t hash;
+    int64_t msgs;
+    int64_t plausible;
+  };
+  struct Channel {
+    int64_t msgs = 0;
+    int64_t bytes = 0;
+    int64_t first_us = 0;
+    int64_t last_us = 0;
+    double dt_mean = 0;  // Welford's running mean and M2 of the inter-arrival time (µs)
+    double dt_m2 = 0;
+    std::vector<PerHash> hashes;  // usually one entry
+  };
+  Channel* Find(const std::string& channel);
+
+  std::map<std::string, Channel, std::less<>> channels_;
+  std::string last_name_;  // consecutive messages often share a channel: skip the map lookup
+  Channel* last_ = nullptr;
+  int64_t messages_ = 0;
+};
+
+std::string FormatTable(const std::vector<ChannelRow>& rows);
+nlohmann::json RowsToJson(const std::vector<ChannelRow>& rows);
+
+}  // namespace pevsched

@@ -1,0 +1,141 @@
+#include "spy/spy_types.hpp"
+
+#include <array>
+
+#include <fmt/format.h>
+
+#include "transport/codec.hpp"
+
+namespace pev {
+// Field-by-field JSON for the generated types, in .lcm order. When a .lcm file gains a field,
+// add it here (the decode test checks every field name).
+void to_json(nlohmann::json& j, const header_t& m) {
+  j = {{"fleet_id", m.fleet_id}, {"horizon_id", m.horizon_id}, {"sender_id", m.sender_id},
+       {"iteration", m.iteration}, {"seq", m.seq}};
+}
+void to_json(nlohmann::json& j, const horizon_t& m) {
+  j = {{"header", m.header},   {"slots", m.slots},     {"available_kw", m.available_kw},
+       {"seed", m.seed},       {"stations", m.stations}, {"config_hash", m.config_hash},
+       {"start", m.start},     {"present", m.present}};
+}
+void to_json(nlohmann::json& j, const agent_problem_t& m) {
+  j = {{"header", m.header},
+       {"family", m.family},
+       {"slots", m.slots},
+       {"a", m.a},
+       {"active", m.active},
+       {"x0", m.x0},
+       {"price_per_kwh", m.price_per_kwh},
+       {"slot_h", m.slot_h},
+       {"gamma", m.gamma},
+       {"energy_kwh", m.energy_kwh},
+       {"eta", m.eta},
+       {"departure_slot", m.departure_slot},
+       {"energy_weight", m.energy_weight},
+       {"p_max_kw", m.p_max_kw},
+       {"penalty_kind", m.penalty_kind},
+       {"penalty_weight", m.penalty_weight},
+       {"grid_mode", m.grid_mode},
+       {"grid_quadratic", m.grid_quadratic},
+       {"grid_sigma", m.grid_sigma}};
+}
+void to_json(nlohmann::json& j, const gradient_t& m) {
+  j = {{"header", m.header},       {"slots", m.slots},
+       {"z", m.z},                 {"x", m.x},
+       {"f", m.f},                 {"spread_hi", m.spread_hi},
+       {"spread_lo", m.spread_lo}, {"finished", m.finished},
+       {"criterion", m.criterion}, {"num_echoes", m.num_echoes},
+       {"echo_owner", m.echo_owner}, {"echo_applied", m.echo_applied}};
+}
+void to_json(nlohmann::json& j, const flux_t& m) {
+  j = {{"header", m.header}, {"slots", m.slots},           {"num_edges", m.num_edges},
+       {"peer", m.peer},     {"cumulative", m.cumulative}, {"last", m.last}};
+}
+void to_json(nlohmann::json& j, const allocation_t& m) {
+  j = {{"header", m.header},           {"slots", m.slots},     {"x", m.x},
+       {"f", m.f},                     {"iterations", m.iterations},
+       {"termination", m.termination}, {"num_edges", m.num_edges},
+       {"peer", m.peer},               {"owner", m.owner},     {"applied", m.applied}};
+}
+void to_json(nlohmann::json& j, const plan_t& m) {
+  j = {{"header", m.header},       {"slots", m.slots},
+       {"stations", m.stations},   {"x", m.x},
+       {"s", m.s},                 {"balance_error_rel", m.balance_error_rel},
+       {"committed", m.committed}, {"reason", m.reason}};
+}
+void to_json(nlohmann::json& j, const benchmark_t& m) {
+  j = {{"header", m.header}, {"slots", m.slots},   {"agents", m.agents},
+       {"f_star", m.f_star}, {"x_star", m.x_star}, {"lambda", m.lambda},
+       {"status", m.status}, {"solve_s", m.solve_s}};
+}
+}  // namespace pev
+
+namespace pevsched {
+namespace {
+
+struct KnownType {
+  int64_t hash;
+  std::string_view name;
+};
+
+// getHash() is computed at run time by lcm-gen's code, hence a function-local static.
+const std::array<KnownType, 8>& KnownTypes() {
+  static const std::array<KnownType, 8> types = {{
+      {pev::header_t::getHash(), "header_t"},
+      {pev::horizon_t::getHash(), "horizon_t"},
+      {pev::agent_problem_t::getHash(), "agent_problem_t"},
+      {pev::gradient_t::getHash(), "gradient_t"},
+      {pev::flux_t::getHash(), "flux_t"},
+      {pev::allocation_t::getHash(), "allocation_t"},
+      {pev::plan_t::getHash(), "plan_t"},
+      {pev::benchmark_t::getHash(), "benchmark_t"},
+  }};
+  return types;
+}
+
+template <class T>
+bool DecodeAs(const void* data, size_t size, nlohmann::json* out, pev::header_t* header) {
+  T m;
+  if (!Decode(data, size, &m)) return false;
+  *out = m;
+  if constexpr (std::is_same_v<T, pev::header_t>) {
+    *header = m;
+  } else {
+    *header = m.header;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string_view TypeNameForHash(int64_t hash) {
+  for (const KnownType& t : KnownTypes())
+    if (t.hash == hash) return t.name;
+  return {};
+}
+
+std::string UnknownTypeLabel(int64_t hash) {
+  return fmt::format("?? {:016x}", static_cast<uint64_t>(hash));
+}
+
+bool CheaplyDecodable(int64_t hash, const void* data, size_t size) {
+  const std::string_view name = TypeNameForHash(hash);
+  return !name.empty() && size <= kMaxMessageBytes && LayoutPlausible(name, data, size);
+}
+
+bool DecodeToJson(const void* data, size_t size, nlohmann::json* out, pev::header_t* header) {
+  int64_t hash = 0;
+  if (!ReadFingerprint(data, size, &hash)) return false;
+  const std::string_view name = TypeNameForHash(hash);
+  if (name == "header_t") return DecodeAs<pev::header_t>(data, size, out, header);
+  if (name == "horizon_t") return DecodeAs<pev::horizon_t>(data, size, out, header);
+  if (name == "agent_problem_t") return DecodeAs<pev::agent_problem_t>(data, size, out, header);
+  if (name == "gradient_t") return DecodeAs<pev::gradient_t>(data, size, out, header);
+  if (name == "flux_t") return DecodeAs<pev::flux_t>(data, size, out, header);
+  if (name == "allocation_t") return DecodeAs<pev::allocation_t>(data, size, out, header);
+  if (name == "plan_t") return DecodeAs<pev::plan_t>(data, size, out, header);
+  if (name == "benchmark_t") return DecodeAs<pev::benchmark_t>(data, size, out, header);
+  return false;
+}
+
+}  // namespace pevsched
