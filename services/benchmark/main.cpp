@@ -11,29 +11,17 @@
 #include "config/config_error.hpp"
 #include "fleet/fleet_process.hpp"
 #include "fleet/problem_messages.hpp"
+#include "fleet/service_cli.hpp"
 #include "transport/lcm_bus.hpp"
 
 using namespace pevsched;
 
 int main(int argc, char** argv) {
   CLI::App app{"pev-benchmark: the centralised Ipopt optimum of one horizon, from the bus"};
-  std::string config, lcm_url, out_dir, state_dir = "state";
-  std::vector<std::string> overrides;
-  int64_t horizon = -1;
-  app.add_option("--config", config, "fleet config (for fleet id, n, T and the LCM URL)")->required()->check(CLI::ExistingFile);
-  app.add_option("--horizon", horizon, "horizon k (default: the config's fleet.horizon)");
-  app.add_option("--state", state_dir, "state directory (only for the config's derived values)");
-  app.add_option("--out", out_dir, "write benchmark.json statistics here");
-  app.add_option("--set", overrides, "override a config key: key.path=value");
-  app.add_option("--lcm-url", lcm_url, "LCM URL");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : ExitWith(ServiceExit::kBadInput);
-  }
-  try {
-    FleetProcess fp = LoadFleetProcess(config, overrides, horizon, state_dir);
-    if (!lcm_url.empty()) fp.lcm_url = lcm_url;
+  ServiceArgs args;
+  AddServiceOptions(app, &args, false);
+  return RunService("pev-benchmark", app, argc, argv, [&] {
+    FleetProcess fp = LoadService(args);
     const FleetHorizon& h = fp.horizon;
     const int n = h.stations, T = h.problem.slots;
     LcmBus bus(fp.lcm_url);
@@ -87,13 +75,7 @@ int main(int argc, char** argv) {
       PublishMessage(bus, fp.channels.benchmark, msg);
     }
     nlohmann::json stats = {{"f_star", sol.f_star}, {"status", msg.status}, {"solve_s", sol.solve_s}};
-    WriteServiceStats(out_dir, "benchmark", inbox, stats.dump());
+    WriteServiceStats(args.out_dir, "benchmark", inbox, stats.dump());
     return sol.ok() ? ExitWith(ServiceExit::kOk) : ExitWith(ServiceExit::kFailure);
-  } catch (const ConfigError& e) {
-    std::cerr << "pev-benchmark: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kBadInput);
-  } catch (const std::exception& e) {
-    std::cerr << "pev-benchmark: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kFailure);
-  }
+  });
 }

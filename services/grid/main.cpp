@@ -16,6 +16,7 @@
 #include "fleet/negotiation_agent.hpp"
 #include "fleet/plan_builder.hpp"
 #include "fleet/problem_messages.hpp"
+#include "fleet/service_cli.hpp"
 #include "io/output_dir.hpp"
 #include "transport/lcm_bus.hpp"
 
@@ -23,14 +24,8 @@ using namespace pevsched;
 
 namespace {
 
-struct Args {
-  std::string config, state_dir = "state", out_dir, lcm_url;
-  std::vector<std::string> overrides;
-  int64_t horizon = -1;
-  double loss = -1.0;
-  int64_t loss_seed = -1;
+struct Args : ServiceArgs {
   int benchmark_wait_ms = 30000;
-  int round_timeout_ms = 0;
 };
 
 nlohmann::json PlanJson(const FleetHorizon& h, const PlanResult& plan) {
@@ -194,42 +189,17 @@ int Run(const Args& args, FleetProcess& fp) {
 int main(int argc, char** argv) {
   CLI::App app{"pev-grid: the aggregator and grid agent of one MPC horizon"};
   Args args;
-  app.add_option("--config", args.config, "fleet config (YAML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--horizon", args.horizon, "horizon k (first slot; default: the config's fleet.horizon)");
-  app.add_option("--state", args.state_dir, "state directory (grid.json, station_<i>.json)");
-  app.add_option("--out", args.out_dir, "write plan.json and grid.json statistics here");
-  app.add_option("--set", args.overrides, "override a config key: key.path=value");
-  app.add_option("--lcm-url", args.lcm_url, "LCM URL (default: config, then LCM_DEFAULT_URL)");
-  app.add_option("--loss", args.loss, "inject seeded receive-path loss with this probability");
-  app.add_option("--loss-seed", args.loss_seed, "seed of the injected loss");
+  AddServiceOptions(app, &args, true);
   app.add_option("--benchmark-wait-ms", args.benchmark_wait_ms, "wait this long for pev-benchmark's optimum");
-  app.add_option("--round-timeout-ms", args.round_timeout_ms, "wait this long for one round's messages");
   bool describe = false;
   app.add_flag("--describe", describe, "print the horizon's size as JSON and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : ExitWith(ServiceExit::kBadInput);
-  }
-  try {
-    FleetProcess fp = LoadFleetProcess(args.config, args.overrides, args.horizon, args.state_dir);
+  return RunService("pev-grid", app, argc, argv, [&] {
+    FleetProcess fp = LoadService(args);
     if (describe) {
       std::cout << nlohmann::json{{"stations", fp.horizon.stations}, {"slots", fp.horizon.problem.slots},
                                   {"horizon", fp.horizon.horizon_id}, {"lcm_url", fp.lcm_url}}.dump() << "\n";
       return ExitWith(ServiceExit::kOk);
     }
-    if (!args.lcm_url.empty()) fp.lcm_url = args.lcm_url;
-    if (args.loss >= 0.0) fp.negotiation.loss_probability = args.loss;
-    if (args.loss_seed >= 0) fp.negotiation.loss_seed = static_cast<uint64_t>(args.loss_seed);
-    if (args.round_timeout_ms > 0) fp.negotiation.round_timeout_ms = args.round_timeout_ms;
-    if (std::string error; !fp.negotiation.IsValid(&error))
-      throw ConfigError("command line", 0, "--loss/--round-timeout-ms", error);
     return Run(args, fp);
-  } catch (const ConfigError& e) {
-    std::cerr << "pev-grid: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kBadInput);
-  } catch (const std::exception& e) {
-    std::cerr << "pev-grid: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kFailure);
-  }
+  });
 }

@@ -13,6 +13,7 @@
 #include "fleet/fleet_process.hpp"
 #include "fleet/negotiation_agent.hpp"
 #include "fleet/problem_messages.hpp"
+#include "fleet/service_cli.hpp"
 #include "fleet/station_state.hpp"
 #include "transport/lcm_bus.hpp"
 
@@ -20,14 +21,8 @@ using namespace pevsched;
 
 namespace {
 
-struct Args {
-  std::string config, state_dir = "state", out_dir, lcm_url;
-  std::vector<std::string> overrides;
+struct Args : ServiceArgs {
   int station = -1;
-  int64_t horizon = -1;
-  double loss = -1.0;
-  int64_t loss_seed = -1;
-  int round_timeout_ms = 0;
 };
 
 int Negotiate(const Args& args, FleetProcess& fp) {
@@ -121,38 +116,12 @@ int Negotiate(const Args& args, FleetProcess& fp) {
 int main(int argc, char** argv) {
   CLI::App app{"pev-station: one charging station negotiating one MPC horizon over LCM"};
   Args args;
-  app.add_option("--config", args.config, "fleet config (YAML)")->required()->check(CLI::ExistingFile);
+  AddServiceOptions(app, &args, true);
   app.add_option("--station", args.station, "this station's index, 0..n-1")->required();
-  app.add_option("--horizon", args.horizon, "horizon k (first slot; default: the config's fleet.horizon)");
-  app.add_option("--state", args.state_dir, "state directory (station_<i>.json)");
-  app.add_option("--out", args.out_dir, "write station_<i>.json statistics here");
-  app.add_option("--set", args.overrides, "override a config key: key.path=value");
-  app.add_option("--lcm-url", args.lcm_url, "LCM URL (default: config, then LCM_DEFAULT_URL)");
-  app.add_option("--loss", args.loss, "inject seeded receive-path loss with this probability");
-  app.add_option("--loss-seed", args.loss_seed, "seed of the injected loss");
-  app.add_option("--round-timeout-ms", args.round_timeout_ms, "wait this long for one round's messages");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : ExitWith(ServiceExit::kBadInput);
-  }
-  try {
-    FleetProcess fp = LoadFleetProcess(args.config, args.overrides, args.horizon, args.state_dir);
+  return RunService("pev-station", app, argc, argv, [&] {
+    FleetProcess fp = LoadService(args);
     if (args.station < 0 || args.station >= fp.horizon.stations)
-      throw ConfigError("--station", 0, "station",
-                        fmt::format("expected 0..{}", fp.horizon.stations - 1));
-    if (!args.lcm_url.empty()) fp.lcm_url = args.lcm_url;
-    if (args.loss >= 0.0) fp.negotiation.loss_probability = args.loss;
-    if (args.loss_seed >= 0) fp.negotiation.loss_seed = static_cast<uint64_t>(args.loss_seed);
-    if (args.round_timeout_ms > 0) fp.negotiation.round_timeout_ms = args.round_timeout_ms;
-    if (std::string error; !fp.negotiation.IsValid(&error))
-      throw ConfigError("command line", 0, "--loss/--round-timeout-ms", error);
+      throw ConfigError("--station", 0, "station", fmt::format("expected 0..{}", fp.horizon.stations - 1));
     return Negotiate(args, fp);
-  } catch (const ConfigError& e) {
-    std::cerr << "pev-station: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kBadInput);
-  } catch (const std::exception& e) {
-    std::cerr << "pev-station: " << e.what() << "\n";
-    return ExitWith(ServiceExit::kFailure);
-  }
+  });
 }

@@ -104,9 +104,11 @@ void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::st
   PublishLcm(bus_, channels_.gradient, g);
 }
 
+// Silent for longer than dead_after_ms, or than three rounds if rounds are longer than that
+// (a station may wait up to three round timeouts for the grid before it speaks again).
 bool NegotiationAgent::Alive(int agent) const {
-  return present_[agent] && Clock::now() - inbox_.LastHeard(agent) <
-                                std::chrono::milliseconds(options_.dead_after_ms);
+  const int limit_ms = std::max(options_.dead_after_ms, 3 * options_.round_timeout_ms);
+  return present_[agent] && Clock::now() - inbox_.LastHeard(agent) < std::chrono::milliseconds(limit_ms);
 }
 
 void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
