@@ -59,10 +59,14 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
         newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
     });
     std::mt19937 rng(5);
+    int last_burst = -1;
     while (!done) {
       bus.Handle(5);
+      // One burst per fleet iteration: foreign traffic, not a flood that overruns the kernel's
+      // socket buffers (that would be real loss, which property 2 covers).
       const int k = newest_iteration;
-      if (k < 0) continue;
+      if (k <= last_burst) continue;
+      last_burst = k;
       Publish(bus, "PEV_GRADIENT", Forged(99, 64, 3, k));      // another fleet
       Publish(bus, "PEV_GRADIENT", Forged(1, 65, 3, k));       // another horizon
       Publish(bus, "PEV_GRADIENT", Forged(1, 64, 999, k));     // unknown sender
