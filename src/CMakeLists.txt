@@ -51,3 +51,9 @@ target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_pev pevsched_
 file(GLOB PEV_SPY_SOURCES CONFIGURE_DEPENDS spy/*.cpp)
 add_library(pevsched_spy STATIC ${PEV_SPY_SOURCES})
 target_link_libraries(pevsched_spy PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)
+
+# pev-gap's library: optimality-gap analysis of a recorded fleet log (README "pev-gap").
+file(GLOB PEV_GAP_SOURCES CONFIGURE_DEPENDS gap/*.cpp)
+add_library(pevsched_gap STATIC ${PEV_GAP_SOURCES})
+target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_transport pevsched_io
+                      nlohmann_json::nlohmann_json fmt::fmt)

@@ -60,3 +60,28 @@ if(PEV_FLEET_TESTS)
                        PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
                        ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+
+# pev-spy: the real binary run on logs written in the test.
+file(GLOB PEV_SPY_TESTS CONFIGURE_DEPENDS spy/*_test.cpp)
+if(PEV_SPY_TESTS)
+  pev_test(spy_tests SOURCES ${PEV_SPY_TESTS} LIBS pevsched_spy pevsched_transport
+           nlohmann_json::nlohmann_json)
+  add_dependencies(spy_tests pev-spy)
+  # Fallback when run by hand (gtest_discover_tests passes only PEV_BIN_DIR).
+  target_compile_definitions(spy_tests PRIVATE PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+endif()
+
+# pev-gap on a real fleet horizon's log and damaged copies of it. Serial: it runs a fleet.
+file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
+if(PEV_GAP_TESTS)
+  add_executable(gap_tests ${PEV_GAP_TESTS})
+  target_link_libraries(gap_tests PRIVATE pevsched_gap nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_include_directories(gap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(gap_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+  add_dependencies(gap_tests pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
+  target_compile_definitions(gap_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
+                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(gap_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
+                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

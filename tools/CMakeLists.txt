@@ -27,3 +27,18 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pev-scenario/main.cpp)
   add_executable(pev-scenario pev-scenario/main.cpp)
   target_link_libraries(pev-scenario PRIVATE pevsched_pev pevsched_io CLI11::CLI11)
 endif()
+
+# pev-spy: lcm-spy style inspector of our event logs and the live bus, see README "pev-spy".
+add_executable(pev-spy pev-spy/main.cpp)
+target_link_libraries(pev-spy PRIVATE pevsched_spy pevsched_transport CLI11::CLI11
+                      nlohmann_json::nlohmann_json fmt::fmt)
+
+# pev-gap: optimality-gap analysis of a recorded fleet log (README "pev-gap").
+add_executable(pev-gap pev-gap/main.cpp)
+target_link_libraries(pev-gap PRIVATE pevsched_gap CLI11::CLI11)
+target_compile_definitions(pev-gap PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
+                           PEV_GAP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_gap.py")
+
+# spy_make_log: synthetic large log for tools/bench/spy_bench.sh.
+add_executable(spy_make_log bench/make_log.cpp)
+target_link_libraries(spy_make_log PRIVATE pevsched_transport)

@@ -54,6 +54,7 @@ struct GapReport {
   bool complete() const;  // undamaged, and every horizon complete
 };
 
+HorizonGap AnalyseHorizon(const HorizonLog& log, const GapOptions& options);
 GapReport AnalyseLog(const CollectedLog& log, const GapOptions& options);
 
 std::string GapCsv(const GapReport& report);

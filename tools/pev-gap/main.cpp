@@ -1,0 +1,103 @@
+// pev-gap LOG --out DIR: offline optimality-gap analysis of a recorded fleet log (README
+// "pev-gap"). Exit 0 ok, 3 log damaged or incomplete (read as far as possible), 2 bad
+// arguments or unreadable log.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "gap/fleet_epsilon.hpp"
+#include "gap/gap_analysis.hpp"
+#include "gap/log_collector.hpp"
+#include "io/output_dir.hpp"
+
+namespace {
+
+// Debian's matplotlib lives in the system interpreter, not the pyenv one on PATH.
+int RunPlots(const std::filesystem::path& dir, int slot) {
+  const std::string cmd = fmt::format("'{}' '{}' '{}' --slot {} > /dev/null 2>&1", PEV_PLOT_PYTHON,
+                                      PEV_GAP_PLOT_SCRIPT, dir.string(), slot);
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pevsched;
+  CLI::App app{"pev-gap: optimality gap of a recorded fleet horizon (LCM event log)"};
+  std::string log_path, out_dir, config;
+  std::vector<std::string> sets;
+  std::optional<double> dt, max_degree;
+  GapOptions options;
+  int slot = -1;
+  bool no_plots = false;
+  app.add_option("LOG", log_path, "LCM event log (tools/run_horizon.sh: OUT/horizon_K.lcmlog)")->required();
+  app.add_option("--out", out_dir, "output directory (replaced atomically)")->required();
+  app.add_option("--dt", dt, "Euler step of the run (for the epsilon bound)");
+  app.add_option("--max-degree", max_degree, "max weighted degree max_i sum_j W_ij (epsilon bound)");
+  app.add_option("--config", config, "fleet config: dt and max degree when the flags are not given");
+  app.add_option("--set", sets, "key=value override of --config");
+  app.add_option("--station", options.station, "agent whose x is written and plotted (default 0)");
+  app.add_option("--slot", slot, "slot of the states plot; -1 (default) sums all slots");
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if ((!dt || !max_degree) && !config.empty()) {
+    EpsilonInputs eps;
+    std::string error;
+    if (!EpsilonInputsFromConfig(config, sets, &eps, &error)) {
+      std::cerr << "pev-gap: " << config << ": " << error << "\n";
+      return 2;
+    }
+    if (!dt) dt = eps.dt;
+    if (!max_degree) max_degree = eps.max_degree;
+  }
+  options.dt = dt;
+  options.max_degree = max_degree;
+
+  const auto start = std::chrono::steady_clock::now();
+  CollectedLog log;
+  std::string error;
+  if (!CollectLog(log_path, &log, &error)) {
+    std::cerr << "pev-gap: " << error << "\n";
+    return 2;
+  }
+  const GapReport report = AnalyseLog(log, options);
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  nlohmann::json summary = GapSummary(report);
+  summary["log"] = log_path;
+  summary["analyse_s"] = read_s;
+  summary["events_per_s"] = read_s > 0 ? static_cast<double>(report.events) / read_s : 0.0;
+  summary["mb_per_s"] = read_s > 0 ? static_cast<double>(report.file_bytes) / 1e6 / read_s : 0.0;
+  try {
+    StagedOutputDir out(out_dir);
+    out.WriteFile("gap.csv", GapCsv(report));
+    out.WriteFile("states.csv", StatesCsv(report, options.station));
+    if (!no_plots && RunPlots(out.path(), slot) != 0)
+      summary["plots"] = "failed (python3-matplotlib missing?)";
+    out.WriteFile("summary.json", summary.dump(1) + "\n");
+    out.Commit();
+  } catch (const std::exception& e) {
+    std::cerr << "pev-gap: writing " << out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  for (const HorizonGap& h : report.horizons)
+    for (const std::string& w : h.warnings) std::cerr << "pev-gap: horizon " << h.horizon_id << ": " << w << "\n";
+  if (report.log_damaged) std::cerr << "pev-gap: log damaged: " << report.damage << "\n";
+  std::cout << fmt::format("pev-gap: {} events, {} horizon(s), {:.0f} events/s, {:.1f} MB/s -> {}\n",
+                           report.events, report.horizons.size(), summary["events_per_s"].get<double>(),
+                           summary["mb_per_s"].get<double>(), out_dir);
+  return report.complete() ? 0 : 3;
+}

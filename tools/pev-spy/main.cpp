@@ -1,0 +1,233 @@
+// pev-spy: lcm-spy for our standard LCM event logs (and, with --follow, the live bus). See
+// README "pev-spy". Exit codes: 0 clean, 3 damaged but read, 2 bad arguments or unreadable.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "spy/channel_stats.hpp"
+#include "spy/spy_types.hpp"
+#include "transport/codec.hpp"
+#include "transport/event_log.hpp"
+#include "transport/lcm_bus.hpp"
+
+namespace pevsched {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;
+constexpr int kExitDamaged = 3;
+
+// Channel names and strings in a damaged log may be any bytes: print U+FFFD rather than throw.
+constexpr auto kReplaceBadUtf8 = nlohmann::json::error_handler_t::replace;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop = true; }
+
+struct DecodeFilter {
+  std::optional<int64_t> horizon;
+  std::optional<int32_t> station;
+  std::optional<int32_t> iteration_min, iteration_max;
+  std::optional<double> time_min_s, time_max_s;
+  int64_t limit = -1;  // < 0: no limit
+};
+
+// Decodes and prints one message if it passes the filter; counts what it could not decode.
+class Decoder {
+ public:
+  explicit Decoder(DecodeFilter filter) : filter_(std::move(filter)) {}
+  bool done() const { return filter_.limit >= 0 && printed_ >= filter_.limit; }
+  int64_t undecodable() const { return undecodable_; }
+
+  void Handle(const std::string& channel, int64_t timestamp_us, double t_s, const void* data,
+              size_t size) {
+    if (done()) return;
+    if ((filter_.time_min_s && t_s < *filter_.time_min_s) ||
+        (filter_.time_max_s && t_s > *filter_.time_max_s))
+      return;
+    pev::header_t h;
+    if (!DecodeToJson(data, size, &msg_, &h)) {
+      ++undecodable_;
+      return;
+    }
+    if ((filter_.horizon && h.horizon_id != *filter_.horizon) ||
+        (filter_.station && h.sender_id != *filter_.station) ||
+        (filter_.iteration_min && h.iteration < *filter_.iteration_min) ||
+        (filter_.iteration_max && h.iteration > *filter_.iteration_max))
+      return;
+    int64_t hash = 0;
+    ReadFingerprint(data, size, &hash);  // cannot fail: DecodeToJson read it
+    const nlohmann::json line = {{"channel", channel}, {"type", TypeNameForHash(hash)},
+                                 {"timestamp_us", timestamp_us}, {"t_s", t_s}, {"msg", msg_}};
+    std::cout << line.dump(-1, ' ', false, kReplaceBadUtf8) << '\n';
+    ++printed_;
+  }
+
+ private:
+  DecodeFilter filter_;
+  nlohmann::json msg_;
+  int64_t printed_ = 0;
+  int64_t undecodable_ = 0;
+};
+
+void PrintTable(const ChannelStats& stats, bool json) {
+  const auto rows = stats.Rows();
+  if (json) {
+    std::cout << RowsToJson(rows).dump(2, ' ', false, kReplaceBadUtf8) << '\n';
+  } else {
+    std::cout << FormatTable(rows);
+  }
+  std::cout.flush();
+}
+
+int RunLog(const std::string& path, bool resync, bool json, const std::string& decode_channel,
+           const DecodeFilter& filter) {
+  LogReader reader(path, LogReaderOptions{resync});
+  if (!reader.good()) {
+    std::cerr << "pev-spy: " << reader.error() << '\n';
+    return kExitUsage;
+  }
+  ChannelStats stats;
+  Decoder decoder(filter);
+  LogRecord rec;  // reused: its string and vector keep their capacity between events
+  int64_t first_us = 0;
+  bool have_first = false;
+  int64_t damage_seen = 0, skipped_seen = 0;
+  for (;;) {
+    const bool ok = reader.Next(&rec);
+    // Each damaged region shows up as a jump in the counters across one Next().
+    if (reader.damage_count() != damage_seen) {
+      const int64_t skipped = reader.skipped_bytes() - skipped_seen;
+      const int64_t at = (ok ? rec.offset : reader.file_size()) - skipped;
+      std::cerr << fmt::format("pev-spy: {}: damage at offset {}, {} bytes skipped{}\n", path, at,
+                               skipped, ok ? fmt::format(", resumed at {}", rec.offset) : "");
+      damage_seen = reader.damage_count();
+      skipped_seen = reader.skipped_bytes();
+    }
+    if (!ok) break;
+    if (!have_first) {
+      first_us = rec.timestamp;
+      have_first = true;
+    }
+    if (decode_channel.empty()) {
+      stats.Add(rec.channel, rec.timestamp, rec.data.data(), rec.data.size());
+    } else if (rec.channel == decode_channel) {
+      decoder.Handle(rec.channel, rec.timestamp, static_cast<double>(rec.timestamp - first_us) * 1e-6,
+                     rec.data.data(), rec.data.size());
+      if (decoder.done()) break;
+    }
+  }
+  if (decode_channel.empty()) PrintTable(stats, json);
+  if (decoder.undecodable() > 0)
+    std::cerr << fmt::format("pev-spy: {} undecodable messages on {}\n", decoder.undecodable(),
+                             decode_channel);
+  if (reader.damaged()) {
+    std::cerr << fmt::format("pev-spy: {}: damaged ({}); {} events read, {} damaged regions, {} "
+                             "bytes skipped{}\n",
+                             path, reader.error(), reader.events_read(), reader.damage_count(),
+                             reader.skipped_bytes(), resync ? "" : " (--resync reads past damage)");
+    return kExitDamaged;
+  }
+  return kExitOk;
+}
+
+int RunFollow(const std::string& url, bool json, const std::string& decode_channel,
+              const DecodeFilter& filter, double duration_s) {
+  LcmBus bus(url);
+  if (!bus.good()) {
+    std::cerr << "pev-spy: cannot open LCM at '" << bus.url() << "'\n";
+    return kExitUsage;
+  }
+  ChannelStats stats;
+  Decoder decoder(filter);
+  const auto start = std::chrono::steady_clock::now();
+  int64_t first_us = -1;
+  bus.Subscribe(decode_channel.empty() ? ".*" : decode_channel, [&](const ReceivedMessage& m) {
+    if (first_us < 0) first_us = m.receive_utime;
+    if (decode_channel.empty()) {
+      stats.Add(m.channel, m.receive_utime, m.data, m.size);
+    } else {
+      decoder.Handle(m.channel, m.receive_utime,
+                     static_cast<double>(m.receive_utime - first_us) * 1e-6, m.data, m.size);
+      std::cout.flush();  // one line at a time for pipes
+    }
+  });
+  const bool tty = isatty(STDOUT_FILENO) != 0 && !json;
+  auto next_refresh = start + std::chrono::seconds(1);
+  while (!g_stop && !decoder.done()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
+    if (bus.Handle(100) < 0) {
+      std::cerr << "pev-spy: LCM transport error\n";
+      return kExitUsage;
+    }
+    if (tty && decode_channel.empty() && now >= next_refresh) {
+      std::cout << "\033[H\033[2J";  // clear the terminal, as lcm-spy redraws its table
+      PrintTable(stats, false);
+      next_refresh += std::chrono::seconds(1);
+    }
+  }
+  if (decode_channel.empty()) PrintTable(stats, json);
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace pevsched
+
+int main(int argc, char** argv) {
+  using namespace pevsched;
+  CLI::App app{"pev-spy: lcm-spy style inspector of pevsched LCM event logs"};
+  std::string log_path, decode_channel, lcm_url;
+  bool json = false, resync = false, follow = false;
+  double duration_s = 0;
+  DecodeFilter filter;
+  app.add_option("LOG", log_path, "LCM event log (e.g. OUT/horizon_K.lcmlog)");
+  app.add_flag("--json", json, "print the table as JSON");
+  app.add_flag("--resync", resync, "skip past damage to the next well-framed event");
+  app.add_option("--decode", decode_channel, "print each message on CHANNEL as a JSON line");
+  app.add_option("--horizon", filter.horizon, "--decode: header.horizon_id");
+  app.add_option("--station", filter.station, "--decode: header.sender_id");
+  app.add_option("--iteration-min", filter.iteration_min, "--decode: lowest header.iteration");
+  app.add_option("--iteration-max", filter.iteration_max, "--decode: highest header.iteration");
+  app.add_option("--time-min-s", filter.time_min_s, "--decode: seconds after the first event");
+  app.add_option("--time-max-s", filter.time_max_s, "--decode: seconds after the first event");
+  app.add_option("--limit", filter.limit, "--decode: print at most N messages")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--follow", follow, "inspect the live bus instead of a log");
+  app.add_option("--lcm-url", lcm_url, "--follow: LCM URL (default: $LCM_DEFAULT_URL)");
+  app.add_option("--duration-s", duration_s, "--follow: stop after this long (0: at SIGINT)")
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+    if (follow == !log_path.empty())
+      throw CLI::ValidationError("give either LOG or --follow (not both)");
+    if (!follow && (!lcm_url.empty() || duration_s > 0))
+      throw CLI::ValidationError("--lcm-url and --duration-s need --follow");
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // one code for every argument error, whatever CLI11's own numbering
+  }
+  try {
+    if (follow) {
+      std::signal(SIGINT, OnSignal);
+      std::signal(SIGTERM, OnSignal);
+      return RunFollow(lcm_url, json, decode_channel, filter, duration_s);
+    }
+    return RunLog(log_path, resync, json, decode_channel, filter);
+  } catch (const std::exception& e) {
+    // Never a crash: e.g. an LCM regex error or bad_alloc ends with a message and code 2.
+    std::cerr << "pev-spy: " << e.what() << '\n';
+    return 2;
+  }
+}
