@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       return ExitWith(ServiceExit::kFailure);
     }
     const CentralisedSolution sol = SolveCentralised(problem, IpoptOptions{});
-    pev::benchmark_t msg;
+    pev::benchmark_t msg{};
     int64_t seq = 0;
     msg.header = MakeHeader(h, kBenchmarkSender, 0, &seq);
     msg.slots = T;

@@ -51,7 +51,7 @@ int Run(const Args& args, FleetProcess& fp) {
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   int64_t seq_horizon = 0, seq_problem = 0, seq_plan = 0;
 
-  pev::horizon_t announce;
+  pev::horizon_t announce{};
   announce.slots = T;
   announce.available_kw.assign(h.problem.b.data(), h.problem.b.data() + T);
   announce.seed = static_cast<int64_t>(h.seed);
@@ -93,7 +93,7 @@ int Run(const Args& args, FleetProcess& fp) {
 
   // Tell stations that missed the grid's last gradient that negotiation is over.
   {
-    pev::plan_t pending;
+    pev::plan_t pending{};
     pending.slots = T;
     pending.stations = n;
     pending.x.assign(n, std::vector<double>(T, 0.0));
@@ -113,7 +113,7 @@ int Run(const Args& args, FleetProcess& fp) {
   HandleUntil(bus, fp.negotiation.round_timeout_ms * 4 + 1000, allocations_in);
   const PlanResult plan = BuildPlan(h, inbox, r);
 
-  pev::plan_t msg;
+  pev::plan_t msg{};
   msg.slots = T;
   msg.stations = n;
   for (int i = 0; i < n; ++i) msg.x.emplace_back(plan.x.row(i).data(), plan.x.row(i).data() + T);

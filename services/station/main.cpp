@@ -67,7 +67,7 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   NegotiationAgent agent(h, self, bus, inbox, fp.channels, fp.negotiation);
   const NegotiationResult r = agent.Run(present);
 
-  pev::allocation_t alloc;
+  pev::allocation_t alloc{};
   alloc.header = MakeHeader(h, self, r.iterations, &seq_alloc);
   alloc.slots = h.problem.slots;
   alloc.x = r.x;

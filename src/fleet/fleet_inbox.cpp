@@ -128,8 +128,10 @@ void FleetInbox::OnGradient(const ReceivedMessage& m) {
   if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kGradientChannel))
     return Drop("injected_loss");
   last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
-  auto& last = last_gradient_[msg.header.sender_id];
-  if (msg.header.iteration >= last.header.iteration) last = msg;
+  // (LCM's generated structs leave their numbers uninitialised: never compare a fresh one.)
+  const auto last = last_gradient_.find(msg.header.sender_id);
+  if (last == last_gradient_.end() || msg.header.iteration >= last->second.header.iteration)
+    last_gradient_[msg.header.sender_id] = msg;
   gradients_.emplace(key, std::move(msg));
 }
 

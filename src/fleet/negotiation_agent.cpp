@@ -84,7 +84,7 @@ void NegotiationAgent::ComputeGradient() {
 }
 
 void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
-  pev::gradient_t g;
+  pev::gradient_t g{};
   g.header = Header(k, &seq_gradient_);
   g.slots = T_;
   g.z = z_;
@@ -237,7 +237,7 @@ void NegotiationAgent::Step(int64_t k) {
   }
   // Each incident edge's contribution to x, applied below in global edge order.
   std::vector<std::vector<double>> delta(edges_.size());
-  pev::flux_t flux;
+  pev::flux_t flux{};
   for (size_t n = 0; n < edges_.size(); ++n) {
     const IncidentEdge& e = edges_[n];
     const bool computes = e.owner || !edge_mode;
