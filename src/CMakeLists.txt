@@ -57,3 +57,9 @@ file(GLOB PEV_GAP_SOURCES CONFIGURE_DEPENDS gap/*.cpp)
 add_library(pevsched_gap STATIC ${PEV_GAP_SOURCES})
 target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_transport pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt)
+
+# pev-logger's library: rotated event logs, the receive/writer queue, the run summary with
+# sequence gaps (README "pev-logger").
+file(GLOB PEV_LOGGER_SOURCES CONFIGURE_DEPENDS logger/*.cpp)
+add_library(pevsched_logger STATIC ${PEV_LOGGER_SOURCES})
+target_link_libraries(pevsched_logger PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)

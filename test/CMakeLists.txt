@@ -85,3 +85,19 @@ if(PEV_GAP_TESTS)
                        PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
                        ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+
+# pev-logger as real processes on udpm, and recording a real fleet horizon (tools/run_horizon.sh).
+# Serial: the fleet test runs a whole fleet; gtest_discover_tests sets properties per binary.
+file(GLOB PEV_LOGGER_TESTS CONFIGURE_DEPENDS logger/*_test.cpp)
+if(PEV_LOGGER_TESTS)
+  add_executable(logger_tests ${PEV_LOGGER_TESTS})
+  target_link_libraries(logger_tests PRIVATE pevsched_logger nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_include_directories(logger_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(logger_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+  add_dependencies(logger_tests pev-logger pev-station pev-grid pev-benchmark pev-record)
+  target_compile_definitions(logger_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
+                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(logger_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
+                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

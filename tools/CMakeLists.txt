@@ -42,3 +42,10 @@ target_compile_definitions(pev-gap PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
 # spy_make_log: synthetic large log for tools/bench/spy_bench.sh.
 add_executable(spy_make_log bench/make_log.cpp)
 target_link_libraries(spy_make_log PRIVATE pevsched_transport)
+
+# pev-logger: the full recorder (filters, rotation, run summary with sequence gaps), README
+# "pev-logger"; publish_flood feeds it in tools/bench/logger_bench.sh.
+add_executable(pev-logger pev-logger/main.cpp)
+target_link_libraries(pev-logger PRIVATE pevsched_logger CLI11::CLI11 Threads::Threads)
+add_executable(publish_flood bench/publish_flood.cpp)
+target_link_libraries(publish_flood PRIVATE pevsched_transport CLI11::CLI11)

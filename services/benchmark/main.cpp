@@ -70,8 +70,8 @@ int main(int argc, char** argv) {
     msg.lambda.resize(T, 0.0);
     msg.status = ToString(sol.status);
     msg.solve_s = sol.solve_s;
-    for (int rep = 0; rep < 3; ++rep) {
-      msg.header.seq = seq++;
+    for (int rep = 0; rep < 3; ++rep) {  // repeated: the grid may still be negotiating
+      if (rep > 0) msg.header.seq = seq++;
       PublishMessage(bus, fp.channels.benchmark, msg);
     }
     nlohmann::json stats = {{"f_star", sol.f_star}, {"status", msg.status}, {"solve_s", sol.solve_s}};
