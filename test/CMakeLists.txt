@@ -1,12 +1,26 @@
 # One gtest binary per area; gtest_discover_tests registers every TEST with ctest.
+#   SERIAL: run alone (tests that start whole fleets would time each other out on two cores).
+#   DEPENDS: binaries the tests run as processes.
+# gtest_discover_tests passes only the first ENVIRONMENT entry on, so the source and binary
+# directories are also compiled in (under both spellings the suites use); the environment
+# still wins when set.
 function(pev_test name)
-  cmake_parse_arguments(PT "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(PT "SERIAL" "" "SOURCES;LIBS;DEPENDS" ${ARGN})
   add_executable(${name} ${PT_SOURCES})
   target_link_libraries(${name} PRIVATE ${PT_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE
+                             PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}" PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin"
+                             PEV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  if(PT_DEPENDS)
+    add_dependencies(${name} ${PT_DEPENDS})
+  endif()
+  set(props ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  if(PT_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 file(GLOB PEV_CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
@@ -21,83 +35,48 @@ endif()
 
 file(GLOB PEV_SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp config/*_test.cpp)
 if(PEV_SIM_TESTS)
-  pev_test(sim_tests SOURCES ${PEV_SIM_TESTS} LIBS pevsched_sim pevsched_centralised)
-  add_dependencies(sim_tests pev-sim)
+  pev_test(sim_tests SOURCES ${PEV_SIM_TESTS} LIBS pevsched_sim pevsched_centralised DEPENDS pev-sim)
 endif()
 
 file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
 if(PEV_TRANSPORT_TESTS)
-  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport)
-  add_dependencies(transport_tests pev-record)
-  # Fallback when the binary is run by hand rather than by ctest (which sets PEV_BIN_DIR).
-  target_compile_definitions(transport_tests PRIVATE PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-record)
 endif()
 
 # PEV model: data loading, tariffs, P(t), sessions, fleet config, horizon builder, pev-sim and
 # pev-scenario on config/fleet.yaml.
 file(GLOB PEV_PEV_TESTS CONFIGURE_DEPENDS pev/*_test.cpp)
 if(PEV_PEV_TESTS)
-  pev_test(pev_tests SOURCES ${PEV_PEV_TESTS} LIBS pevsched_pev pevsched_centralised nlohmann_json::nlohmann_json)
-  add_dependencies(pev_tests pev-sim pev-scenario)
-  # gtest_discover_tests keeps only the first ENVIRONMENT entry, so the sources and binaries
-  # are also compiled in (the environment still wins when set).
-  target_compile_definitions(pev_tests PRIVATE PEV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                             PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  pev_test(pev_tests SOURCES ${PEV_PEV_TESTS} LIBS pevsched_pev pevsched_centralised nlohmann_json::nlohmann_json
+           DEPENDS pev-sim pev-scenario)
 endif()
 
 # The fleet's properties: real processes on the real udpm bus, started by tools/run_horizon.sh.
 # Serial: two 42-process fleets at once on two cores would time each other out.
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
 if(PEV_FLEET_TESTS)
-  add_executable(fleet_tests ${PEV_FLEET_TESTS})
-  target_link_libraries(fleet_tests PRIVATE pevsched_transport nlohmann_json::nlohmann_json GTest::gtest_main)
-  target_include_directories(fleet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  set_target_properties(fleet_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
-  add_dependencies(fleet_tests pev-station pev-grid pev-benchmark pev-record pev-sim)
-  target_compile_definitions(fleet_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
-                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
-  gtest_discover_tests(fleet_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
-                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_transport nlohmann_json::nlohmann_json
+           DEPENDS pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
 
 # pev-spy: the real binary run on logs written in the test.
 file(GLOB PEV_SPY_TESTS CONFIGURE_DEPENDS spy/*_test.cpp)
 if(PEV_SPY_TESTS)
   pev_test(spy_tests SOURCES ${PEV_SPY_TESTS} LIBS pevsched_spy pevsched_transport
-           nlohmann_json::nlohmann_json)
-  add_dependencies(spy_tests pev-spy)
-  # Fallback when run by hand (gtest_discover_tests passes only PEV_BIN_DIR).
-  target_compile_definitions(spy_tests PRIVATE PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+           nlohmann_json::nlohmann_json DEPENDS pev-spy)
 endif()
 
 # pev-gap on a real fleet horizon's log and damaged copies of it. Serial: it runs a fleet.
 file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
 if(PEV_GAP_TESTS)
-  add_executable(gap_tests ${PEV_GAP_TESTS})
-  target_link_libraries(gap_tests PRIVATE pevsched_gap nlohmann_json::nlohmann_json GTest::gtest_main)
-  target_include_directories(gap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  set_target_properties(gap_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
-  add_dependencies(gap_tests pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
-  target_compile_definitions(gap_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
-                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
-  gtest_discover_tests(gap_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
-                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  pev_test(gap_tests SERIAL SOURCES ${PEV_GAP_TESTS} LIBS pevsched_gap nlohmann_json::nlohmann_json
+           DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
 
 # pev-logger as real processes on udpm, and recording a real fleet horizon (tools/run_horizon.sh).
 # Serial: the fleet test runs a whole fleet; gtest_discover_tests sets properties per binary.
 file(GLOB PEV_LOGGER_TESTS CONFIGURE_DEPENDS logger/*_test.cpp)
 if(PEV_LOGGER_TESTS)
-  add_executable(logger_tests ${PEV_LOGGER_TESTS})
-  target_link_libraries(logger_tests PRIVATE pevsched_logger nlohmann_json::nlohmann_json GTest::gtest_main)
-  target_include_directories(logger_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  set_target_properties(logger_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
-  add_dependencies(logger_tests pev-logger pev-station pev-grid pev-benchmark pev-record)
-  target_compile_definitions(logger_tests PRIVATE PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
-                             PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
-  gtest_discover_tests(logger_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES RUN_SERIAL TRUE TIMEOUT 600
-                       ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PEV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  pev_test(logger_tests SERIAL SOURCES ${PEV_LOGGER_TESTS} LIBS pevsched_logger nlohmann_json::nlohmann_json
+           DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-record)
 endif()

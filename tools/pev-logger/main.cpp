@@ -23,6 +23,7 @@
 #include "logger/rotating_log.hpp"
 #include "logger/run_stats.hpp"
 #include "logger/write_queue.hpp"
+#include "io/stop_signal.hpp"
 #include "transport/lcm_bus.hpp"
 
 namespace {
@@ -32,18 +33,6 @@ using Clock = std::chrono::steady_clock;
 
 enum class ExitCode { kOk = 0, kFailure = 1, kBadInput = 2 };
 int Exit(ExitCode c) { return static_cast<int>(c); }
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-void InstallSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: the wait in Handle() returns early on a signal
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 struct Options {
   std::string url, channel = ".*", exclude, out, summary;
@@ -151,7 +140,7 @@ int main(int argc, char** argv) {
     return Exit(ExitCode::kBadInput);
   }
 
-  InstallSignalHandlers();
+  pevsched::InstallStopSignals();
   pevsched::LcmBusOptions bus_options;
   bus_options.queue_capacity = o.queue_capacity;
   pevsched::LcmBus bus(o.url, bus_options);
@@ -196,8 +185,8 @@ int main(int argc, char** argv) {
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration<double>(o.duration_s);
   int64_t lcm_errors = 0;
-  while (!g_stop && !failed.load() && (o.duration_s <= 0 || Clock::now() < deadline)) {
-    if (bus.Handle(100) < 0 && !g_stop) {
+  while (!pevsched::StopRequested() && !failed.load() && (o.duration_s <= 0 || Clock::now() < deadline)) {
+    if (bus.Handle(100) < 0 && !pevsched::StopRequested()) {
       ++lcm_errors;  // EINTR from a signal lands here too; the loop condition decides
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

@@ -18,24 +18,13 @@
 #include <CLI/CLI.hpp>
 
 #include "transport/event_log.hpp"
+#include "io/stop_signal.hpp"
 #include "transport/lcm_bus.hpp"
 
 namespace {
 
 enum class ExitCode { kOk = 0, kFailure = 1, kBadInput = 2 };
 int Exit(ExitCode c) { return static_cast<int>(c); }
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-void InstallSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: the wait in Handle() returns early on a signal
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 struct Item {
   std::string channel;
@@ -141,7 +130,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : Exit(ExitCode::kBadInput);
   }
 
-  InstallSignalHandlers();
+  pevsched::InstallStopSignals();
   pevsched::LcmBusOptions options;
   options.queue_capacity = queue_capacity;
   pevsched::LcmBus bus(url, options);
@@ -175,8 +164,8 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + std::chrono::duration<double>(duration_s);
   int transport_errors = 0;
-  while (!g_stop && (duration_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
-    if (bus.Handle(100) < 0 && !g_stop) {
+  while (!pevsched::StopRequested() && (duration_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
+    if (bus.Handle(100) < 0 && !pevsched::StopRequested()) {
       ++transport_errors;  // EINTR from a signal lands here too; the loop condition decides
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
