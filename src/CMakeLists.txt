@@ -63,3 +63,10 @@ target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_transport pevs
 file(GLOB PEV_LOGGER_SOURCES CONFIGURE_DEPENDS logger/*.cpp)
 add_library(pevsched_logger STATIC ${PEV_LOGGER_SOURCES})
 target_link_libraries(pevsched_logger PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)
+
+# A day of receding-horizon charging: the fleet's day from its state files, the whole-day
+# problem (offline optimum), the baselines and the KPIs (README "A day of charging").
+file(GLOB PEV_DAY_SOURCES CONFIGURE_DEPENDS day/*.cpp)
+add_library(pevsched_day STATIC ${PEV_DAY_SOURCES})
+target_link_libraries(pevsched_day PUBLIC pevsched_fleet pevsched_pev pevsched_centralised pevsched_io
+                      nlohmann_json::nlohmann_json fmt::fmt)

@@ -80,3 +80,17 @@ if(PEV_LOGGER_TESTS)
   pev_test(logger_tests SERIAL SOURCES ${PEV_LOGGER_TESTS} LIBS pevsched_logger nlohmann_json::nlohmann_json
            DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-record)
 endif()
+
+# The day library (offline optimum, baselines, KPIs) in process on real data.
+file(GLOB PEV_DAY_TESTS CONFIGURE_DEPENDS day/*_test.cpp)
+list(FILTER PEV_DAY_TESTS EXCLUDE REGEX "run_day_test")
+if(PEV_DAY_TESTS)
+  pev_test(day_tests SOURCES ${PEV_DAY_TESTS} LIBS pevsched_day)
+endif()
+
+# A short day through the real shell-started fleet (tools/run_day.sh), killed and restarted.
+# Serial: it runs fleets.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
+  pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
+           DEPENDS pev-day pev-station pev-grid pev-benchmark pev-record pev-scenario)
+endif()

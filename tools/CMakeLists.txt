@@ -49,3 +49,10 @@ add_executable(pev-logger pev-logger/main.cpp)
 target_link_libraries(pev-logger PRIVATE pevsched_logger CLI11::CLI11 Threads::Threads)
 add_executable(publish_flood bench/publish_flood.cpp)
 target_link_libraries(publish_flood PRIVATE pevsched_transport CLI11::CLI11)
+
+# pev-day: the KPIs of a day run by tools/run_day.sh, with the offline optimum and baselines
+# (README "A day of charging").
+add_executable(pev-day pev-day/main.cpp)
+target_link_libraries(pev-day PRIVATE pevsched_day CLI11::CLI11)
+target_compile_definitions(pev-day PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
+                           PEV_DAY_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_day.py")

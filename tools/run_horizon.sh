@@ -5,12 +5,12 @@
 #
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
-#                        [--kill-station I --kill-after-s T] [--set key=value]...
+#                        [--kill-station I --kill-after-s T] [--no-plots] [--set key=value]...
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
-timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=()
+timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=(); plots=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="$2"; shift 2 ;;
@@ -25,6 +25,7 @@ while [ $# -gt 0 ]; do
     --kill-station) kill_station="$2"; shift 2 ;;
     --kill-after-s) kill_after="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
+    --no-plots) plots=0; shift ;;
     *) echo "run_horizon: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -111,5 +112,5 @@ print(f"horizon: exit codes grid={codes.get('grid')} benchmark={codes.get('bench
       f"balance {grid.get('balance_error_max')}, {wall_s:.1f} s -> {out}/summary.json")
 PY
 # A picture of the plan (Debian's matplotlib lives in the system interpreter).
-/usr/bin/python3 "$here/tools/plots/plot_horizon.py" "$out" 2>/dev/null || echo "run_horizon: plot skipped (python3-matplotlib missing?)" >&2
+[ "$plots" = 0 ] || /usr/bin/python3 "$here/tools/plots/plot_horizon.py" "$out" 2>/dev/null || echo "run_horizon: plot skipped (python3-matplotlib missing?)" >&2
 [ "${codes[grid]}" = 0 ]

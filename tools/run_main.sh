@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
-# Set-up, build and the main job: the README's first quick-start command. The main job runs one
-# horizon of the default fleet (config/fleet.yaml) as separate processes on LCM, with a log, a
-# plan plot and the gap to pev-benchmark's optimum; then the paper's Fig. 1 and Fig. 2 in pev-sim.
+# Set-up, build and the main job: the README's first quick-start command. The main job runs a
+# short day of the default fleet (config/fleet.yaml): horizons 64..67, each as separate
+# processes on LCM, with the first horizon's LCM log, its pev-spy table and pev-gap report, and
+# the day's KPIs and plots against the offline optimum and the baselines (README "A day of
+# charging"); then the paper's Fig. 1 and Fig. 2 in pev-sim.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2
-rm -rf out/horizon
-tools/run_horizon.sh --out out/horizon
+rm -rf out/day
+tools/run_day.sh --from 64 --to 67 --out out/day
+log=out/day/horizons/64/horizon_64.lcmlog
+build/bin/pev-spy "$log" | tee out/day/spy.txt
+build/bin/pev-gap "$log" --config config/fleet.yaml --out out/day/gap
 build/bin/pev-sim --out out/paper_fig1
 build/bin/pev-sim --config config/paper_fig2.yaml --out out/paper_fig2
-echo "fleet horizon: out/horizon/summary.json, its LCM log out/horizon/horizon_*.lcmlog, plot out/horizon/plan.png"
+echo "day: out/day/summary.json, day.csv, sessions.csv, day_*.png; per horizon out/day/horizons/K/"
+echo "first horizon: LCM log $log, spy table out/day/spy.txt, gap report out/day/gap/"
 echo "paper: out/paper_fig1 and out/paper_fig2 (summary.json, trajectory.csv, problem.json, *.png)"

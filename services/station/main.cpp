@@ -15,6 +15,7 @@
 #include "fleet/problem_messages.hpp"
 #include "fleet/service_cli.hpp"
 #include "fleet/station_state.hpp"
+#include "pev/charging.hpp"
 #include "transport/lcm_bus.hpp"
 
 using namespace pevsched;
@@ -82,11 +83,11 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   alloc.num_edges = static_cast<int32_t>(alloc.peer.size());
   // Repeat the allocation until the plan arrives: a lost one must not cost the horizon.
   auto final_plan = [&] { return inbox.Plan() && inbox.Plan()->committed != pev::plan_t::PENDING; };
-  auto planned = [&] {
+  auto plan_heard = [&] {
     if (!final_plan() && alloc_retry.Due()) PublishMessage(bus, fp.channels.allocation, alloc);
     return final_plan();
   };
-  const bool got_plan = HandleUntil(bus, fp.negotiation.startup_timeout_ms, planned);
+  const bool got_plan = HandleUntil(bus, fp.negotiation.startup_timeout_ms, plan_heard);
 
   nlohmann::json stats = {{"station", self}, {"iterations", r.iterations},
                           {"termination", r.criterion}, {"grid_heard", r.grid_heard},
@@ -94,18 +95,22 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   ServiceExit code = ServiceExit::kOk;
   if (!got_plan && !r.grid_heard) code = ServiceExit::kGridSilent;
   else if (!got_plan || inbox.Plan()->committed != pev::plan_t::COMMITTED) code = ServiceExit::kNotCommitted;
-  else {
-    // Apply slot k of the committed plan. Keyed by k: a rerun replaces, never adds.
-    StationState state = LoadStationState(args.state_dir, self);
-    const double power = inbox.Plan()->x[self][0];
-    const int session = h.session_of_station.empty() ? -1 : h.session_of_station[self];
-    double energy = 0.0;
-    if (const auto* c = std::get_if<PevStationCost>(&h.problem.costs[self]))
-      energy = session >= 0 ? c->eta * c->slot_h * power : 0.0;
-    state.committed[h.horizon_id] = {session, power, energy};
-    SaveStationState(args.state_dir, state);
-    stats["committed_kw"] = power;
-  }
+  // Apply slot k: the committed plan's power, or, when the horizon committed nothing, the plan
+  // in force (an earlier horizon's). Keyed by k: a rerun replaces, never adds.
+  StationState state = LoadStationState(args.state_dir, self);
+  const bool committed = code == ServiceExit::kOk;
+  const int64_t k = h.horizon_id;
+  const double planned = committed ? inbox.Plan()->x[self][0] : state.plan.PowerAt(k);
+  const int session = SessionPluggedAt(fp.sessions, self, k);
+  const AppliedCharge applied =
+      ApplyCharge(session >= 0 ? &fp.sessions[session] : nullptr, fp.station_specs[self], k, planned,
+                  session >= 0 ? fp.state.delivered_kwh[session] : 0.0);
+  state.committed[k] = {session, applied.power_kw, applied.energy_kwh, committed ? "plan" : "fallback"};
+  if (committed && k >= state.plan.horizon) state.plan = {k, inbox.Plan()->x[self]};
+  SaveStationState(args.state_dir, state);
+  stats["planned_kw"] = planned;
+  stats["committed_kw"] = applied.power_kw;
+  stats["applied"] = committed ? "plan" : "fallback";
   stats["exit_code"] = static_cast<int>(code);
   WriteServiceStats(args.out_dir, fmt::format("station_{}", self), inbox, stats.dump());
   return ExitWith(code);

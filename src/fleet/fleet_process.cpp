@@ -68,6 +68,9 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   std::string error;
   if (!BuildFleetHorizon(in.config, in.data, in.sessions, state, k, &fp.horizon, &error))
     throw ConfigError(config_path, 0, "", error);
+  fp.sessions = std::move(in.sessions);
+  fp.station_specs = in.config.station_specs;
+  fp.state = std::move(state);
   // Processes started with different overrides run different instances: make the hash say so.
   std::string joined;
   for (const std::string& o : overrides) joined += o + "\n";

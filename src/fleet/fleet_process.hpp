@@ -28,6 +28,11 @@ inline int ExitWith(ServiceExit code) { return static_cast<int>(code); }
 
 struct FleetProcess {
   FleetHorizon horizon;
+  // What the horizon was built from: the scenario's sessions, the stations' specs and the
+  // energy each session received before k (from every station's state file).
+  std::vector<Session> sessions;
+  std::vector<StationSpec> station_specs;
+  FleetState state;
   std::string lcm_url;
   FleetChannels channels;
   NegotiationOptions negotiation;

@@ -18,6 +18,11 @@ double StationState::DeliveredBefore(int session, int64_t k) const {
   return sum;
 }
 
+double PlanInForce::PowerAt(int64_t k) const {
+  if (horizon < 0 || k < horizon || k - horizon >= static_cast<int64_t>(x_kw.size())) return 0.0;
+  return x_kw[static_cast<size_t>(k - horizon)];
+}
+
 std::string StationStatePath(const std::string& dir, int station) {
   return (std::filesystem::path(dir) / fmt::format("station_{}.json", station)).string();
 }
@@ -34,9 +39,15 @@ StationState LoadStationState(const std::string& dir, int station) {
       throw ConfigError(path, 0, "station", fmt::format("expected station {}", station));
     for (const auto& [k, c] : j.at("committed").items())
       state.committed[std::stoll(k)] = {c.at("session").get<int>(), c.at("power_kw").get<double>(),
-                                        c.at("energy_kwh").get<double>()};
+                                        c.at("energy_kwh").get<double>(), c.value("source", "plan")};
+    if (j.contains("plan")) {
+      state.plan.horizon = j["plan"].at("horizon").get<int64_t>();
+      state.plan.x_kw = j["plan"].at("x_kw").get<std::vector<double>>();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError(path, 0, "", std::string("corrupt station state: ") + e.what());
+  } catch (const std::logic_error& e) {  // std::stoll on a horizon key that is not a number
+    throw ConfigError(path, 0, "committed", std::string("horizon keys must be integers: ") + e.what());
   }
   return state;
 }
@@ -45,8 +56,9 @@ void SaveStationState(const std::string& dir, const StationState& state) {
   nlohmann::json committed = nlohmann::json::object();
   for (const auto& [k, c] : state.committed)
     committed[std::to_string(k)] = {{"session", c.session}, {"power_kw", c.power_kw},
-                                    {"energy_kwh", c.energy_kwh}};
-  const nlohmann::json j = {{"station", state.station}, {"committed", committed}};
+                                    {"energy_kwh", c.energy_kwh}, {"source", c.source}};
+  nlohmann::json j = {{"station", state.station}, {"committed", committed}};
+  if (state.plan.horizon >= 0) j["plan"] = {{"horizon", state.plan.horizon}, {"x_kw", state.plan.x_kw}};
   std::filesystem::create_directories(dir);
   WriteFileAtomic(StationStatePath(dir, state.station), j.dump(1) + "\n");
 }

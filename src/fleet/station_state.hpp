@@ -1,10 +1,12 @@
 #pragma once
-// A station's MPC state between horizons: for each committed horizon k, the energy its session
-// received in slot k. Keyed by k, so rerunning horizon k replaces its entry instead of adding
-// to it: no energy is ever applied twice. Written atomically (temp file, fsync, rename).
+// A station's MPC state between horizons: for each horizon k, what its session received in
+// slot k, and the last committed plan (the plan in force when a later horizon fails). Keyed by
+// k, so rerunning horizon k replaces its entry instead of adding to it: no energy is ever
+// applied twice. Written atomically (temp file, fsync, rename).
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace pevsched {
 
@@ -12,11 +14,24 @@ struct CommittedSlot {
   int session = -1;          // index into the scenario's sessions, -1 if nothing was plugged in
   double power_kw = 0.0;     // committed x_i(k)
   double energy_kwh = 0.0;   // eta * slot_h * power: what the EV received
+  // "plan": slot 0 of horizon k's committed plan; "fallback": horizon k committed nothing, so
+  // the plan in force (an earlier horizon's) was applied.
+  std::string source = "plan";
+};
+
+// The station's row of the last committed plan: x_i over [horizon, horizon + T).
+struct PlanInForce {
+  int64_t horizon = -1;  // -1: none yet
+  std::vector<double> x_kw;
+
+  // The plan's power for absolute slot k; 0 outside it.
+  double PowerAt(int64_t k) const;
 };
 
 struct StationState {
   int station = 0;
   std::map<int64_t, CommittedSlot> committed;  // by horizon k
+  PlanInForce plan;
 
   // Energy the session received in horizons before k.
   double DeliveredBefore(int session, int64_t k) const;

@@ -1,0 +1,42 @@
+#pragma once
+// The day's KPIs (DESIGN.md §3; README "Day summary keys"), computed the same way for the
+// fleet, the baselines and the offline optimum. Pure: no files.
+#include <cstdint>
+#include <vector>
+
+#include "day/day_problem.hpp"
+#include "day/day_schedule.hpp"
+#include "pev/fleet_config.hpp"
+
+namespace pevsched {
+
+struct DayKpis {
+  // Energy accounting over the sessions that departed by the end of the day (departure <= k1 + 1).
+  int sessions_departed = 0;
+  double energy_requested_kwh = 0.0;
+  double energy_delivered_kwh = 0.0;
+  double energy_delivered_share = 0.0;     // delivered / requested (1 when nothing was requested)
+  double unmet_energy_kwh = 0.0;           // requested - delivered
+  double sessions_fully_served_share = 0.0;  // unmet <= FullyServedToleranceKwh (1 when none departed)
+  // Sessions still plugged in at the end: what they received so far.
+  int sessions_open = 0;
+  double energy_delivered_open_kwh = 0.0;
+  // Grid: sum over slots of max(fleet - P, 0) (capacity mode) or |fleet - P| (tracking), kW*slot.
+  double grid_error_kw_slots = 0.0;
+  double energy_cost_eur = 0.0;  // sum over stations and slots of price * slot_h * power drawn
+  double energy_drawn_kwh = 0.0; // sum of slot_h * power drawn (before charger losses)
+  double peak_kw = 0.0;          // max over slots of the fleet's power
+  double day_cost_eur = 0.0;     // the day problem's objective F at this schedule
+  std::vector<double> delivered_by_session;
+};
+
+// A session counts as fully served when what it misses is within 1 % of its request (the
+// energy term is soft, so an optimal plan may leave a sliver unmet when power is dear).
+inline double FullyServedToleranceKwh(double requested_kwh) { return 0.01 * requested_kwh; }
+
+DayKpis ComputeDayKpis(const FleetInputs& in, const DayProblem& day, const DaySchedule& schedule);
+
+// "capacity_violation_kw_slots" or "tracking_error_kw_slots", by the grid mode.
+const char* GridErrorKey(const FleetConfig& config);
+
+}  // namespace pevsched

@@ -1,0 +1,90 @@
+#include "day/day_report.hpp"
+
+#include <set>
+
+#include <fmt/format.h>
+
+#include "pev/tariff.hpp"
+
+namespace pevsched {
+namespace {
+
+// Empty when the schedule was not computed, so the column exists in every file.
+std::string FleetKw(const DaySchedule* s, int t) {
+  return s ? fmt::format("{:.6g}", s->FleetPowerKw(t)) : "";
+}
+
+std::vector<double> DeliveredOrEmpty(const DaySchedule* s, size_t sessions) {
+  return s ? s->DeliveredBySession(sessions) : std::vector<double>();
+}
+
+std::string Delivered(const std::vector<double>& delivered, int j) {
+  return delivered.empty() ? "" : fmt::format("{:.6g}", delivered[j]);
+}
+
+}  // namespace
+
+nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& k, std::optional<double> offline_cost) {
+  nlohmann::json j = {
+      {"sessions_departed", k.sessions_departed},
+      {"energy_requested_kwh", k.energy_requested_kwh},
+      {"energy_delivered_kwh", k.energy_delivered_kwh},
+      {"energy_delivered_share", k.energy_delivered_share},
+      {"unmet_energy_kwh", k.unmet_energy_kwh},
+      {"sessions_fully_served_share", k.sessions_fully_served_share},
+      {"sessions_open_at_end", k.sessions_open},
+      {"energy_delivered_open_kwh", k.energy_delivered_open_kwh},
+      {GridErrorKey(config), k.grid_error_kw_slots},
+      {"energy_cost_eur", k.energy_cost_eur},
+      {"energy_drawn_kwh", k.energy_drawn_kwh},
+      {"peak_kw", k.peak_kw},
+      {"day_cost_eur", k.day_cost_eur}};
+  if (offline_cost) {
+    j["offline_optimal_cost_eur"] = *offline_cost;
+    j["cost_ratio_vs_offline"] = k.day_cost_eur / *offline_cost;
+  }
+  return j;
+}
+
+std::string DayCsv(const FleetInputs& in, const DayProblem& day, const DaySchedules& s) {
+  const DaySchedule& f = *s.fleet;
+  std::set<std::string> tariffs;
+  for (const StationSpec& spec : in.config.station_specs) tariffs.insert(spec.tariff);
+  std::string out = "slot,local_time,available_kw,fleet_kw,uncontrolled_kw,centralised_mpc_kw,offline_kw";
+  for (const std::string& name : tariffs) out += ",price_" + name + "_per_kwh";
+  for (int i = 0; i < f.stations; ++i) out += fmt::format(",station_{}_kw", i);
+  out += "\n";
+  for (int t = 0; t < f.slots; ++t) {
+    const int64_t k = f.first_slot + t;
+    const LocalTime lt = in.config.clock.At(k);
+    out += fmt::format("{},{},{:.6g},{},{},{},{}", k, FormatLocalTime(lt), day.problem.b[t], FleetKw(&f, t),
+                       FleetKw(s.uncontrolled, t), FleetKw(s.centralised_mpc, t), FleetKw(s.offline, t));
+    for (const std::string& name : tariffs)
+      out += fmt::format(",{:.6g}", PricePerKwh(in.data, name, in.config.clock, k));
+    for (int i = 0; i < f.stations; ++i) out += fmt::format(",{:.6g}", f.power_kw(i, t));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string DaySessionsCsv(const FleetInputs& in, const DayProblem& day, const DaySchedules& s) {
+  std::string out =
+      "session,station,ev_model,arrival_slot,departure_slot,departed,requested_kwh,delivered_kwh,unmet_kwh,"
+      "uncontrolled_delivered_kwh,centralised_mpc_delivered_kwh,offline_delivered_kwh\n";
+  const size_t n = in.sessions.size();
+  const std::vector<double> got = s.fleet->DeliveredBySession(n);
+  const std::vector<double> unc = DeliveredOrEmpty(s.uncontrolled, n), mpc = DeliveredOrEmpty(s.centralised_mpc, n),
+                            off = DeliveredOrEmpty(s.offline, n);
+  const int64_t end = s.fleet->last_slot() + 1;
+  for (int j : day.session_of_agent) {
+    const Session& e = in.sessions[j];
+    const bool departed = e.departure_slot <= end;
+    out += fmt::format("{},{},{},{},{},{},{:.6g},{:.6g},{},{},{},{}\n", j, e.station, e.ev_model, e.arrival_slot,
+                       e.departure_slot, departed ? 1 : 0, e.energy_kwh, got[j],
+                       departed ? fmt::format("{:.6g}", e.energy_kwh - got[j]) : "",
+                       Delivered(unc, j), Delivered(mpc, j), Delivered(off, j));
+  }
+  return out;
+}
+
+}  // namespace pevsched

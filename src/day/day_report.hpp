@@ -1,0 +1,28 @@
+#pragma once
+// The day's outputs as text (README "Day summary keys"): KPIs as JSON, one CSV row per slot
+// (day.csv) and one per session (sessions.csv), which tools/plots/plot_day.py draws.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "day/day_kpis.hpp"
+#include "day/day_schedule.hpp"
+#include "pev/fleet_config.hpp"
+
+namespace pevsched {
+
+// The KPI keys of one schedule, with cost_ratio_vs_offline when offline_cost is given.
+nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& kpis, std::optional<double> offline_cost);
+
+struct DaySchedules {
+  const DaySchedule* fleet = nullptr;
+  const DaySchedule* uncontrolled = nullptr;  // each of these may be null (not computed)
+  const DaySchedule* centralised_mpc = nullptr;
+  const DaySchedule* offline = nullptr;
+};
+
+std::string DayCsv(const FleetInputs& in, const DayProblem& day, const DaySchedules& s);
+std::string DaySessionsCsv(const FleetInputs& in, const DayProblem& day, const DaySchedules& s);
+
+}  // namespace pevsched

@@ -1,0 +1,107 @@
+// The day library on a short real-data day (8 stations, sampled sessions, T = 16): the offline
+// optimum bounds every schedule's day cost from below, the uncontrolled baseline delivers what
+// the charger physics allows (computed here by hand), and every schedule balances the day
+// problem's coupling by construction.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "day/baselines.hpp"
+#include "day/day_kpis.hpp"
+#include "pev/fleet_config.hpp"
+#include "pev/pev_test_util.hpp"
+
+namespace pevsched {
+namespace {
+
+constexpr int64_t kFrom = 68, kTo = 83;  // 17:00 to 21:00: evening arrivals
+
+FleetInputs ShortDay() {
+  return LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(),
+                                         {"fleet.stations=8", "fleet.sessions_file=\"\"", "fleet.slots=16"}));
+}
+
+IpoptOptions Tight() {
+  IpoptOptions o;
+  o.tolerance = 1e-9;
+  return o;
+}
+
+TEST(DayProblem, HasOneAgentPerSessionOfTheDayAndTheGridAgent) {
+  const FleetInputs in = ShortDay();
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  int expected = 0;
+  for (const Session& s : in.sessions) expected += (s.departure_slot > kFrom && s.arrival_slot <= kTo) ? 1 : 0;
+  ASSERT_GT(expected, 0) << "the sampled day has no session in the window; pick another window";
+  EXPECT_EQ(static_cast<int>(day.session_of_agent.size()), expected);
+  EXPECT_EQ(day.problem.agents(), expected + 1);
+  std::string error;
+  EXPECT_TRUE(day.problem.IsValid(&error)) << error;
+}
+
+TEST(DayBaselines, OfflineOptimumIsALowerBoundOfEveryScheduleAndOfItsOwnAppliedPlan) {
+  const FleetInputs in = ShortDay();
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  const OfflineRun offline = RunOffline(in, day, Tight());
+  ASSERT_TRUE(offline.solution.ok()) << offline.solution.BriefReport();
+  const double f_star = offline.solution.f_star;
+  const double tol = 1e-6 * std::max(1.0, std::fabs(f_star));
+  const DaySchedule uncontrolled = RunUncontrolled(in, kFrom, kTo);
+  const CentralisedMpcRun mpc = RunCentralisedMpc(in, kFrom, kTo, Tight());
+  EXPECT_EQ(mpc.horizons, kTo - kFrom + 1);
+  EXPECT_EQ(mpc.horizons_failed, 0);
+  const DaySchedule nothing(kFrom, static_cast<int>(kTo - kFrom + 1), in.config.stations);
+  for (const DaySchedule* s : {&uncontrolled, &mpc.schedule, &offline.schedule, &nothing})
+    EXPECT_GE(ComputeDayKpis(in, day, *s).day_cost_eur, f_star - tol);
+  // Charging nothing at all must be strictly worse than the optimum on a day with demand.
+  EXPECT_GT(ComputeDayKpis(in, day, nothing).day_cost_eur, f_star + tol);
+}
+
+TEST(DayBaselines, UncontrolledDeliversWhatTheChargerAllowsFromArrival) {
+  const FleetInputs in = ShortDay();
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  const DayKpis k = ComputeDayKpis(in, day, RunUncontrolled(in, kFrom, kTo));
+  for (int j : day.session_of_agent) {
+    const Session& s = in.sessions[j];
+    const StationSpec& spec = in.config.station_specs[s.station];
+    const int64_t slots = std::min(s.departure_slot, kTo + 1) - std::max(s.arrival_slot, kFrom);
+    const double most = spec.eta * 0.25 * std::min(spec.p_max_kw, s.max_power_kw) * static_cast<double>(slots);
+    EXPECT_NEAR(k.delivered_by_session[j], std::min(s.energy_kwh, most), 1e-9) << "session " << j;
+  }
+  EXPECT_NEAR(k.energy_delivered_kwh + k.unmet_energy_kwh, k.energy_requested_kwh, 1e-9);
+}
+
+TEST(DayBaselines, ScheduleAsAgentsBalancesTheCouplingExactly) {
+  const FleetInputs in = ShortDay();
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  const AgentMatrix x = DayScheduleAsAgents(day, RunUncontrolled(in, kFrom, kTo));
+  EXPECT_LE(BalanceErrorAbs(day.problem, x), 1e-9);
+  // Each session's power sits only in slots where it is plugged in.
+  for (size_t a = 0; a < day.session_of_agent.size(); ++a)
+    for (int t = 0; t < day.problem.slots; ++t)
+      if (!day.problem.IsActive(static_cast<int>(a), t)) {
+        EXPECT_EQ(x(static_cast<int>(a), t), 0.0);
+      }
+}
+
+TEST(DayBaselines, CentralisedMpcNeverChargesAboveTheLimitOrOutsideTheStay) {
+  const FleetInputs in = ShortDay();
+  const DaySchedule s = RunCentralisedMpc(in, kFrom, kTo, Tight()).schedule;
+  for (int i = 0; i < s.stations; ++i)
+    for (int t = 0; t < s.slots; ++t) {
+      const int j = s.session(i, t);
+      if (j < 0) {
+        EXPECT_EQ(s.power_kw(i, t), 0.0);
+        continue;
+      }
+      const Session& e = in.sessions[j];
+      EXPECT_LE(e.arrival_slot, kFrom + t);
+      EXPECT_GT(e.departure_slot, kFrom + t);
+      EXPECT_GE(s.power_kw(i, t), 0.0);
+      EXPECT_LE(s.power_kw(i, t), std::min(in.config.station_specs[i].p_max_kw, e.max_power_kw) + 1e-12);
+    }
+}
+
+}  // namespace
+}  // namespace pevsched

@@ -1,0 +1,214 @@
+// A short day (8 stations, 12 horizons, T = 16) through the real fleet, started from the shell
+// once per horizon by tools/run_day.sh on the udpm bus. Everything is checked against the
+// scenario file and the state files the stations wrote, not against pev-day's own numbers:
+// the physics of every committed slot, the energy accounting, the balance of every committed
+// plan, and that a day killed mid-horizon and restarted ends exactly as an uninterrupted one.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fleet/fleet_harness.hpp"
+
+namespace pevsched::fleet_test {
+namespace {
+
+constexpr int kStations = 8, kFrom = 68, kTo = 79;  // 17:00 to 20:00 on the default fleet's Monday
+
+struct Ev {
+  int station;
+  int64_t arrival, departure;
+  double energy_kwh, max_power_kw;
+};
+
+// The scenario as the test reads it: a naive parse of the CSV pev-scenario wrote.
+std::vector<Ev> ReadScenario(const fs::path& csv) {
+  std::vector<Ev> out;
+  std::ifstream in(csv);
+  bool header = true;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) { header = false; continue; }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    out.push_back({std::stoi(f[0]), std::stoll(f[1]), std::stoll(f[2]), std::stod(f[3]), std::stod(f[5])});
+  }
+  return out;
+}
+
+// The shared scenario: sessions for 8 stations from the default fleet's sampler.
+const fs::path& Scenario() {
+  static const fs::path path = [] {
+    const fs::path p = Scratch("day_scenario") / "sessions.csv";
+    const ShellRun r = Shell(BinDir() + "/pev-scenario --config " + SourceDir() + "/config/fleet.yaml --out " +
+                             p.string() + " --set fleet.stations=8");
+    EXPECT_EQ(r.code, 0) << r.output;
+    return p;
+  }();
+  return path;
+}
+
+std::string DayCommand(const fs::path& out, int port) {
+  return "PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
+         "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
+         out.string() + " --port " + std::to_string(port) +
+         " --round-timeout-ms 20000 --timeout-s 120 --no-plots --keep-logs none" +
+         " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
+         " --set termination.max_iterations=300 --set dynamics.dt=0.01";
+}
+
+int PluggedAt(const std::vector<Ev>& evs, int station, int64_t k) {
+  for (size_t j = 0; j < evs.size(); ++j)
+    if (evs[j].station == station && evs[j].arrival <= k && k < evs[j].departure) return static_cast<int>(j);
+  return -1;
+}
+
+// One uninterrupted day, shared by the tests below.
+const fs::path& Uninterrupted() {
+  static const fs::path dir = [] {
+    const fs::path d = Scratch("day_uninterrupted");
+    const ShellRun r = Shell(DayCommand(d, 7881));
+    EXPECT_EQ(r.code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+TEST(RunDay, EveryCommittedSlotObeysTheChargerAndTheStay) {
+  const std::vector<Ev> evs = ReadScenario(Scenario());
+  int charging_slots = 0;
+  for (int i = 0; i < kStations; ++i) {
+    const nlohmann::json st = ReadJson(Uninterrupted() / "state" / ("station_" + std::to_string(i) + ".json"));
+    ASSERT_EQ(st["committed"].size(), static_cast<size_t>(kTo - kFrom + 1)) << "station " << i;
+    for (const auto& [key, c] : st["committed"].items()) {
+      const int64_t k = std::stoll(key);
+      const int j = PluggedAt(evs, i, k);
+      const double p = c["power_kw"].get<double>(), e = c["energy_kwh"].get<double>();
+      EXPECT_EQ(c["session"].get<int>(), j) << "station " << i << " slot " << k;
+      EXPECT_EQ(c["source"].get<std::string>(), "plan");
+      EXPECT_GE(p, 0.0);
+      if (j < 0) {
+        EXPECT_EQ(p, 0.0) << "charging while unplugged: station " << i << " slot " << k;
+        continue;
+      }
+      EXPECT_LE(p, std::min(11.0, evs[j].max_power_kw) + 1e-12) << "station " << i << " slot " << k;
+      EXPECT_NEAR(e, 0.95 * 0.25 * p, 1e-12);
+      charging_slots += p > 0.1 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(charging_slots, 5) << "a day that charges (almost) nothing tests nothing";
+}
+
+TEST(RunDay, EnergyAccountingClosesForDepartedEvs) {
+  const std::vector<Ev> evs = ReadScenario(Scenario());
+  std::vector<double> got(evs.size(), 0.0);
+  for (int i = 0; i < kStations; ++i) {
+    const nlohmann::json st = ReadJson(Uninterrupted() / "state" / ("station_" + std::to_string(i) + ".json"));
+    for (const auto& [key, c] : st["committed"].items())
+      if (c["session"].get<int>() >= 0) got[c["session"].get<int>()] += c["energy_kwh"].get<double>();
+  }
+  double requested = 0.0, delivered = 0.0;
+  for (size_t j = 0; j < evs.size(); ++j) {
+    EXPECT_LE(got[j], evs[j].energy_kwh + 1e-9) << "session " << j << " got more than it asked for";
+    if (evs[j].departure > kFrom && evs[j].arrival <= kTo && evs[j].departure <= kTo + 1) {
+      requested += evs[j].energy_kwh;
+      delivered += got[j];
+    }
+  }
+  ASSERT_GT(requested, 0.0);
+  const nlohmann::json s = ReadJson(Uninterrupted() / "summary.json");
+  EXPECT_NEAR(s["energy_requested_kwh"].get<double>(), requested, 1e-9);
+  EXPECT_NEAR(s["energy_delivered_kwh"].get<double>(), delivered, 1e-9);
+  EXPECT_NEAR(s["energy_delivered_kwh"].get<double>() + s["unmet_energy_kwh"].get<double>(), requested, 1e-9);
+  EXPECT_EQ(s["horizons"].get<int>(), kTo - kFrom + 1);
+  EXPECT_EQ(s["horizons_committed"].get<int>(), kTo - kFrom + 1);
+  // The offline optimum is a lower bound of the fleet's day cost.
+  EXPECT_GE(s["cost_ratio_vs_offline"].get<double>(), 1.0 - 1e-6);
+}
+
+TEST(RunDay, EveryCommittedPlanBalances) {
+  for (int k = kFrom; k <= kTo; ++k) {
+    const nlohmann::json plan = ReadJson(Uninterrupted() / "horizons" / std::to_string(k) / "plan.json");
+    EXPECT_TRUE(plan["committed"].get<bool>()) << "horizon " << k;
+    const auto& P = plan["available_kw"];
+    double worst = 0.0, scale = 1.0;
+    for (size_t t = 0; t < P.size(); ++t) {
+      double sum = plan["s_kw"][t].get<double>();
+      for (const auto& row : plan["x_kw"]) sum += row[t].get<double>();
+      worst = std::max(worst, std::fabs(sum - P[t].get<double>()));
+      scale = std::max(scale, std::fabs(P[t].get<double>()));
+    }
+    EXPECT_LE(worst / scale, 1e-9) << "horizon " << k;
+  }
+}
+
+TEST(RunDay, KilledMidHorizonAndRestartedEndsAsTheUninterruptedDay) {
+  const fs::path dir = Scratch("day_killed");
+  const std::string cmd = DayCommand(dir, 7882);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setsid();  // its own process group: the kill takes the driver and the whole fleet
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill as soon as horizon kFrom + 5 has a station done and the rest may still be running.
+  const int victim = kFrom + 5;
+  const fs::path mark = dir / "horizons" / std::to_string(victim) / "station_0.json";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!fs::exists(mark) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(mark));
+  kill(-pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  const nlohmann::json progress = ReadJson(dir / "state" / "day.json");
+  EXPECT_EQ(progress["next_slot"].get<int>(), victim) << "the kill was meant to land inside horizon " << victim;
+
+  const ShellRun rerun = Shell(cmd);
+  ASSERT_EQ(rerun.code, 0) << rerun.output;
+  for (int i = 0; i < kStations; ++i) {
+    const std::string name = "station_" + std::to_string(i) + ".json";
+    const nlohmann::json a = ReadJson(Uninterrupted() / "state" / name), b = ReadJson(dir / "state" / name);
+    ASSERT_EQ(a["committed"].size(), b["committed"].size()) << name;
+    for (const auto& [k, c] : a["committed"].items()) {
+      EXPECT_EQ(c["session"], b["committed"][k]["session"]) << name << " slot " << k;
+      EXPECT_NEAR(c["power_kw"].get<double>(), b["committed"][k]["power_kw"].get<double>(), 1e-9) << name << " slot " << k;
+      EXPECT_NEAR(c["energy_kwh"].get<double>(), b["committed"][k]["energy_kwh"].get<double>(), 1e-9) << name;
+    }
+  }
+  const nlohmann::json sa = ReadJson(Uninterrupted() / "summary.json"), sb = ReadJson(dir / "summary.json");
+  for (const char* key : {"energy_delivered_kwh", "unmet_energy_kwh", "energy_cost_eur", "day_cost_eur", "peak_kw"})
+    EXPECT_NEAR(sa[key].get<double>(), sb[key].get<double>(), 1e-9) << key;
+}
+
+TEST(RunDay, RefusesAStateDirectoryOfAnotherDay) {
+  const fs::path dir = Scratch("day_other");
+  fs::create_directories(dir / "state");
+  std::ofstream(dir / "state" / "day.json") << R"({"config": "/elsewhere.yaml", "sets": [], "from_slot": 0, "to_slot": 3,
+                                                 "next_slot": 1, "horizons": {}})";
+  const ShellRun r = Shell(DayCommand(dir, 7883));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("belongs to another day"), std::string::npos) << r.output;
+}
+
+TEST(PevDay, ACorruptStationStateIsBadInputNamingTheFile) {
+  const fs::path dir = Scratch("day_corrupt");
+  fs::create_directories(dir / "state");
+  std::ofstream(dir / "state" / "station_2.json") << "{\"station\": 2, \"committed\": {\"70\": {\"sess";
+  const ShellRun r = Shell(BinDir() + "/pev-day --config " + SourceDir() + "/config/fleet.yaml --from 68 --to 70" +
+                           " --state " + (dir / "state").string() + " --out " + (dir / "out").string() +
+                           " --set fleet.stations=8 --set fleet.sessions_file=" + Scenario().string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("station_2.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+}  // namespace
+}  // namespace pevsched::fleet_test
