@@ -55,7 +55,7 @@ endif()
 # Serial: two 42-process fleets at once on two cores would time each other out.
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
 if(PEV_FLEET_TESTS)
-  pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_transport nlohmann_json::nlohmann_json
+  pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_fleet pevsched_transport nlohmann_json::nlohmann_json
            DEPENDS pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
 

@@ -100,13 +100,13 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   StationState state = LoadStationState(args.state_dir, self);
   const bool committed = code == ServiceExit::kOk;
   const int64_t k = h.horizon_id;
-  const double planned = committed ? inbox.Plan()->x[self][0] : state.plan.PowerAt(k);
+  const double planned = committed ? inbox.Plan()->x[self][0] : state.PlanBefore(k).PowerAt(k);
   const int session = SessionPluggedAt(fp.sessions, self, k);
   const AppliedCharge applied =
       ApplyCharge(session >= 0 ? &fp.sessions[session] : nullptr, fp.station_specs[self], k, planned,
                   session >= 0 ? fp.state.delivered_kwh[session] : 0.0);
   state.committed[k] = {session, applied.power_kw, applied.energy_kwh, committed ? "plan" : "fallback"};
-  if (committed && k >= state.plan.horizon) state.plan = {k, inbox.Plan()->x[self]};
+  if (committed) state.CommitPlan(k, inbox.Plan()->x[self]);
   SaveStationState(args.state_dir, state);
   stats["planned_kw"] = planned;
   stats["committed_kw"] = applied.power_kw;

@@ -55,12 +55,13 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::string& state_dir) {
   FleetInputs in = LoadFleetInputs(LoadFleetConfig(config_path, overrides));
   if (k < 0) k = in.config.horizon;  // the config's default horizon
-  // Energy already delivered to each session, from every station's committed slots before k.
+  // Energy delivered to each session and every station's plan row, from the state files, before k.
   FleetState state;
   state.next_slot = k;
   state.delivered_kwh.assign(in.sessions.size(), 0.0);
   for (int i = 0; i < in.config.stations; ++i) {
     const StationState s = LoadStationState(state_dir, i);
+    state.plan_before.push_back(s.PlanBefore(k));
     for (size_t j = 0; j < in.sessions.size(); ++j)
       state.delivered_kwh[j] += s.DeliveredBefore(static_cast<int>(j), k);
   }

@@ -18,9 +18,18 @@ double StationState::DeliveredBefore(int session, int64_t k) const {
   return sum;
 }
 
-double PlanInForce::PowerAt(int64_t k) const {
-  if (horizon < 0 || k < horizon || k - horizon >= static_cast<int64_t>(x_kw.size())) return 0.0;
-  return x_kw[static_cast<size_t>(k - horizon)];
+PlanRow StationState::PlanBefore(int64_t k) const {
+  auto it = plans.lower_bound(k);
+  if (it == plans.begin()) return {};
+  --it;
+  return {it->first, it->second};
+}
+
+void StationState::CommitPlan(int64_t k, std::vector<double> x_kw) {
+  plans[k] = std::move(x_kw);
+  const PlanRow before = PlanBefore(k);
+  for (auto it = plans.begin(); it != plans.end();)
+    it = (it->first != k && it->first != before.horizon) ? plans.erase(it) : std::next(it);
 }
 
 std::string StationStatePath(const std::string& dir, int station) {
@@ -40,10 +49,8 @@ StationState LoadStationState(const std::string& dir, int station) {
     for (const auto& [k, c] : j.at("committed").items())
       state.committed[std::stoll(k)] = {c.at("session").get<int>(), c.at("power_kw").get<double>(),
                                         c.at("energy_kwh").get<double>(), c.value("source", "plan")};
-    if (j.contains("plan")) {
-      state.plan.horizon = j["plan"].at("horizon").get<int64_t>();
-      state.plan.x_kw = j["plan"].at("x_kw").get<std::vector<double>>();
-    }
+    if (j.contains("plans"))
+      for (const auto& [k, x] : j["plans"].items()) state.plans[std::stoll(k)] = x.get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError(path, 0, "", std::string("corrupt station state: ") + e.what());
   } catch (const std::logic_error& e) {  // std::stoll on a horizon key that is not a number
@@ -58,7 +65,9 @@ void SaveStationState(const std::string& dir, const StationState& state) {
     committed[std::to_string(k)] = {{"session", c.session}, {"power_kw", c.power_kw},
                                     {"energy_kwh", c.energy_kwh}, {"source", c.source}};
   nlohmann::json j = {{"station", state.station}, {"committed", committed}};
-  if (state.plan.horizon >= 0) j["plan"] = {{"horizon", state.plan.horizon}, {"x_kw", state.plan.x_kw}};
+  nlohmann::json plans = nlohmann::json::object();
+  for (const auto& [k, x] : state.plans) plans[std::to_string(k)] = x;
+  j["plans"] = plans;
   std::filesystem::create_directories(dir);
   WriteFileAtomic(StationStatePath(dir, state.station), j.dump(1) + "\n");
 }

@@ -1,12 +1,15 @@
 #pragma once
 // A station's MPC state between horizons: for each horizon k, what its session received in
-// slot k, and the last committed plan (the plan in force when a later horizon fails). Keyed by
+// slot k, and its rows of the last committed plans (warm start, and the plan in force when a
+// later horizon commits nothing). Keyed by
 // k, so rerunning horizon k replaces its entry instead of adding to it: no energy is ever
 // applied twice. Written atomically (temp file, fsync, rename).
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "pev/fleet_horizon.hpp"
 
 namespace pevsched {
 
@@ -19,19 +22,19 @@ struct CommittedSlot {
   std::string source = "plan";
 };
 
-// The station's row of the last committed plan: x_i over [horizon, horizon + T).
-struct PlanInForce {
-  int64_t horizon = -1;  // -1: none yet
-  std::vector<double> x_kw;
 
-  // The plan's power for absolute slot k; 0 outside it.
-  double PowerAt(int64_t k) const;
-};
 
 struct StationState {
   int station = 0;
   std::map<int64_t, CommittedSlot> committed;  // by horizon k
-  PlanInForce plan;
+  // The station's rows of the last two committed plans, by horizon: the newest before k is
+  // horizon k's warm start and its fallback, also while k itself is being rerun.
+  std::map<int64_t, std::vector<double>> plans;
+
+  // The newest plan committed before k (horizon -1 if none).
+  PlanRow PlanBefore(int64_t k) const;
+  // Records horizon k's committed plan and forgets all but the newest one before it.
+  void CommitPlan(int64_t k, std::vector<double> x_kw);
 
   // Energy the session received in horizons before k.
   double DeliveredBefore(int session, int64_t k) const;

@@ -105,8 +105,18 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   }
   if (!p.IsValid(error)) return false;
 
+  // x0: each station's row of the last plan committed before k, shifted to k and zero where it
+  // takes no part (warm start), or x = 0; the grid agent holds the rest, s = P - sum x, so the
+  // start balances exactly whatever the plans were.
   out.x0 = AgentMatrix::Zero(n + 1, T);
-  out.x0.row(n) = p.b.transpose();
+  if (config.warm_start && !state.plan_before.empty()) {
+    if (state.plan_before.size() != static_cast<size_t>(n))
+      return Fail(error, fmt::format("fleet state has {} plan rows for {} stations", state.plan_before.size(), n));
+    for (int i = 0; i < n; ++i)
+      for (int t = 0; t < T; ++t)
+        if (p.IsActive(i, t)) out.x0(i, t) = state.plan_before[i].PowerAt(k + t);
+  }
+  for (int t = 0; t < T; ++t) out.x0(n, t) = p.b[t] - out.x0.col(t).head(n).sum();
 
   GraphOptions graph = config.graph;
   graph.nodes = n;

@@ -12,8 +12,10 @@
 //   (receding horizon). p_max_kw = min(charger, every counted EV's AC limit), so no plan drives
 //   an EV above its limit.
 //   Price: the station's tariff at slots k..k+T-1. b(t) = P(k+t), a_i = 1.
-//   x0: s = P, x = 0 (feasible). Graph: `network` among the stations (seeded, Erdős–Rényi
-//   redrawn until connected) plus AddHub for the grid agent, identical for every k.
+//   x0: with fleet.warm_start and a plan committed before k, each station's row of it shifted
+//   to k (zero where the station takes no part), else x = 0; s = P - sum x (feasible).
+//   Graph: `network` among the stations (seeded, Erdős–Rényi redrawn until connected) plus
+//   AddHub for the grid agent, identical for every k.
 //   Noise seed: the configured one mixed with k, so horizons draw independent noise.
 #include <cstdint>
 #include <string>

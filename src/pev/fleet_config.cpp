@@ -64,6 +64,7 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->clock = ScenarioClock(start);
   c->seed = static_cast<uint64_t>(n.Int("seed", static_cast<int64_t>(c->seed)));
   c->sessions_file = Resolve(base, n.String("sessions_file", ""));
+  c->warm_start = n.Bool("warm_start", c->warm_start);
   n.RejectUnknownKeys();
 }
 

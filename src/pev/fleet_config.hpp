@@ -38,6 +38,7 @@ struct FleetConfig {
   ScenarioClock clock;            // fleet.start: local time of absolute slot 0
   uint64_t seed = 1;              // master seed: graph, noise and sampling seeds derive from it
   std::string sessions_file;      // resolved path; empty = sample from `sessions:` on load
+  bool warm_start = true;         // start horizon k from the last committed plan, shifted
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory
   // station: (a number or a list cycled over the stations)

@@ -33,10 +33,24 @@ struct StationSpec {
   double energy_weight = 1.0;  // w_i of the unmet-energy term (per kWh^2)
 };
 
-// What the MPC has done so far: energy delivered per session (index into sessions).
+// A station's row of a committed plan: x_i over [horizon, horizon + T).
+struct PlanRow {
+  int64_t horizon = -1;  // -1: none
+  std::vector<double> x_kw;
+
+  // The plan's power for absolute slot k; 0 outside it.
+  double PowerAt(int64_t k) const {
+    if (horizon < 0 || k < horizon || k - horizon >= static_cast<int64_t>(x_kw.size())) return 0.0;
+    return x_kw[static_cast<size_t>(k - horizon)];
+  }
+};
+
+// What the MPC has done before slot k: energy delivered per session (index into sessions), and
+// each station's row of the last plan committed before k (the warm start; empty: none).
 struct FleetState {
   int64_t next_slot = 0;  // the first slot not yet committed
   std::vector<double> delivered_kwh;
+  std::vector<PlanRow> plan_before;  // per station, or empty
 };
 
 // Everything needed to run one horizon, identical in the simulator and in the fleet.

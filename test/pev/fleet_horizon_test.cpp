@@ -48,6 +48,37 @@ TEST(HorizonBuilder, MasksExactlyThePluggedSlots) {
   }
 }
 
+TEST(HorizonBuilder, WarmStartsFromThePreviousPlanShiftedAndStillBalances) {
+  const int64_t k = 64;
+  const FleetHorizon cold = Build(k);
+  const int n = cold.stations, T = cold.problem.slots;
+  // Every station's row of a plan committed at k - 1 (distinct values per slot), one at k - 3.
+  FleetState state;
+  for (int i = 0; i < n; ++i) {
+    PlanRow row;
+    row.horizon = i % 2 ? k - 1 : k - 3;
+    for (int t = 0; t < T; ++t) row.x_kw.push_back(1.0 + 0.01 * i + 0.001 * t);
+    state.plan_before.push_back(row);
+  }
+  const FleetHorizon warm = Build(k, state);
+  int shifted = 0;
+  for (int i = 0; i < n; ++i)
+    for (int t = 0; t < T; ++t) {
+      const int64_t src = k + t - state.plan_before[i].horizon;  // the plan's own slot index
+      const double expected = !warm.problem.IsActive(i, t) || src >= T ? 0.0 : state.plan_before[i].x_kw[src];
+      EXPECT_EQ(warm.x0(i, t), expected) << "station " << i << " slot " << t;
+      shifted += expected != 0.0;
+    }
+  EXPECT_GT(shifted, 0);
+  EXPECT_LE(BalanceErrorAbs(warm.problem, warm.x0), 1e-12);
+  // The warm start changes x0 only: the problem is the cold one.
+  EXPECT_EQ(warm.problem.b, cold.problem.b);
+  EXPECT_EQ(warm.problem.active, cold.problem.active);
+  // fleet.warm_start = false ignores the plans.
+  const FleetInputs off = LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(), {"fleet.warm_start=false"}));
+  EXPECT_EQ(BuildFleetHorizon(off.config, off.data, off.sessions, state, k).x0, cold.x0);
+}
+
 TEST(HorizonBuilder, StartsBalancedWithTheGridHoldingP) {
   const FleetInputs& in = Inputs();
   const FleetHorizon h = Build(64);

@@ -1,0 +1,60 @@
+// Station state files: the plans kept for the warm start and the fallback, and the round trip.
+#include "fleet/station_state.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/config_error.hpp"
+#include "fleet_harness.hpp"
+
+namespace pevsched::fleet_test {
+namespace {
+
+TEST(StationState, KeepsTheNewestPlanBeforeKWhileKIsRerun) {
+  StationState s;
+  s.CommitPlan(10, {1, 2, 3});
+  s.CommitPlan(11, {4, 5, 6});
+  s.CommitPlan(12, {7, 8, 9});
+  EXPECT_EQ(s.plans.size(), 2u);  // 11 and 12: older plans can no longer matter
+  EXPECT_EQ(s.PlanBefore(12).horizon, 11);
+  EXPECT_EQ(s.PlanBefore(12).PowerAt(12), 5.0);
+  EXPECT_EQ(s.PlanBefore(13).horizon, 12);
+  EXPECT_EQ(s.PlanBefore(11).horizon, -1);  // forgotten
+  // Rerunning 12 (after a crash mid-horizon) still starts from 11's plan.
+  s.CommitPlan(12, {7, 8, 9});
+  EXPECT_EQ(s.PlanBefore(12).horizon, 11);
+  EXPECT_EQ(s.PlanBefore(12).PowerAt(14), 0.0);  // beyond the plan
+}
+
+TEST(StationState, RoundTripsThroughItsFile) {
+  const fs::path dir = Scratch("station_state");
+  StationState s;
+  s.station = 3;
+  s.committed[7] = {2, 3.5, 0.83125, "plan"};
+  s.committed[8] = {2, 1.25, 0.296875, "fallback"};
+  s.CommitPlan(7, {3.5, 1.25, 0.1});
+  SaveStationState(dir.string(), s);
+  const StationState r = LoadStationState(dir.string(), 3);
+  ASSERT_EQ(r.committed.size(), 2u);
+  EXPECT_EQ(r.committed.at(8).source, "fallback");
+  EXPECT_EQ(r.committed.at(7).power_kw, 3.5);
+  EXPECT_EQ(r.plans, s.plans);
+  EXPECT_NEAR(r.DeliveredBefore(2, 9), 0.83125 + 0.296875, 1e-15);
+  EXPECT_EQ(r.DeliveredBefore(2, 8), 0.83125);
+}
+
+TEST(StationState, ACorruptFileIsBadInputNamingIt) {
+  const fs::path dir = Scratch("station_state_bad");
+  std::ofstream(dir / "station_1.json") << R"({"station": 1, "committed": {"x7": {"session": 0, "power_kw": 1, "energy_kwh": 1}}})";
+  try {
+    LoadStationState(dir.string(), 1);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("station_1.json"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pevsched::fleet_test
