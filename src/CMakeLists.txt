@@ -29,7 +29,7 @@ target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pev
 # config and the horizon builder (pure maths apart from the loaders).
 file(GLOB PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
 add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
-target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config nlohmann_json::nlohmann_json
+target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
 target_link_libraries(pevsched_sim PUBLIC pevsched_pev)

@@ -14,7 +14,7 @@
 #include "fleet/negotiation_agent.hpp"
 #include "fleet/problem_messages.hpp"
 #include "fleet/service_cli.hpp"
-#include "fleet/station_state.hpp"
+#include "pev/station_state.hpp"
 #include "pev/charging.hpp"
 #include "transport/lcm_bus.hpp"
 

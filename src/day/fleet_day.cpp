@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "config/config_error.hpp"
-#include "fleet/station_state.hpp"
+#include "pev/station_state.hpp"
 #include "pev/charging.hpp"
 
 namespace pevsched {

@@ -1,5 +1,5 @@
 #pragma once
-// The fleet's day as the station state files recorded it (fleet/station_state.hpp): slot k of
+// The fleet's day as the station state files recorded it (pev/station_state.hpp): slot k of
 // each station is whatever its pev-station applied for horizon k.
 #include <cstdint>
 #include <string>

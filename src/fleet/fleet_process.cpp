@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/config_error.hpp"
-#include "fleet/station_state.hpp"
+#include "pev/station_state.hpp"
 #include "io/output_dir.hpp"
 #include "pev/fleet_builder.hpp"
 #include "pev/fleet_config.hpp"
@@ -55,16 +55,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::string& state_dir) {
   FleetInputs in = LoadFleetInputs(LoadFleetConfig(config_path, overrides));
   if (k < 0) k = in.config.horizon;  // the config's default horizon
-  // Energy delivered to each session and every station's plan row, from the state files, before k.
-  FleetState state;
-  state.next_slot = k;
-  state.delivered_kwh.assign(in.sessions.size(), 0.0);
-  for (int i = 0; i < in.config.stations; ++i) {
-    const StationState s = LoadStationState(state_dir, i);
-    state.plan_before.push_back(s.PlanBefore(k));
-    for (size_t j = 0; j < in.sessions.size(); ++j)
-      state.delivered_kwh[j] += s.DeliveredBefore(static_cast<int>(j), k);
-  }
+  FleetState state = LoadFleetState(state_dir, in.config.stations, in.sessions.size(), k);
   FleetProcess fp;
   std::string error;
   if (!BuildFleetHorizon(in.config, in.data, in.sessions, state, k, &fp.horizon, &error))

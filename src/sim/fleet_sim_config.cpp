@@ -2,18 +2,22 @@
 
 #include "pev/fleet_builder.hpp"
 #include "pev/fleet_config.hpp"
+#include "pev/station_state.hpp"
 
 namespace pevsched {
 
 bool IsFleetConfig(const ConfigNode& root) { return root.Has("fleet"); }
 
-SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file) {
+SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file, const std::string& state_dir) {
   const FleetConfig fleet = ReadFleetConfig(root, file);
   const FleetInputs inputs = LoadFleetInputs(fleet);
   FleetHorizon horizon;
   std::string error;
-  // pev-sim has no MPC state: nothing has been delivered before slot k.
-  if (!BuildFleetHorizon(fleet, inputs.data, inputs.sessions, FleetState{}, fleet.horizon, &horizon, &error))
+  // Without a state directory nothing has been delivered before slot k and nothing was planned.
+  const FleetState state = state_dir.empty()
+                               ? FleetState{}
+                               : LoadFleetState(state_dir, fleet.stations, inputs.sessions.size(), fleet.horizon);
+  if (!BuildFleetHorizon(fleet, inputs.data, inputs.sessions, state, fleet.horizon, &horizon, &error))
     throw ConfigError(file, 0, "fleet", "a horizon that can be built: " + error);
 
   SimConfig c;

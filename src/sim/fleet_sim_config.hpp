@@ -14,7 +14,8 @@ bool IsFleetConfig(const ConfigNode& root);
 
 // Reads the fleet config, loads its data and sessions and builds the horizon. `file` is the
 // config's path (hashed, and the base of its relative paths). Throws ConfigError, also when the
-// horizon cannot be built from it.
-SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file);
+// horizon cannot be built from it. With `state_dir`, the horizon is built from the fleet's state
+// there (energy delivered before k, warm start), exactly as pev-station and pev-grid build it.
+SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file, const std::string& state_dir = "");
 
 }  // namespace pevsched

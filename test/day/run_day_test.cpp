@@ -21,6 +21,8 @@ namespace pevsched::fleet_test {
 namespace {
 
 constexpr int kStations = 8, kFrom = 68, kTo = 79;  // 17:00 to 20:00 on the default fleet's Monday
+constexpr int kIterations = 300;
+const std::string kDaySets = " --set termination.max_iterations=" + std::to_string(kIterations) + " --set dynamics.dt=0.01";
 
 struct Ev {
   int station;
@@ -60,9 +62,9 @@ std::string DayCommand(const fs::path& out, int port) {
   return "PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
          "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
          out.string() + " --port " + std::to_string(port) +
-         " --round-timeout-ms 20000 --timeout-s 120 --no-plots --keep-logs none" +
+         " --round-timeout-ms 20000 --timeout-s 120 --no-plots --keep-logs all" +
          " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
-         " --set termination.max_iterations=300 --set dynamics.dt=0.01";
+         kDaySets;
 }
 
 int PluggedAt(const std::vector<Ev>& evs, int station, int64_t k) {
@@ -186,6 +188,35 @@ TEST(RunDay, KilledMidHorizonAndRestartedEndsAsTheUninterruptedDay) {
   const nlohmann::json sa = ReadJson(Uninterrupted() / "summary.json"), sb = ReadJson(dir / "summary.json");
   for (const char* key : {"energy_delivered_kwh", "unmet_energy_kwh", "energy_cost_eur", "day_cost_eur", "peak_kw"})
     EXPECT_NEAR(sa[key].get<double>(), sb[key].get<double>(), 1e-9) << key;
+}
+
+// The day's last horizon starts warm from the plan before it; pev-sim, given the day's state
+// directory, builds the same horizon and runs the same trajectory as the fleet did.
+TEST(RunDay, AWarmStartedHorizonOfTheDayEqualsTheSimulatorOnItsState) {
+  const fs::path sim = Scratch("day_sim");
+  const ShellRun r = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " + sim.string() +
+                           " --no-plots --state " + (Uninterrupted() / "state").string() + " --set fleet.horizon=" +
+                           std::to_string(kTo) + " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" +
+                           Scenario().string() + kDaySets);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path log = Uninterrupted() / "horizons" / std::to_string(kTo) / ("horizon_" + std::to_string(kTo) + ".lcmlog");
+  const auto gradients = GradientsInLog(log);
+  const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, kStations + 1);
+  const SimTrajectory traj = ReadSim(sim);
+  ASSERT_EQ(fleet_cost.size(), static_cast<size_t>(kIterations + 1));
+  double worst_cost = 0.0, worst_state = 0.0;
+  for (const auto& [k, f] : fleet_cost) {
+    ASSERT_TRUE(traj.cost.count(k)) << k;
+    worst_cost = std::max(worst_cost, std::fabs(f - traj.cost.at(k)) / std::fabs(traj.cost.at(k)));
+    for (int i = 0; i <= kStations; ++i)
+      worst_state = std::max(worst_state, std::fabs(gradients.at({k, i}).x[0] - traj.states.at(k)[i]));
+  }
+  EXPECT_LE(worst_cost, 1e-9);
+  EXPECT_LE(worst_state, 1e-9);
+  // The start was warm: some station began the horizon at the previous plan's power, not 0.
+  double start = 0.0;
+  for (int i = 0; i < kStations; ++i) start = std::max(start, std::fabs(traj.states.at(0)[i]));
+  EXPECT_GT(start, 0.1);
 }
 
 TEST(RunDay, RefusesAStateDirectoryOfAnotherDay) {

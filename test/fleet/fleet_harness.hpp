@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,49 @@ inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::p
     out.emplace(std::make_pair(g.header.iteration, g.header.sender_id), g);
   }
   return out;
+}
+
+// Per-iteration F(x_k) of the fleet, summed from the f every agent reported in gradient(k).
+inline std::map<int, double> FleetCostByIteration(const std::map<std::pair<int, int>, pev::gradient_t>& g,
+                                           int agents) {
+  std::map<int, std::pair<int, double>> acc;
+  for (const auto& [key, msg] : g) {
+    acc[key.first].first += 1;
+    acc[key.first].second += msg.f;
+  }
+  std::map<int, double> out;
+  for (const auto& [k, v] : acc)
+    if (v.first == agents) out[k] = v.second;
+  return out;
+}
+
+struct SimTrajectory {
+  std::map<int, double> cost;
+  std::map<int, std::vector<double>> states;  // slot 0 per agent
+};
+
+inline SimTrajectory ReadSim(const fs::path& dir) {
+  SimTrajectory s;
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    s.cost[std::stoi(f[2])] = std::stod(f[9]);
+  }
+  std::ifstream states(dir / "states.csv");
+  std::getline(states, line);
+  while (std::getline(states, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    std::vector<double> x;
+    for (size_t k = 2; k < f.size(); ++k) x.push_back(std::stod(f[k]));
+    s.states[std::stoi(f[1])] = x;
+  }
+  return s;
 }
 
 }  // namespace pevsched::fleet_test

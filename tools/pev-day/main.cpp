@@ -65,17 +65,22 @@ int Report(const Args& a) {
   const double f_star = offline.solution.f_star;
   const FleetConfig& c = in.config;
   nlohmann::json summary = KpisJson(c, ComputeDayKpis(in, day, fleet.schedule), f_star);
-  const nlohmann::json progress = ReadProgress(a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress);
+  const std::string progress_path = a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress;
+  const nlohmann::json progress = ReadProgress(progress_path);
   double horizons_wall = 0.0;
   int committed = 0, horizons = 0;
-  if (progress.contains("horizons"))
-    for (const auto& [k, h] : progress["horizons"].items()) {
-      const int64_t slot = std::stoll(k);
-      if (slot < a.k0 || slot > a.k1) continue;
-      ++horizons;
-      committed += h.value("committed", false) ? 1 : 0;
-      horizons_wall += h.value("wall_s", 0.0);
-    }
+  try {
+    if (progress.contains("horizons"))
+      for (const auto& [k, h] : progress.at("horizons").items()) {
+        const int64_t slot = std::stoll(k);
+        if (slot < a.k0 || slot > a.k1) continue;
+        ++horizons;
+        committed += h.value("committed", false) ? 1 : 0;
+        horizons_wall += h.value("wall_s", 0.0);
+      }
+  } catch (const std::exception& e) {  // a key that is no slot, a field of the wrong type
+    throw ConfigError(progress_path, 0, "horizons", std::string("slot keys with {committed, wall_s}: ") + e.what());
+  }
   summary["from_slot"] = a.k0;
   summary["to_slot"] = a.k1;
   summary["from_local_time"] = FormatLocalTime(c.clock.At(a.k0));

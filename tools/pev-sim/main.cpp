@@ -60,7 +60,7 @@ int RunPlots(const std::string& dir) {
 int main(int argc, char** argv) {
   CLI::App app{"pev-sim: run resource-allocation dynamics on one instance, all agents in one "
                "process, against Ipopt's centralised optimum"};
-  std::string config_path, out_dir;
+  std::string config_path, out_dir, state_dir;
   std::vector<std::string> overrides, sweeps;
   bool no_plots = false;
   app.add_option("--config", config_path, "YAML config (default: the embedded paper Fig. 1)")
@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
                  "sweep a run key over values: key=v1,v2,... (repeatable; the cartesian product "
                  "of all sweeps expands every run)");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  app.add_option("--state", state_dir,
+                 "fleet config only: build the horizon from this MPC state directory (tools/run_day.sh's OUT/state)")
+      ->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -86,9 +89,11 @@ int main(int argc, char** argv) {
                                           "<embedded config/paper_fig1.yaml>", overrides)
             : pevsched::ConfigNode::Load(config_path, overrides);
     pevsched::ExpandSweeps(root, sweeps);
+    if (!state_dir.empty() && (config_path.empty() || !pevsched::IsFleetConfig(root)))
+      throw pevsched::ConfigError("--state", 0, "--state", "a fleet config (--config with a fleet: section)");
     // A fleet config (config/fleet.yaml) runs its PEV horizon fleet.horizon.
     config = !config_path.empty() && pevsched::IsFleetConfig(root)
-                 ? pevsched::ReadFleetSimConfig(root, config_path)
+                 ? pevsched::ReadFleetSimConfig(root, config_path, state_dir)
                  : pevsched::ReadSimConfig(root);
   } catch (const pevsched::ConfigError& e) {
     std::cerr << "pev-sim: " << e.what() << "\n";

@@ -1,5 +1,5 @@
 // Station state files: the plans kept for the warm start and the fallback, and the round trip.
-#include "fleet/station_state.hpp"
+#include "pev/station_state.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,10 @@
 #include <fstream>
 
 #include "config/config_error.hpp"
-#include "fleet_harness.hpp"
+#include "pev_test_util.hpp"
 
-namespace pevsched::fleet_test {
+namespace pevsched {
+namespace fs = std::filesystem;
 namespace {
 
 TEST(StationState, KeepsTheNewestPlanBeforeKWhileKIsRerun) {
@@ -29,7 +30,7 @@ TEST(StationState, KeepsTheNewestPlanBeforeKWhileKIsRerun) {
 }
 
 TEST(StationState, RoundTripsThroughItsFile) {
-  const fs::path dir = Scratch("station_state");
+  const fs::path dir = testing::TempDir("station_state");
   StationState s;
   s.station = 3;
   s.committed[7] = {2, 3.5, 0.83125, "plan"};
@@ -46,7 +47,7 @@ TEST(StationState, RoundTripsThroughItsFile) {
 }
 
 TEST(StationState, ACorruptFileIsBadInputNamingIt) {
-  const fs::path dir = Scratch("station_state_bad");
+  const fs::path dir = testing::TempDir("station_state_bad");
   std::ofstream(dir / "station_1.json") << R"({"station": 1, "committed": {"x7": {"session": 0, "power_kw": 1, "energy_kwh": 1}}})";
   try {
     LoadStationState(dir.string(), 1);
@@ -57,4 +58,4 @@ TEST(StationState, ACorruptFileIsBadInputNamingIt) {
 }
 
 }  // namespace
-}  // namespace pevsched::fleet_test
+}  // namespace pevsched

@@ -40,6 +40,11 @@ struct StationState {
   double DeliveredBefore(int session, int64_t k) const;
 };
 
+// The fleet's state before horizon k from every station's file in DIR: the energy each
+// session received in slots before k, and each station's newest plan before k. Throws
+// ConfigError on a corrupt file.
+FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions, int64_t k);
+
 // Loads DIR/station_<i>.json; a missing file is an empty state. Throws ConfigError (exit 2) on
 // a corrupt file, naming it.
 StationState LoadStationState(const std::string& dir, int station);

@@ -1,4 +1,4 @@
-#include "fleet/station_state.hpp"
+#include "pev/station_state.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -55,6 +55,19 @@ StationState LoadStationState(const std::string& dir, int station) {
     throw ConfigError(path, 0, "", std::string("corrupt station state: ") + e.what());
   } catch (const std::logic_error& e) {  // std::stoll on a horizon key that is not a number
     throw ConfigError(path, 0, "committed", std::string("horizon keys must be integers: ") + e.what());
+  }
+  return state;
+}
+
+FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions, int64_t k) {
+  FleetState state;
+  state.next_slot = k;
+  state.delivered_kwh.assign(sessions, 0.0);
+  for (int i = 0; i < stations; ++i) {
+    const StationState s = LoadStationState(dir, i);
+    state.plan_before.push_back(s.PlanBefore(k));
+    for (const auto& [slot, c] : s.committed)
+      if (slot < k && c.session >= 0 && static_cast<size_t>(c.session) < sessions) state.delivered_kwh[c.session] += c.energy_kwh;
   }
   return state;
 }
