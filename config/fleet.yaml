@@ -9,6 +9,11 @@ fleet:
   start: "2023-06-05T00:00"   # local time (Amsterdam) of absolute slot 0, a Monday
   seed: 7                     # master seed; graph, noise and sampling seeds derive from it
   sessions_file: data/default_sessions.csv   # written by tools/pev-scenario from `sessions:`
+  # A day (tools/run_day.sh) starts each horizon from the previous plan shifted by one slot. On
+  # the default day that start was already within 1e-3 of F* in 27 of 29 horizons, and the one
+  # with an arrival needed 578 iterations: 600 instead of 3000 for warm-started horizons.
+  warm_start: true
+  warm_max_iterations: 600
 
 data:
   dir: data

@@ -89,7 +89,7 @@ for name in ["grid", "benchmark"] + [f"station_{i}" for i in range(stations)]:
     for reason, n in s.get("messages_dropped", {}).items():
         if reason != "own_message": dropped[reason] = dropped.get(reason, 0) + n
 summary = {
-    "stations": stations, "exit_codes": codes,
+    "stations": stations, "exit_codes": codes, "warm_started": grid.get("warm_started"),
     "iterations": grid.get("iterations"), "termination": grid.get("termination"),
     "committed": grid.get("committed"), "reason": grid.get("reason"),
     "balance_error_max": grid.get("balance_error_max"), "f_final": grid.get("f_final"),

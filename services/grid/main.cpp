@@ -137,7 +137,7 @@ int Run(const Args& args, FleetProcess& fp) {
 
   const double f_final = TotalCost(h.problem, plan.x);
   nlohmann::json summary = {
-      {"horizon", h.horizon_id}, {"stations", n}, {"iterations", r.iterations},
+      {"horizon", h.horizon_id}, {"stations", n}, {"iterations", r.iterations}, {"warm_started", h.warm_started},
       {"termination", {{"criterion", r.criterion}, {"iteration", r.result_iteration},
                        {"time", static_cast<double>(r.result_iteration) * h.dynamics.dt}}},
       {"committed", plan.committed}, {"reason", plan.reason},

@@ -112,9 +112,11 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   if (config.warm_start && !state.plan_before.empty()) {
     if (state.plan_before.size() != static_cast<size_t>(n))
       return Fail(error, fmt::format("fleet state has {} plan rows for {} stations", state.plan_before.size(), n));
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+      out.warm_started |= state.plan_before[i].horizon >= 0;
       for (int t = 0; t < T; ++t)
         if (p.IsActive(i, t)) out.x0(i, t) = state.plan_before[i].PowerAt(k + t);
+    }
   }
   for (int t = 0; t < T; ++t) out.x0(n, t) = p.b[t] - out.x0.col(t).head(n).sum();
 
@@ -128,6 +130,10 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   out.noise.seed = Mix64(config.noise.seed ^ Mix64(static_cast<uint64_t>(k)));
   out.dynamics = config.dynamics;
   out.termination = config.termination;
+  // A warm start is usually within the noise floor of the optimum already: a shorter budget
+  // only has to absorb what changed (an arrival, a new slot at the end).
+  if (out.warm_started && config.warm_max_iterations > 0)
+    out.termination.max_iterations = std::min(out.termination.max_iterations, config.warm_max_iterations);
   out.seed = Mix64(config.seed ^ Mix64(static_cast<uint64_t>(k) + 0x5EEDULL));
   out.config_hash = config.config_hash;
   *h = std::move(out);

@@ -13,7 +13,8 @@
 //   an EV above its limit.
 //   Price: the station's tariff at slots k..k+T-1. b(t) = P(k+t), a_i = 1.
 //   x0: with fleet.warm_start and a plan committed before k, each station's row of it shifted
-//   to k (zero where the station takes no part), else x = 0; s = P - sum x (feasible).
+//   to k (zero where the station takes no part), else x = 0; s = P - sum x (feasible). A warm-
+//   started horizon's iteration budget is fleet.warm_max_iterations when that is set.
 //   Graph: `network` among the stations (seeded, Erdős–Rényi redrawn until connected) plus
 //   AddHub for the grid agent, identical for every k.
 //   Noise seed: the configured one mixed with k, so horizons draw independent noise.

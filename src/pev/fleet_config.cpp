@@ -65,6 +65,8 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->seed = static_cast<uint64_t>(n.Int("seed", static_cast<int64_t>(c->seed)));
   c->sessions_file = Resolve(base, n.String("sessions_file", ""));
   c->warm_start = n.Bool("warm_start", c->warm_start);
+  c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
+  if (c->warm_max_iterations < 0) n.Fail("warm_max_iterations", "expected an integer >= 0 (0: termination.max_iterations)");
   n.RejectUnknownKeys();
 }
 

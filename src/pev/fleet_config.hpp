@@ -39,6 +39,7 @@ struct FleetConfig {
   uint64_t seed = 1;              // master seed: graph, noise and sampling seeds derive from it
   std::string sessions_file;      // resolved path; empty = sample from `sessions:` on load
   bool warm_start = true;         // start horizon k from the last committed plan, shifted
+  int64_t warm_max_iterations = 0;  // iteration budget of a warm-started horizon; 0: termination's
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory
   // station: (a number or a list cycled over the stations)

@@ -60,6 +60,7 @@ struct FleetHorizon {
   int stations = 0;        // n; agent n is the grid agent
   Problem problem;         // n + 1 agents, T slots, b = P(t); inactive station slots masked
   AgentMatrix x0;          // feasible start: s = P, x = 0 (or warm start)
+  bool warm_started = false;  // x0 came from a plan committed before k
   Graph graph;             // stations + the grid hub, edges sorted (i, j), hub edges last
   EdgeSchedule schedule;
   NoiseOptions noise;

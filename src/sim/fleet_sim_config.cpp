@@ -25,7 +25,7 @@ SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file, co
   c.graph = fleet.graph;
   c.schedule = fleet.schedule;
   c.noise = horizon.noise;  // seeded per horizon
-  c.termination = fleet.termination;
+  c.termination = horizon.termination;  // a warm-started horizon may have a shorter budget
   c.runs = fleet.runs;
   if (c.runs.empty()) c.runs.push_back({fleet.dynamics, fleet.dynamics_label});
   c.output = fleet.output;

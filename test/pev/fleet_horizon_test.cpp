@@ -74,6 +74,13 @@ TEST(HorizonBuilder, WarmStartsFromThePreviousPlanShiftedAndStillBalances) {
   // The warm start changes x0 only: the problem is the cold one.
   EXPECT_EQ(warm.problem.b, cold.problem.b);
   EXPECT_EQ(warm.problem.active, cold.problem.active);
+  // A warm-started horizon takes the warm budget when one is set.
+  EXPECT_FALSE(cold.warm_started);
+  EXPECT_TRUE(warm.warm_started);
+  const FleetInputs budget = LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(), {"fleet.warm_max_iterations=123"}));
+  EXPECT_EQ(BuildFleetHorizon(budget.config, budget.data, budget.sessions, state, k).termination.max_iterations, 123);
+  EXPECT_EQ(BuildFleetHorizon(budget.config, budget.data, budget.sessions, FleetState{}, k).termination.max_iterations,
+            budget.config.termination.max_iterations);
   // fleet.warm_start = false ignores the plans.
   const FleetInputs off = LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(), {"fleet.warm_start=false"}));
   EXPECT_EQ(BuildFleetHorizon(off.config, off.data, off.sessions, state, k).x0, cold.x0);
