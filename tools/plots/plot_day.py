@@ -92,7 +92,7 @@ def price_panel(ax, day):
     hours = [i for i, t in enumerate(day["time"]) if t.endswith(":00")] or range(len(day["time"]))
     ticks, labels, last = hours[::max(1, math.ceil(len(hours) / 8))], [], None
     for i in ticks:
-        date, _, hm = day["time"][i].partition(" ")
+        date, _, hm = day["time"][i].replace("T", " ").partition(" ")
         labels.append(hm if date == last else f"{hm}\n{date}")
         last = date
     ax.set_xticks([day["slot"][i] for i in ticks])
