@@ -11,13 +11,6 @@
 
 namespace pevsched {
 
-double StationState::DeliveredBefore(int session, int64_t k) const {
-  double sum = 0.0;
-  for (const auto& [slot, c] : committed)
-    if (slot < k && c.session == session) sum += c.energy_kwh;
-  return sum;
-}
-
 PlanRow StationState::PlanBefore(int64_t k) const {
   auto it = plans.lower_bound(k);
   if (it == plans.begin()) return {};

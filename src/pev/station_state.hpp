@@ -35,9 +35,6 @@ struct StationState {
   PlanRow PlanBefore(int64_t k) const;
   // Records horizon k's committed plan and forgets all but the newest one before it.
   void CommitPlan(int64_t k, std::vector<double> x_kw);
-
-  // Energy the session received in horizons before k.
-  double DeliveredBefore(int session, int64_t k) const;
 };
 
 // The fleet's state before horizon k from every station's file in DIR: the energy each

@@ -42,8 +42,14 @@ TEST(StationState, RoundTripsThroughItsFile) {
   EXPECT_EQ(r.committed.at(8).source, "fallback");
   EXPECT_EQ(r.committed.at(7).power_kw, 3.5);
   EXPECT_EQ(r.plans, s.plans);
-  EXPECT_NEAR(r.DeliveredBefore(2, 9), 0.83125 + 0.296875, 1e-15);
-  EXPECT_EQ(r.DeliveredBefore(2, 8), 0.83125);
+  // The fleet state before k counts the slots before k only, and takes the plan before k.
+  const FleetState before9 = LoadFleetState(dir.string(), 4, 3, 9), before8 = LoadFleetState(dir.string(), 4, 3, 8);
+  EXPECT_NEAR(before9.delivered_kwh[2], 0.83125 + 0.296875, 1e-15);
+  EXPECT_EQ(before8.delivered_kwh[2], 0.83125);
+  EXPECT_EQ(before8.delivered_kwh[0], 0.0);
+  ASSERT_EQ(before8.plan_before.size(), 4u);
+  EXPECT_EQ(before8.plan_before[3].horizon, 7);
+  EXPECT_EQ(before8.plan_before[0].horizon, -1);  // stations without a file have no plan
 }
 
 TEST(StationState, ACorruptFileIsBadInputNamingIt) {
