@@ -5,7 +5,7 @@
 #
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
-#                        [--kill-station I --kill-after-s T] [--no-plots] [--set key=value]...
+#                        [--kill-station I|grid --kill-after-s T] [--no-plots] [--set key=value]...
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
@@ -34,6 +34,9 @@ mkdir -p "$out"
 state="${state:-$out/state}"
 describe=$("$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
 stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
+if [ -n "$kill_station" ] && ! { [ "$kill_station" = grid ] || { [[ "$kill_station" =~ ^[0-9]+$ ]] && [ "$kill_station" -lt "$stations" ]; }; }; then
+  echo "run_horizon: --kill-station: expected grid or a station 0..$((stations - 1)), got '$kill_station'" >&2; exit 2
+fi
 [ -n "$horizon" ] || horizon=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["horizon"])')
 url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
 common=(--config "$config" --horizon "$horizon" --state "$state" --out "$out" --lcm-url "$url" "${sets[@]}")
@@ -58,7 +61,8 @@ for i in $(seq 0 $((stations - 1))); do
   pids[station_$i]=$!
 done
 if [ -n "$kill_station" ]; then
-  ( sleep "${kill_after:-1}"; kill -KILL "${pids[station_$kill_station]}" 2>/dev/null ) &
+  victim=${pids[station_$kill_station]:-${pids[grid]}}
+  ( sleep "${kill_after:-1}"; kill -KILL "$victim" 2>/dev/null ) &
 fi
 
 declare -A codes

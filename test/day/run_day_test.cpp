@@ -58,8 +58,10 @@ const fs::path& Scenario() {
   return path;
 }
 
+std::string BinEnv() { return "PEV_BIN_DIR=" + BinDir() + " "; }
+
 std::string DayCommand(const fs::path& out, int port) {
-  return "PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
+  return BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
          "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
          out.string() + " --port " + std::to_string(port) +
          " --round-timeout-ms 20000 --timeout-s 120 --no-plots --keep-logs all" +
@@ -217,6 +219,47 @@ TEST(RunDay, AWarmStartedHorizonOfTheDayEqualsTheSimulatorOnItsState) {
   double start = 0.0;
   for (int i = 0; i < kStations; ++i) start = std::max(start, std::fabs(traj.states.at(0)[i]));
   EXPECT_GT(start, 0.1);
+}
+
+// The aggregator dies mid-horizon: no plan is committed, and every station applies the plan in
+// force, its row of the previous horizon's plan at this slot, through the charger physics.
+TEST(RunDay, WhenTheGridDiesEveryStationAppliesThePlanInForce) {
+  const std::vector<Ev> evs = ReadScenario(Scenario());
+  const fs::path dir = Scratch("day_grid_dies");
+  const std::string sets = " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string();
+  const ShellRun day = Shell(BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
+                             "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kFrom + 1) +
+                             " --out " + dir.string() + " --port 7884 --round-timeout-ms 20000 --no-plots --no-baselines" +
+                             sets + kDaySets);
+  ASSERT_EQ(day.code, 0) << day.output;
+  const int k = kFrom + 2;
+  // A long budget, so the negotiation is still running when the grid is killed.
+  const ShellRun h = Shell(BinEnv() + SourceDir() + "/tools/run_horizon.sh --config " + SourceDir() +
+                           "/config/fleet.yaml --horizon " + std::to_string(k) + " --out " + (dir / "killed").string() +
+                           " --state " + (dir / "state").string() + " --port 7885 --no-plots --kill-station grid" +
+                           " --kill-after-s 1.5" + sets + " --set termination.max_iterations=100000 --set fleet.warm_max_iterations=0");
+  const nlohmann::json s = ReadJson(dir / "killed" / "summary.json");
+  EXPECT_EQ(s["exit_codes"]["grid"].get<int>(), 137) << h.output;
+  int applied = 0;
+  for (int i = 0; i < kStations; ++i) {
+    EXPECT_EQ(s["exit_codes"]["station_" + std::to_string(i)].get<int>(), 5) << "station " << i << ": grid silent";
+    const nlohmann::json st = ReadJson(dir / "state" / ("station_" + std::to_string(i) + ".json"));
+    const nlohmann::json& c = st["committed"][std::to_string(k)];
+    ASSERT_FALSE(c.is_null()) << "station " << i << " applied nothing for slot " << k;
+    EXPECT_EQ(c["source"].get<std::string>(), "fallback");
+    const double planned = st["plans"][std::to_string(k - 1)][1].get<double>();  // slot k of plan k - 1
+    const int j = PluggedAt(evs, i, k);
+    double delivered = 0.0;
+    for (const auto& [slot, e] : st["committed"].items())
+      if (std::stoll(slot) < k && e["session"].get<int>() == j) delivered += e["energy_kwh"].get<double>();
+    const double expected =
+        j < 0 ? 0.0
+              : std::min({std::max(planned, 0.0), std::min(11.0, evs[j].max_power_kw),
+                          (evs[j].energy_kwh - delivered) / (0.95 * 0.25)});
+    EXPECT_NEAR(c["power_kw"].get<double>(), expected, 1e-12) << "station " << i;
+    applied += expected > 0.1 ? 1 : 0;
+  }
+  EXPECT_GT(applied, 0) << "no station had anything to apply: the test shows nothing";
 }
 
 TEST(RunDay, RefusesAStateDirectoryOfAnotherDay) {
