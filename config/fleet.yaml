@@ -11,7 +11,8 @@ fleet:
   sessions_file: data/default_sessions.csv   # written by tools/pev-scenario from `sessions:`
   # A day (tools/run_day.sh) starts each horizon from the previous plan shifted by one slot. On
   # the default day that start was already within 1e-3 of F* in 27 of 29 horizons, and the one
-  # with an arrival needed 578 iterations: 600 instead of 3000 for warm-started horizons.
+  # with an arrival needed 578 iterations: 600 instead of 3000 for warm-started horizons (a
+  # whole day then ended 86 of 96 horizons within 1e-3 of F*, all but one within 1e-2).
   warm_start: true
   warm_max_iterations: 600
 
