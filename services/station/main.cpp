@@ -101,7 +101,7 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   const bool committed = code == ServiceExit::kOk;
   const int64_t k = h.horizon_id;
   const double planned = committed ? inbox.Plan()->x[self][0] : state.PlanBefore(k).PowerAt(k);
-  const int session = SessionPluggedAt(fp.sessions, self, k);
+  const int session = h.session_of_station[self];
   const AppliedCharge applied =
       ApplyCharge(session >= 0 ? &fp.sessions[session] : nullptr, fp.station_specs[self], k, planned,
                   session >= 0 ? fp.state.delivered_kwh[session] : 0.0);

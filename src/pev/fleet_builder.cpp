@@ -9,6 +9,7 @@
 
 #include "core/graph/generators.hpp"
 #include "core/noise/counter_rng.hpp"
+#include "pev/charging.hpp"
 #include "pev/grid_power.hpp"
 #include "pev/tariff.hpp"
 
@@ -95,7 +96,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
                                   p.active.data() + static_cast<size_t>(i) * T));
     if (in_horizon.empty()) continue;
     out.energy_session_of_station[i] = in_horizon.front();
-    if (sessions[in_horizon.front()].arrival_slot <= k) out.session_of_station[i] = in_horizon.front();
+    out.session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, pev/charging
   }
   p.costs.push_back(config.grid);
   std::fill(p.active.begin() + static_cast<ptrdiff_t>(n) * T, p.active.end(), 1);
