@@ -95,6 +95,8 @@ bool CheckConvexData(const Problem& problem, std::string* error) {
     } else if (const auto* p = std::get_if<PevStationCost>(&cost)) {
       if (bad_weight(p->penalty.weight)) return fail(who + "penalty weight must be finite, >= 0");
       if (bad_weight(p->energy_weight)) return fail(who + "energy weight must be finite, >= 0");
+      for (const EnergyTarget& target : p->targets)
+        if (bad_weight(target.value_per_kwh)) return fail(who + "value of unserved energy must be finite, >= 0");
       if (!p->price_per_kwh.allFinite()) return fail(who + "prices must be finite");
     } else if (const auto* g = std::get_if<GridAgentCost>(&cost)) {
       if (bad_weight(g->sigma_g)) return fail(who + "sigma_g must be finite, >= 0");
@@ -149,25 +151,35 @@ void AddQuadraticBox(const QuadraticBoxCost& c, int i, const Problem& problem,
 }
 
 void AddPevStation(const PevStationCost& c, int i, const Problem& problem, const QpModel& model,
-                   QpBuilder* builder) {
-  std::vector<int> energy_cols;
-  for (int t = 0; t < problem.slots; ++t) {
-    const int j = model.XIndex(i, t);
-    if (j < 0) continue;
-    builder->AddToVariable(j, 2.0 * c.gamma, c.price_per_kwh[t] * c.slot_h);
-    AddScalarPenalty(c.penalty, j, 1.0, -c.p_max_kw, builder);  // h(x - p_max)
-    AddScalarPenalty(c.penalty, j, -1.0, 0.0, builder);         // h(-x)
-    if (t < c.departure_slot) energy_cols.push_back(j);
+                   QpModel* out, QpBuilder* builder) {
+  for (int t = 0; t < problem.slots; ++t)
+    if (const int j = model.XIndex(i, t); j >= 0)
+      builder->AddToVariable(j, 2.0 * c.gamma, c.price_per_kwh[t] * c.slot_h);
+  for (const EnergyTarget& target : c.targets) {
+    std::vector<int> cols;
+    for (int t = target.from_slot; t < target.to_slot; ++t) {
+      const int j = model.XIndex(i, t);
+      if (j < 0) continue;
+      AddScalarPenalty(c.penalty, j, 1.0, -target.p_max_kw, builder);  // h(x - p_max)
+      AddScalarPenalty(c.penalty, j, -1.0, 0.0, builder);              // h(-x)
+      cols.push_back(j);
+    }
+    // u(e) = v|e| + w e² with e = E − ηΔΣx; with no active slot e = E is a constant.
+    if (cols.empty()) {
+      const double e = target.energy_kwh;
+      builder->AddConstant(target.value_per_kwh * std::abs(e) + c.energy_weight * e * e);
+      continue;
+    }
+    const double w2 = 2.0 * c.energy_weight;
+    QpModel::EnergySplit split;
+    split.plus = builder->AddVariable(0.0, kInf, w2, target.value_per_kwh);
+    split.minus = builder->AddVariable(0.0, kInf, w2, target.value_per_kwh);
+    split.row = builder->BeginRow(target.energy_kwh, target.energy_kwh);
+    builder->AddEntry(split.plus, 1.0);
+    builder->AddEntry(split.minus, -1.0);
+    for (int j : cols) builder->AddEntry(j, c.eta * c.slot_h);
+    out->energy_splits.push_back(split);
   }
-  if (c.energy_weight == 0.0) return;
-  // w·(E − ηΔΣx)_+²: with no active slot before departure the shortfall is a constant.
-  if (energy_cols.empty()) {
-    const double unmet = std::max(c.energy_kwh, 0.0);
-    builder->AddConstant(c.energy_weight * unmet * unmet);
-    return;
-  }
-  builder->BeginEpigraph(Penalty{PenaltyKind::kSquaredHinge, c.energy_weight}, c.energy_kwh);
-  for (int j : energy_cols) builder->AddEpigraphTerm(j, -c.eta * c.slot_h);
 }
 
 void AddGridAgent(const GridAgentCost& c, int i, const Problem& problem, const QpModel& model,
@@ -195,7 +207,7 @@ bool BuildQpModel(const Problem& problem, QpModel* model, std::string* error) {
     std::visit(
         Overloaded{
             [&](const QuadraticBoxCost& c) { AddQuadraticBox(c, i, problem, *model, &builder); },
-            [&](const PevStationCost& c) { AddPevStation(c, i, problem, *model, &builder); },
+            [&](const PevStationCost& c) { AddPevStation(c, i, problem, *model, model, &builder); },
             [&](const GridAgentCost& c) { AddGridAgent(c, i, problem, *model, &builder); },
         },
         problem.costs[i]);
@@ -224,10 +236,20 @@ Eigen::VectorXd LiftToQp(const QpModel& model, const AgentMatrix& x) {
   // Each epigraph row is v + (x terms) ≥ rhs with v's own entry first.
   for (int k = 0; k < model.num_epigraphs(); ++k) {
     const int row = model.epigraph_row[k];
+    const int v = model.triplets[model.row_start[row]].col();
     double rest = 0.0;
     for (int e = model.row_start[row] + 1; e < model.row_start[row + 1]; ++e)
       rest += model.triplets[e].value() * y[model.triplets[e].col()];
-    y[model.num_x + k] = std::max(model.var_lower[model.num_x + k], model.row_lower[row] - rest);
+    y[v] = std::max(model.var_lower[v], model.row_lower[row] - rest);
+  }
+  // Energy rows are p − m + (x terms) = E, with p's and m's entries first.
+  for (const QpModel::EnergySplit& split : model.energy_splits) {
+    double rest = 0.0;
+    for (int e = model.row_start[split.row] + 2; e < model.row_start[split.row + 1]; ++e)
+      rest += model.triplets[e].value() * y[model.triplets[e].col()];
+    const double shortfall = model.row_lower[split.row] - rest;
+    y[split.plus] = std::max(shortfall, 0.0);
+    y[split.minus] = std::max(-shortfall, 0.0);
   }
   return y;
 }

@@ -11,6 +11,9 @@
 //   squared hinge  σ·max(u,0)²  ->  v ≥ u, v ≥ 0, cost σ·v²
 // Each epigraph row is written as  v + (linear in x) ≥ rhs  with coefficient +1 on v, so the
 // optimal v for a given x is max(0, rhs − (linear in x)), which LiftToQp uses.
+//   energy target  v|e| + w e², e = E − ηΔΣx  ->  e = p − m, p, m ≥ 0, cost v(p+m) + w(p²+m²):
+//                  the row p − m + ηΔΣx = E; at the optimum p·m = 0 (lowering both by
+//                  min(p,m) lowers the cost), so p = e_+, m = e_− and the cost is u(e) exactly.
 #include <string>
 #include <vector>
 
@@ -50,6 +53,11 @@ struct QpModel {
   std::vector<int> empty_slots;
   // Epigraph variable num_x + k is bounded below by row epigraph_row[k].
   std::vector<int> epigraph_row;
+  // Energy targets: the row p − m + (x terms) = E and the columns of p and m.
+  struct EnergySplit {
+    int row = 0, plus = 0, minus = 0;
+  };
+  std::vector<EnergySplit> energy_splits;
 
   int num_vars() const { return static_cast<int>(linear.size()); }
   int num_rows() const { return static_cast<int>(row_lower.size()); }

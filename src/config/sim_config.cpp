@@ -130,6 +130,7 @@ DynamicsOptions ReadDynamics(const ConfigNode& node, const DynamicsOptions& defa
   o.step_shrink = node.Double("step_shrink", o.step_shrink);
   o.step_min = node.Double("step_min", o.step_min);
   o.step_max = node.Double("step_max", o.step_max);
+  o.multiplier_every = static_cast<int>(node.Int("multiplier_every", o.multiplier_every));
   Check(o, node);
   return o;
 }

@@ -34,11 +34,15 @@ DayProblem BuildDayProblem(const FleetInputs& in, int64_t k0, int64_t k1) {
     cost.eta = spec.eta;
     cost.energy_weight = spec.energy_weight;
     cost.penalty = c.station_penalty;
-    cost.p_max_kw = SessionPowerLimitKw(s, spec);
+    EnergyTarget target;
+    target.p_max_kw = SessionPowerLimitKw(s, spec);
+    target.value_per_kwh = spec.unserved_eur_per_kwh;
     const int64_t end = k1 + 1;
-    const double after = spec.eta * cost.p_max_kw * kSlotHours * static_cast<double>(std::max<int64_t>(s.departure_slot - end, 0));
-    cost.energy_kwh = std::max(s.energy_kwh - after, 0.0);
-    cost.departure_slot = static_cast<int>(std::min(s.departure_slot, end) - k0);
+    const double after = spec.eta * target.p_max_kw * kSlotHours * static_cast<double>(std::max<int64_t>(s.departure_slot - end, 0));
+    target.energy_kwh = std::max(s.energy_kwh - after, 0.0);
+    target.from_slot = static_cast<int>(std::max(s.arrival_slot, k0) - k0);
+    target.to_slot = static_cast<int>(std::min(s.departure_slot, end) - k0);
+    cost.targets.push_back(target);
     p.costs.emplace_back(cost);
     for (int64_t k = std::max(s.arrival_slot, k0); k < std::min(s.departure_slot, end); ++k)
       p.active[static_cast<size_t>(a) * T + static_cast<size_t>(k - k0)] = 1;

@@ -110,7 +110,7 @@ void FleetInbox::OnProblem(const ReceivedMessage& m) {
   pev::agent_problem_t msg;
   if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
   if (msg.slots != id_.slots || !Finite(msg.x0) || !Finite(msg.price_per_kwh) ||
-      !std::isfinite(msg.a) || !std::isfinite(msg.gamma) || !std::isfinite(msg.energy_kwh))
+      !std::isfinite(msg.a) || !std::isfinite(msg.gamma) || !Finite(msg.target_energy_kwh))
     return Drop("non_finite");
   problems_[msg.header.sender_id] = msg;
 }

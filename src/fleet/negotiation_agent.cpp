@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/dynamics/accel_linear_tuning.hpp"
+#include "core/problem/energy_multipliers.hpp"
 #include "core/termination/termination.hpp"
 
 namespace pevsched {
@@ -62,6 +63,7 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
   x_.assign(h_.x0.row(self_).data(), h_.x0.row(self_).data() + T_);
   x_prev_ = x_;
   x_before_ = x_;
+  multipliers_.assign(EnergyTargetCount(p.costs[self_]), 0.0);
   hi_.assign(T_, 0.0);
   lo_.assign(T_, 0.0);
   if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
@@ -77,9 +79,14 @@ pev::header_t NegotiationAgent::Header(int64_t k, int64_t* seq) const {
   return hd;
 }
 
-void NegotiationAgent::ComputeGradient() {
+void NegotiationAgent::ComputeGradient(int64_t k) {
+  const AgentCost& cost = h_.problem.costs[self_];
+  const unsigned char* active = h_.problem.ActiveRow(self_);
+  const int every = h_.dynamics.multiplier_every;
+  if (MultiplierUpdateDue(every, k)) UpdateEnergyMultipliers(cost, x_.data(), active, multipliers_.data());
   z_.resize(T_);
-  CostGradient(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_, z_.data());
+  CostGradient(cost, x_.data(), active, T_, z_.data(),
+               every > 0 && !multipliers_.empty() ? multipliers_.data() : nullptr);
   for (int t = 0; t < T_; ++t) z_[t] *= inv_a_;
 }
 
@@ -330,7 +337,7 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
   const auto run_start = Clock::now();
   for (int64_t k = 0;; ++k) {
     inbox_.AdvanceTo(k);
-    ComputeGradient();
+    ComputeGradient(k);
     int8_t finished = pev::gradient_t::GOING_ON;
     std::string criterion;
     if (IsGrid()) {

@@ -49,7 +49,9 @@ class NegotiationAgent {
  private:
   bool IsGrid() const { return self_ == h_.stations; }
   pev::header_t Header(int64_t k, int64_t* seq) const;
-  void ComputeGradient();
+  // z(k) from x(k), moving the energy multipliers first when iteration k is due (as the
+  // simulator does).
+  void ComputeGradient(int64_t k);
   void PublishGradient(int64_t k, int8_t finished, const std::string& criterion);
   // Waits until gradient(k) from every live agent in `from` is in, or the round times out.
   void AwaitGradients(int64_t k, const std::vector<int>& from);
@@ -82,6 +84,7 @@ class NegotiationAgent {
   std::vector<int8_t> present_;
 
   std::vector<double> x_, x_prev_, x_before_, z_, hi_, lo_;
+  std::vector<double> multipliers_;  // one per energy target of the own cost
   int64_t seq_gradient_ = 0, seq_flux_ = 0;
   int64_t last_grid_iteration_ = -1;
 };

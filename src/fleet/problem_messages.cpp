@@ -16,11 +16,16 @@ pev::agent_problem_t AgentProblemMessage(const Problem& p, const AgentMatrix& x0
     for (int t = 0; t < T; ++t) m.price_per_kwh[t] = s->price_per_kwh[t];
     m.slot_h = s->slot_h;
     m.gamma = s->gamma;
-    m.energy_kwh = s->energy_kwh;
     m.eta = s->eta;
-    m.departure_slot = s->departure_slot;
     m.energy_weight = s->energy_weight;
-    m.p_max_kw = s->p_max_kw;
+    m.num_targets = static_cast<int32_t>(s->targets.size());
+    for (const EnergyTarget& target : s->targets) {
+      m.target_from_slot.push_back(target.from_slot);
+      m.target_to_slot.push_back(target.to_slot);
+      m.target_energy_kwh.push_back(target.energy_kwh);
+      m.target_p_max_kw.push_back(target.p_max_kw);
+      m.target_value_per_kwh.push_back(target.value_per_kwh);
+    }
     m.penalty_kind = s->penalty.kind == PenaltyKind::kHinge ? pev::agent_problem_t::PENALTY_HINGE
                                                             : pev::agent_problem_t::PENALTY_SQUARED_HINGE;
     m.penalty_weight = s->penalty.weight;
@@ -62,11 +67,11 @@ bool ProblemFromMessages(const std::vector<pev::agent_problem_t>& agents,
       s.price_per_kwh = Eigen::Map<const Eigen::VectorXd>(m.price_per_kwh.data(), T);
       s.slot_h = m.slot_h;
       s.gamma = m.gamma;
-      s.energy_kwh = m.energy_kwh;
       s.eta = m.eta;
-      s.departure_slot = m.departure_slot;
       s.energy_weight = m.energy_weight;
-      s.p_max_kw = m.p_max_kw;
+      for (int j = 0; j < m.num_targets; ++j)
+        s.targets.push_back({m.target_from_slot[j], m.target_to_slot[j], m.target_energy_kwh[j],
+                             m.target_p_max_kw[j], m.target_value_per_kwh[j]});
       s.penalty = {m.penalty_kind == pev::agent_problem_t::PENALTY_HINGE ? PenaltyKind::kHinge
                                                                           : PenaltyKind::kSquaredHinge,
                    m.penalty_weight};

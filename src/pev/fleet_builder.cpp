@@ -21,7 +21,8 @@ bool Fail(std::string* error, const std::string& why) {
   return false;
 }
 
-// The station's cost over the horizon and its row of the activity mask.
+// The station's cost over the horizon and its row of the activity mask: one firm target per
+// session it knows of, over that session's plugged-in slots, with that EV's power limit.
 PevStationCost StationCost(const FleetConfig& config, const FleetData& data, const StationSpec& spec,
                            const std::vector<Session>& sessions, const std::vector<int>& in_horizon,
                            const FleetState& state, int64_t k, unsigned char* active) {
@@ -34,30 +35,32 @@ PevStationCost StationCost(const FleetConfig& config, const FleetData& data, con
   c.eta = spec.eta;
   c.energy_weight = spec.energy_weight;
   c.penalty = config.station_penalty;
-  c.p_max_kw = spec.p_max_kw;
   for (int index : in_horizon) {
     const Session& s = sessions[index];
-    c.p_max_kw = std::min(c.p_max_kw, s.max_power_kw);
-    const int64_t from = std::max<int64_t>(s.arrival_slot - k, 0);
-    const int64_t to = std::min<int64_t>(s.departure_slot - k, T);
-    for (int64_t t = from; t < to; ++t) active[t] = 1;
-  }
-  if (!in_horizon.empty()) {
-    const int first = in_horizon.front();
-    const double delivered = state.delivered_kwh.empty() ? 0.0 : state.delivered_kwh[first];
-    c.energy_kwh = std::max(sessions[first].energy_kwh - delivered, 0.0);
-    c.departure_slot = static_cast<int>(std::min<int64_t>(sessions[first].departure_slot - k, INT32_MAX));
+    EnergyTarget target;
+    target.from_slot = static_cast<int>(std::max<int64_t>(s.arrival_slot - k, 0));
+    target.to_slot = static_cast<int>(std::min<int64_t>(s.departure_slot - k, T));
+    const double delivered = state.delivered_kwh.empty() ? 0.0 : state.delivered_kwh[index];
+    target.energy_kwh = std::max(s.energy_kwh - delivered, 0.0);
+    target.p_max_kw = SessionPowerLimitKw(s, spec);
+    target.value_per_kwh = spec.unserved_eur_per_kwh;
+    for (int t = target.from_slot; t < target.to_slot; ++t) active[t] = 1;
+    c.targets.push_back(target);
   }
   return c;
 }
 
 }  // namespace
 
-std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k, int slots) {
+std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k, int slots,
+                                   ArrivalInfo arrivals) {
   std::vector<int> out;
-  for (size_t s = 0; s < sessions.size(); ++s)
-    if (sessions[s].station == station && sessions[s].departure_slot > k && sessions[s].arrival_slot < k + slots)
-      out.push_back(static_cast<int>(s));
+  for (size_t s = 0; s < sessions.size(); ++s) {
+    const Session& session = sessions[s];
+    if (session.station != station || session.departure_slot <= k || session.arrival_slot >= k + slots) continue;
+    if (arrivals == ArrivalInfo::kPluggedIn && session.arrival_slot > k) continue;  // not here yet
+    out.push_back(static_cast<int>(s));
+  }
   std::stable_sort(out.begin(), out.end(),
                    [&](int a, int b) { return sessions[a].arrival_slot < sessions[b].arrival_slot; });
   return out;
@@ -89,13 +92,12 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   for (int t = 0; t < T; ++t) p.b[t] = AvailablePowerKw(config.supply, data.house_loads, config.clock, k + t);
   p.active.assign(static_cast<size_t>(n + 1) * T, 0);
   out.session_of_station.assign(n, -1);
-  out.energy_session_of_station.assign(n, -1);
+  out.target_sessions.assign(n, {});
   for (int i = 0; i < n; ++i) {
-    const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T);
+    const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T, config.arrivals);
     p.costs.push_back(StationCost(config, data, config.station_specs[i], sessions, in_horizon, state, k,
                                   p.active.data() + static_cast<size_t>(i) * T));
-    if (in_horizon.empty()) continue;
-    out.energy_session_of_station[i] = in_horizon.front();
+    out.target_sessions[i] = in_horizon;
     out.session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, pev/charging
   }
   p.costs.push_back(config.grid);

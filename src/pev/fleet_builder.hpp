@@ -2,15 +2,15 @@
 // One MPC horizon [k, k+T) of the fleet as a DRA instance (DESIGN.md §3). Pure maths: no files.
 //
 //   Agents 0..n-1 are the stations, agent n the grid agent (active in every slot).
-//   Station i is active in slot t iff one of its sessions is plugged in at absolute slot k+t.
-//   Sessions that left before k or arrive at k+T or later do not count.
-//   Several sessions of one station in the horizon: PevStationCost has one energy term, so it
-//   is the first one's (the EV plugged at k, else the first to arrive), with
-//     energy_kwh = max(requested - delivered so far, 0), departure_slot = departure - k
-//   (may exceed T: the cost counts slots t < min(d, T)). Later sessions' slots are active with
-//   price, wear and box terms only; their demand enters when a later horizon makes them first
-//   (receding horizon). p_max_kw = min(charger, every counted EV's AC limit), so no plan drives
-//   an EV above its limit.
+//   Station i is active in slot t iff a session it knows of is plugged in at absolute slot k+t.
+//   What it knows is fleet.arrivals: `plugged_in` (default) the EV plugged in at k only, with
+//   its declared departure and energy, as an operator knows; `known` every session that
+//   overlaps [k, k+T), as reservations. Sessions that left before k never count.
+//   Each known session j is one firm target of the station's cost (core/problem/agent_cost.hpp):
+//   window [max(arrival - k, 0), min(departure - k, T)), energy_kwh = max(requested -
+//   delivered so far, 0), p_max_kw = min(charger, that EV's AC limit), value = the station's
+//   unserved_eur_per_kwh. A session leaving after k+T is asked for its whole need within the
+//   horizon; the next horizons see its true departure.
 //   Price: the station's tariff at slots k..k+T-1. b(t) = P(k+t), a_i = 1.
 //   x0: with fleet.warm_start and a plan committed before k, each station's row of it shifted
 //   to k (zero where the station takes no part), else x = 0; s = P - sum x (feasible). A warm-
@@ -40,8 +40,9 @@ FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data,
                                const std::vector<Session>& sessions, const FleetState& state,
                                int64_t k);
 
-// Sessions of `station` that overlap [k, k+slots), in arrival order (indices into sessions).
+// Sessions of `station` a horizon [k, k+slots) knows of (see above), in arrival order (indices
+// into sessions).
 std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k,
-                                   int slots);
+                                   int slots, ArrivalInfo arrivals);
 
 }  // namespace pevsched

@@ -1,5 +1,6 @@
 #include "pev/fleet_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -66,6 +67,10 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->sessions_file = Resolve(base, n.String("sessions_file", ""));
   c->warm_start = n.Bool("warm_start", c->warm_start);
   c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
+  const std::string arrivals = n.String("arrivals", ToString(c->arrivals));
+  if (arrivals == "plugged_in") c->arrivals = ArrivalInfo::kPluggedIn;
+  else if (arrivals == "known") c->arrivals = ArrivalInfo::kKnown;
+  else n.Fail("arrivals", "expected 'plugged_in' (the EVs plugged in at k) or 'known' (reservations), got '" + arrivals + "'");
   if (c->warm_max_iterations < 0) n.Fail("warm_max_iterations", "expected an integer >= 0 (0: termination.max_iterations)");
   n.RejectUnknownKeys();
 }
@@ -100,11 +105,16 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   const auto eta = Numbers(n, "eta", defaults.eta);
   const auto gamma = Numbers(n, "gamma", defaults.gamma);
   const auto weight = Numbers(n, "energy_weight", defaults.energy_weight);
+  const auto unserved = Numbers(n, "unserved_eur_per_kwh", defaults.unserved_eur_per_kwh);
   const auto tariffs = n.Has("tariff") ? Names(n, "tariff") : std::vector<std::string>{kDayAheadTariff};
   for (double v : p_max) if (!(v > 0)) n.Fail("p_max_kw", "expected powers > 0 (kW)");
   for (double v : eta) if (!(v > 0 && v <= 1)) n.Fail("eta", "expected efficiencies in (0, 1]");
   for (double v : gamma) if (!(v > 0)) n.Fail("gamma", "expected weights > 0 (strict convexity)");
-  for (double v : weight) if (!(v >= 0)) n.Fail("energy_weight", "expected weights >= 0");
+  for (double v : weight)
+    if (!(v > 0) || !std::isfinite(v)) n.Fail("energy_weight", "expected finite weights > 0 (per kWh^2)");
+  for (double v : unserved)
+    if (!(v > 0) || !std::isfinite(v))
+      n.Fail("unserved_eur_per_kwh", "expected finite values > 0 (EUR per kWh of unserved energy)");
   for (const auto& t : tariffs)
     if (t != kDayAheadTariff && !c->data.tariffs.count(t))
       n.Fail("tariff", "expected nl_day_ahead or a tariff of data.tariffs, got '" + t + "'");
@@ -118,7 +128,8 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   c->station_specs.clear();
   for (int i = 0; i < c->stations; ++i)
     c->station_specs.push_back({p_max[i % p_max.size()], eta[i % eta.size()], gamma[i % gamma.size()],
-                                tariffs[i % tariffs.size()], weight[i % weight.size()]});
+                                tariffs[i % tariffs.size()], weight[i % weight.size()],
+                                unserved[i % unserved.size()]});
 }
 
 void ReadGridSection(const ConfigNode& n, FleetConfig* c) {
@@ -179,6 +190,8 @@ void ReadSimOnlySections(const ConfigNode& root, FleetConfig* c) {
 }
 
 }  // namespace
+
+const char* ToString(ArrivalInfo info) { return info == ArrivalInfo::kKnown ? "known" : "plugged_in"; }
 
 uint64_t Fnv1a64(std::string_view bytes) {
   uint64_t h = 0xcbf29ce484222325ULL;

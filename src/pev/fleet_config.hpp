@@ -29,6 +29,13 @@ struct LcmOptions {
   std::string channel_prefix = "PEV_";
 };
 
+// What a horizon knows of the sessions (DESIGN.md §3 "What a horizon knows").
+enum class ArrivalInfo {
+  kPluggedIn,  // the EVs plugged in at k, with their declared departure and energy
+  kKnown,      // every session that overlaps the horizon (reservations)
+};
+const char* ToString(ArrivalInfo info);
+
 struct FleetConfig {
   // fleet:
   int64_t fleet_id = 1;
@@ -40,6 +47,7 @@ struct FleetConfig {
   std::string sessions_file;      // resolved path; empty = sample from `sessions:` on load
   bool warm_start = true;         // start horizon k from the last committed plan, shifted
   int64_t warm_max_iterations = 0;  // iteration budget of a warm-started horizon; 0: termination's
+  ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory
   // station: (a number or a list cycled over the stations)

@@ -30,7 +30,8 @@ struct StationSpec {
   double eta = 0.95;
   double gamma = 0.002;    // battery wear weight, > 0
   std::string tariff;      // name of a tariff in FleetData
-  double energy_weight = 1.0;  // w_i of the unmet-energy term (per kWh^2)
+  double energy_weight = 1.0;  // w: spreads a forced shortfall (per kWh^2), > 0
+  double unserved_eur_per_kwh = 1.0;  // v: value of unserved energy, per stored kWh, > 0
 };
 
 // A station's row of a committed plan: x_i over [horizon, horizon + T).
@@ -69,9 +70,9 @@ struct FleetHorizon {
   uint64_t seed = 1;
   uint64_t config_hash = 0;
   std::vector<int> session_of_station;  // index into sessions of the EV plugged at slot k, or -1
-  // The session whose energy term station i's cost carries: the one plugged at k, else the
-  // first to arrive within the horizon, or -1 (see pev/fleet_builder.hpp).
-  std::vector<int> energy_session_of_station;
+  // Per station, the sessions its cost's targets stand for, in target order (indices into
+  // sessions; see pev/fleet_builder.hpp).
+  std::vector<std::vector<int>> target_sessions;
 };
 
 }  // namespace pevsched

@@ -19,14 +19,19 @@ nlohmann::json CostToJson(const AgentCost& cost) {
             {"formula", "g*x^2 + c*x + h(x - x_max) + h(x_min - x), per slot"},
             {"g", c->g}, {"c", c->c}, {"x_min", c->x_min}, {"x_max", c->x_max},
             {"penalty", PenaltyToJson(c->penalty)}};
-  if (const auto* c = std::get_if<PevStationCost>(&cost))
+  if (const auto* c = std::get_if<PevStationCost>(&cost)) {
+    nlohmann::json targets = nlohmann::json::array();
+    for (const EnergyTarget& t : c->targets)
+      targets.push_back({{"from_slot", t.from_slot}, {"to_slot", t.to_slot}, {"energy_kwh", t.energy_kwh},
+                         {"p_max_kw", t.p_max_kw}, {"value_per_kwh", t.value_per_kwh}});
     return {{"family", "pev_station"},
-            {"formula", "sum_t[price*slot_h*x + gamma*x^2] + energy_weight*(energy_kwh - "
-                        "eta*slot_h*sum_{t<departure_slot} x)_+^2 + h(x - p_max_kw) + h(-x)"},
+            {"formula", "sum_t[price*slot_h*x + gamma*x^2] + sum_j [value_per_kwh_j*|e_j| + "
+                        "energy_weight*e_j^2] + sum_j sum_{t in [from_j, to_j)} [h(x - p_max_kw_j) + h(-x)], "
+                        "e_j = energy_kwh_j - eta*slot_h*sum_{t in [from_j, to_j)} x"},
             {"price_per_kwh", ToVector(c->price_per_kwh)}, {"slot_h", c->slot_h},
-            {"gamma", c->gamma}, {"energy_kwh", c->energy_kwh}, {"eta", c->eta},
-            {"departure_slot", c->departure_slot}, {"energy_weight", c->energy_weight},
-            {"p_max_kw", c->p_max_kw}, {"penalty", PenaltyToJson(c->penalty)}};
+            {"gamma", c->gamma}, {"eta", c->eta}, {"energy_weight", c->energy_weight},
+            {"targets", targets}, {"penalty", PenaltyToJson(c->penalty)}};
+  }
   const auto& g = std::get<GridAgentCost>(cost);
   return {{"family", "grid"}, {"mode", ToString(g.mode)},
           {"formula", g.mode == GridMode::kTracking ? "quadratic*sum s^2"

@@ -102,11 +102,11 @@ nlohmann::json FleetJson(const FleetHorizon& h, const ExperimentResult& result) 
   int active_stations = 0, binding_slots = 0;
   for (int i = 0; i < n; ++i) {
     const auto& c = std::get<PevStationCost>(p.costs[i]);
-    requested += c.energy_kwh;
     bool any = false;
-    for (int t = 0; t < p.slots; ++t) {
-      any = any || p.IsActive(i, t);
-      if (p.IsActive(i, t) && t < c.departure_slot) planned += c.eta * c.slot_h * x(i, t);
+    for (int t = 0; t < p.slots; ++t) any = any || p.IsActive(i, t);
+    for (const EnergyTarget& target : c.targets) {
+      requested += target.energy_kwh;
+      planned += target.energy_kwh - c.Shortfall(target, x.row(i).data(), p.ActiveRow(i));
     }
     active_stations += any;
   }

@@ -53,8 +53,9 @@ bool AllFinite(const pev::header_t&) { return true; }
 bool AllFinite(const pev::horizon_t& m) { return Finite(m.available_kw); }
 bool AllFinite(const pev::agent_problem_t& m) {
   return Finite(m.a) && Finite(m.x0) && Finite(m.price_per_kwh) && Finite(m.slot_h) &&
-         Finite(m.gamma) && Finite(m.energy_kwh) && Finite(m.eta) && Finite(m.energy_weight) &&
-         Finite(m.p_max_kw) && Finite(m.penalty_weight) && Finite(m.grid_quadratic) &&
+         Finite(m.gamma) && Finite(m.eta) && Finite(m.energy_weight) &&
+         Finite(m.target_energy_kwh) && Finite(m.target_p_max_kw) &&
+         Finite(m.target_value_per_kwh) && Finite(m.penalty_weight) && Finite(m.grid_quadratic) &&
          Finite(m.grid_sigma);
 }
 bool AllFinite(const pev::gradient_t& m) {
@@ -77,7 +78,10 @@ bool ShapeOk(const pev::horizon_t& m) {
   return Sized(m.available_kw, m.slots) && Sized(m.present, m.stations);
 }
 bool ShapeOk(const pev::agent_problem_t& m) {
-  return Sized(m.active, m.slots) && Sized(m.x0, m.slots) && Sized(m.price_per_kwh, m.slots);
+  return Sized(m.active, m.slots) && Sized(m.x0, m.slots) && Sized(m.price_per_kwh, m.slots) &&
+         Sized(m.target_from_slot, m.num_targets) && Sized(m.target_to_slot, m.num_targets) &&
+         Sized(m.target_energy_kwh, m.num_targets) && Sized(m.target_p_max_kw, m.num_targets) &&
+         Sized(m.target_value_per_kwh, m.num_targets);
 }
 bool ShapeOk(const pev::gradient_t& m) {
   return Sized(m.z, m.slots) && Sized(m.x, m.slots) && Sized(m.spread_hi, m.slots) &&

@@ -83,16 +83,27 @@ inline Problem PevInstance(unsigned seed, const PevSpec& spec = {}) {
     for (int t = 0; t < T; ++t) c.price_per_kwh[t] = Uniform(rng, 0.05, 0.40);
     c.slot_h = 0.25;
     c.gamma = Uniform(rng, 0.002, 0.02);
-    c.energy_kwh = Uniform(rng, 2.0, 30.0);
     c.eta = Uniform(rng, 0.88, 0.96);
     c.energy_weight = Uniform(rng, 0.05, 0.5);
-    c.p_max_kw = Uniform(rng, 3.7, 22.0);
     c.penalty = Penalty{spec.penalty, spec.penalty_weight};
+    // One or two sessions, each with its own window, need, EV limit and value of unserved
+    // energy; the first may be plugged in past the horizon's end.
     const int arrival = std::uniform_int_distribution<int>(0, T / 2)(rng);
-    const int departure = std::uniform_int_distribution<int>(arrival + 1, T + 4)(rng);
-    c.departure_slot = departure;  // may lie beyond the horizon
-    for (int t = arrival; t < std::min(departure, T); ++t)
-      if (Uniform(rng, 0.0, 1.0) < 0.85) p.active[static_cast<size_t>(i) * T + t] = 1;
+    const int departure = std::uniform_int_distribution<int>(arrival + 1, T)(rng);
+    const bool two = departure - arrival >= 4 && Uniform(rng, 0.0, 1.0) < 0.5;
+    const int split = two ? std::uniform_int_distribution<int>(arrival + 1, departure - 2)(rng) : departure;
+    for (auto [from, to] : {std::pair{arrival, split}, std::pair{two ? split + 1 : departure, departure}}) {
+      if (from >= to) continue;
+      EnergyTarget target;
+      target.from_slot = from;
+      target.to_slot = to;
+      target.energy_kwh = Uniform(rng, 2.0, 30.0);
+      target.p_max_kw = Uniform(rng, 3.7, 22.0);
+      target.value_per_kwh = Uniform(rng, 0.5, 1.5);
+      c.targets.push_back(target);
+      for (int t = from; t < to; ++t)
+        if (Uniform(rng, 0.0, 1.0) < 0.85) p.active[static_cast<size_t>(i) * T + t] = 1;
+    }
     p.costs.emplace_back(c);
   }
   GridAgentCost grid;

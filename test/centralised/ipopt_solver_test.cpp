@@ -1,5 +1,6 @@
 // Ipopt's centralised optimum, checked against the independent KKT bisection (scalar family)
 // and against KKT conditions and feasible perturbations (PEV horizons).
+#include "centralised/energy_kkt.hpp"
 #include "centralised/ipopt_solver.hpp"
 
 #include <algorithm>
@@ -120,6 +121,10 @@ void ExpectNoImprovingFeasibleMove(const Problem& p, const AgentMatrix& x_star, 
 // KKT at Ipopt's point, computed from CostGradient alone: z_i(t) equal across the active agents
 // and equal to λ*(t).
 void ExpectKkt(const Problem& p, const CentralisedSolution& s) {
+  if (std::any_of(p.costs.begin(), p.costs.end(), [](const AgentCost& c) { return EnergyTargetCount(c) > 0; })) {
+    testing::ExpectEnergyKkt(p, s.x_star, s.lambda_star, 1e-5);
+    return;
+  }
   AgentMatrix z;
   ScaledGradients(p, s.x_star, &z);
   const double scale = Scale(z);

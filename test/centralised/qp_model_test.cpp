@@ -40,11 +40,18 @@ void ExpectExact(const Problem& p, const AgentMatrix& x) {
   for (int k = 0; k < m.num_epigraphs(); ++k) {
     const int r = m.epigraph_row[k];
     EXPECT_GE(g[r], m.row_lower[r] - 1e-9);
-    const double v = y[m.num_x + k];
+    const double v = y[m.triplets[m.row_start[r]].col()];
     EXPECT_GE(v, 0.0);
     if (v > 0.0) {
       EXPECT_NEAR(g[r], m.row_lower[r], 1e-9 * std::max(1.0, std::abs(m.row_lower[r])));
     }
+  }
+  // Every energy row holds with equality, and p, m are the shortfall's two parts (p*m = 0).
+  for (const QpModel::EnergySplit& split : m.energy_splits) {
+    EXPECT_NEAR(g[split.row], m.row_lower[split.row], 1e-9 * std::max(1.0, std::abs(m.row_lower[split.row])));
+    EXPECT_GE(y[split.plus], 0.0);
+    EXPECT_GE(y[split.minus], 0.0);
+    EXPECT_EQ(y[split.plus] * y[split.minus], 0.0);
   }
 }
 
@@ -99,15 +106,16 @@ TEST(QpModel, CountsVariablesRowsAndEmptySlots) {
   EXPECT_EQ(m.row_start.back(), static_cast<int>(m.triplets.size()));
 }
 
-TEST(QpModel, EnergyShortfallWithNoActiveSlotBeforeDepartureIsAConstant) {
+TEST(QpModel, EnergyTargetWithNoActiveSlotIsAConstant) {
   Problem p = PevInstance(3, PevSpec{.stations = 1, .slots = 4});
   auto& station = std::get<PevStationCost>(p.costs[0]);
-  station.departure_slot = 2;
-  p.active = {0, 0, 1, 1, 1, 1, 1, 1};  // plugged in only after its (estimated) departure
+  station.targets = {EnergyTarget{0, 2, 6.0, 11.0, 1.25}, EnergyTarget{2, 4, 3.0, 7.4, 1.0}};
+  p.active = {0, 0, 1, 1, 1, 1, 1, 1};  // the first session's slots are all masked out
   QpModel m;
   std::string error;
   ASSERT_TRUE(BuildQpModel(p, &m, &error)) << error;
-  EXPECT_DOUBLE_EQ(m.constant, station.energy_weight * station.energy_kwh * station.energy_kwh);
+  EXPECT_DOUBLE_EQ(m.constant, 1.25 * 6.0 + station.energy_weight * 36.0);
+  EXPECT_EQ(m.energy_splits.size(), 1u);
   ExpectExact(p, RandomX(p, 9, -5.0, 25.0));
 }
 

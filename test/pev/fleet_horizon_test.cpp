@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "centralised/energy_kkt.hpp"
 #include "centralised/ipopt_solver.hpp"
+#include "pev/charging.hpp"
 #include "pev/fleet_builder.hpp"
 #include "pev/fleet_config.hpp"
 #include "pev/grid_power.hpp"
@@ -32,9 +34,12 @@ bool PluggedAt(int station, int64_t slot) {
   return false;
 }
 
-TEST(HorizonBuilder, MasksExactlyThePluggedSlots) {
+TEST(HorizonBuilder, KnownArrivalsMaskExactlyThePluggedSlots) {
+  const FleetInputs& in = Inputs();
+  FleetConfig config = in.config;
+  config.arrivals = ArrivalInfo::kKnown;
   for (int64_t k : {0, 40, 64, 95}) {
-    const FleetHorizon h = Build(k);
+    const FleetHorizon h = BuildFleetHorizon(config, in.data, in.sessions, {}, k);
     const int n = h.stations, T = h.problem.slots;
     ASSERT_EQ(h.problem.agents(), n + 1);
     int active = 0;
@@ -101,59 +106,68 @@ TEST(HorizonBuilder, StartsBalancedWithTheGridHoldingP) {
   EXPECT_EQ(h.config_hash, in.config.config_hash);
 }
 
-TEST(HorizonBuilder, FirstSessionCarriesTheEnergyTerm) {
+// Under `known` every session that overlaps the horizon is one firm target with its own
+// window, remaining need, EV limit and value; computed here from the scenario rows.
+TEST(HorizonBuilder, KnownArrivalsGiveOneTargetPerSession) {
   const FleetInputs& in = Inputs();
+  FleetConfig config = in.config;
+  config.arrivals = ArrivalInfo::kKnown;
   const int64_t k = 64;
-  // A station plugged in at k with a second session later in the horizon.
-  int station = -1, first = -1, second = -1;
-  for (int i = 0; i < in.config.stations && station < 0; ++i) {
-    const auto list = SessionsInHorizon(in.sessions, i, k, in.config.slots);
-    if (list.size() >= 2 && in.sessions[list[0]].arrival_slot <= k) station = i, first = list[0], second = list[1];
-  }
-  ASSERT_GE(station, 0) << "the default scenario should have one";
   FleetState state;
   state.delivered_kwh.assign(in.sessions.size(), 0.0);
-  state.delivered_kwh[first] = 0.75;
-  const FleetHorizon h = Build(k, state);
-  const auto& c = std::get<PevStationCost>(h.problem.costs[station]);
-  const Session& s1 = in.sessions[first];
-  const Session& s2 = in.sessions[second];
-  EXPECT_DOUBLE_EQ(c.energy_kwh, std::max(s1.energy_kwh - 0.75, 0.0));
-  EXPECT_EQ(c.departure_slot, s1.departure_slot - k);
-  const StationSpec& spec = in.config.station_specs[station];
-  EXPECT_DOUBLE_EQ(c.p_max_kw, std::min({spec.p_max_kw, s1.max_power_kw, s2.max_power_kw}));
-  EXPECT_DOUBLE_EQ(c.gamma, spec.gamma);
-  EXPECT_DOUBLE_EQ(c.eta, spec.eta);
-  EXPECT_DOUBLE_EQ(c.energy_weight, spec.energy_weight);
-  EXPECT_DOUBLE_EQ(c.slot_h, 0.25);
-  EXPECT_EQ(c.penalty.kind, PenaltyKind::kSquaredHinge);
-  for (int t = 0; t < h.problem.slots; t += 5)
-    EXPECT_DOUBLE_EQ(c.price_per_kwh[t], PricePerKwh(in.data, spec.tariff, in.config.clock, k + t));
-  EXPECT_EQ(h.session_of_station[station], first);
-  EXPECT_EQ(h.energy_session_of_station[station], first);
-  // Fully delivered: no energy term left.
-  state.delivered_kwh[first] = s1.energy_kwh + 1.0;
-  EXPECT_EQ(std::get<PevStationCost>(Build(k, state).problem.costs[station]).energy_kwh, 0.0);
+  for (size_t s = 0; s < in.sessions.size(); ++s) state.delivered_kwh[s] = 0.1 * static_cast<double>(s % 7);
+  const FleetHorizon h = BuildFleetHorizon(config, in.data, in.sessions, state, k);
+  const int T = config.slots;
+  int stations_with_two = 0;
+  for (int i = 0; i < h.stations; ++i) {
+    std::vector<int> expected;
+    for (size_t s = 0; s < in.sessions.size(); ++s)
+      if (in.sessions[s].station == i && in.sessions[s].departure_slot > k && in.sessions[s].arrival_slot < k + T)
+        expected.push_back(static_cast<int>(s));
+    std::sort(expected.begin(), expected.end(),
+              [&](int a, int b) { return in.sessions[a].arrival_slot < in.sessions[b].arrival_slot; });
+    EXPECT_EQ(h.target_sessions[i], expected) << "station " << i;
+    const auto& c = std::get<PevStationCost>(h.problem.costs[i]);
+    ASSERT_EQ(c.targets.size(), expected.size());
+    const StationSpec& spec = config.station_specs[i];
+    for (size_t j = 0; j < expected.size(); ++j) {
+      const Session& s = in.sessions[expected[j]];
+      const EnergyTarget& target = c.targets[j];
+      EXPECT_EQ(target.from_slot, std::max<int64_t>(s.arrival_slot - k, 0));
+      EXPECT_EQ(target.to_slot, std::min<int64_t>(s.departure_slot - k, T));
+      EXPECT_DOUBLE_EQ(target.energy_kwh, std::max(s.energy_kwh - state.delivered_kwh[expected[j]], 0.0));
+      EXPECT_DOUBLE_EQ(target.p_max_kw, std::min(spec.p_max_kw, s.max_power_kw));
+      EXPECT_DOUBLE_EQ(target.value_per_kwh, spec.unserved_eur_per_kwh);
+    }
+    stations_with_two += expected.size() >= 2;
+    EXPECT_DOUBLE_EQ(c.gamma, spec.gamma);
+    EXPECT_DOUBLE_EQ(c.eta, spec.eta);
+    EXPECT_DOUBLE_EQ(c.energy_weight, spec.energy_weight);
+    for (int t = 0; t < T; t += 5)
+      EXPECT_DOUBLE_EQ(c.price_per_kwh[t], PricePerKwh(in.data, spec.tariff, config.clock, k + t));
+  }
+  EXPECT_GT(stations_with_two, 0) << "the default scenario should have a station with two sessions";
 }
 
-TEST(HorizonBuilder, LaterArrivalHasNoPluggedSessionButTheEnergyTerm) {
+// The default, `plugged_in`: a horizon holds only the EV plugged in at k, never a future one.
+TEST(HorizonBuilder, PluggedInHorizonHoldsNoFutureSession) {
   const FleetInputs& in = Inputs();
-  const int64_t k = 0;
-  const FleetHorizon h = Build(k);
-  int checked = 0;
-  for (int i = 0; i < h.stations; ++i) {
-    const auto list = SessionsInHorizon(in.sessions, i, k, in.config.slots);
-    if (list.empty()) {
-      EXPECT_EQ(h.energy_session_of_station[i], -1);
-      continue;
+  ASSERT_EQ(in.config.arrivals, ArrivalInfo::kPluggedIn);
+  int future_sessions_seen = 0;
+  for (int64_t k : {0, 30, 64, 80}) {
+    const FleetHorizon h = Build(k);
+    for (int i = 0; i < h.stations; ++i) {
+      const int plugged = SessionPluggedAt(in.sessions, i, k);
+      EXPECT_EQ(h.target_sessions[i], plugged < 0 ? std::vector<int>{} : std::vector<int>{plugged});
+      for (int t = 0; t < h.problem.slots; ++t) {
+        const bool expected = plugged >= 0 && k + t < in.sessions[plugged].departure_slot;
+        EXPECT_EQ(h.problem.IsActive(i, t), expected) << "k " << k << " station " << i << " slot " << t;
+      }
+      for (const Session& s : in.sessions)
+        future_sessions_seen += s.station == i && s.arrival_slot > k && s.arrival_slot < k + h.problem.slots;
     }
-    const Session& s = in.sessions[list[0]];
-    EXPECT_EQ(h.energy_session_of_station[i], list[0]);
-    EXPECT_EQ(h.session_of_station[i], s.arrival_slot <= k ? list[0] : -1);
-    EXPECT_DOUBLE_EQ(std::get<PevStationCost>(h.problem.costs[i]).energy_kwh, s.energy_kwh);
-    checked += s.arrival_slot > k;
   }
-  EXPECT_GT(checked, 0);
+  EXPECT_GT(future_sessions_seen, 0) << "the check needs future arrivals to leave out";
 }
 
 TEST(HorizonBuilder, GraphIsStationsPlusAHubAndTheSameForEveryHorizon) {
@@ -209,7 +223,12 @@ TEST(HorizonBuilder, InputsThatDoNotFitAreReported) {
 }
 
 TEST(HorizonBuilder, IpoptOptimumOfTheDefaultHorizonIsPhysical) {
-  const FleetHorizon h = Build(Inputs().config.horizon);
+  // With reservations known the evening's demand exceeds the cap (the plugged-in EVs alone
+  // do not), so the cap binds and some targets are left short.
+  const FleetInputs& in = Inputs();
+  FleetConfig config = in.config;
+  config.arrivals = ArrivalInfo::kKnown;
+  const FleetHorizon h = BuildFleetHorizon(config, in.data, in.sessions, {}, config.horizon);
   const Problem& p = h.problem;
   const int n = h.stations;
   const CentralisedSolution opt = SolveCentralised(p, IpoptOptions{});
@@ -218,27 +237,28 @@ TEST(HorizonBuilder, IpoptOptimumOfTheDefaultHorizonIsPhysical) {
   EXPECT_LT(BalanceErrorRel(p, opt.x_star), 1e-8);
   // KKT (Lemma 1): every active agent's gradient is the same in each slot. The costs are C^1
   // (squared penalties), so there is no kink to excuse a spread.
-  AgentMatrix z;
-  ScaledGradients(p, opt.x_star, &z);
-  EXPECT_LT(GradientSpread(p, z), 1e-5);
+  // KKT (Lemma 1) with the exact energy kink (centralised/energy_kkt.hpp).
+  const testing::EnergyKktCounts kkt = testing::ExpectEnergyKkt(p, opt.x_star, opt.lambda_star, 1e-4);
   double deficit = 0.0;
   int binding = 0;
   for (int i = 0; i < n; ++i) {
     const auto& c = std::get<PevStationCost>(p.costs[i]);
-    double delivered = 0.0;
-    for (int t = 0; t < p.slots; ++t) {
-      if (!p.IsActive(i, t)) {
-        EXPECT_EQ(opt.x_star(i, t), 0.0) << "power while unplugged, station " << i << " slot " << t;
-        continue;
+    const double* xi = opt.x_star.row(i).data();
+    for (const EnergyTarget& target : c.targets) {
+      for (int t = target.from_slot; t < target.to_slot; ++t) {
+        if (!p.IsActive(i, t)) continue;
+        // Soft box (squared penalty, weight 10): within 2 % of this EV's limits.
+        EXPECT_LE(xi[t], 1.02 * target.p_max_kw) << "station " << i << " slot " << t;
+        EXPECT_GE(xi[t], -0.01 * target.p_max_kw) << "station " << i << " slot " << t;
       }
-      // Soft box (squared penalty, weight 10): within 2 % of the limits.
-      EXPECT_LE(opt.x_star(i, t), 1.02 * c.p_max_kw) << "station " << i << " slot " << t;
-      EXPECT_GE(opt.x_star(i, t), -0.01 * c.p_max_kw) << "station " << i << " slot " << t;
-      if (t < c.departure_slot) delivered += c.eta * c.slot_h * opt.x_star(i, t);
+      const double e = c.Shortfall(target, xi, p.ActiveRow(i));
+      EXPECT_GE(e, -1e-6) << "no session gets more than it asked for, station " << i;
+      deficit += e;
     }
-    EXPECT_LE(delivered, c.energy_kwh + 1e-6) << "station " << i;
-    deficit += c.energy_kwh - delivered;
+    for (int t = 0; t < p.slots; ++t)
+      if (!p.IsActive(i, t)) EXPECT_EQ(xi[t], 0.0) << "power while unplugged, station " << i << " slot " << t;
   }
+  EXPECT_GT(kkt.kinked, 0) << "firm targets: some sessions are filled exactly";
   for (int t = 0; t < p.slots; ++t) {
     EXPECT_GE(opt.x_star(n, t), -1.0) << "capacity overshoot at slot " << t;
     binding += opt.x_star(n, t) < 1e-3 * std::fabs(p.b[t]);

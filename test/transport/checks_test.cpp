@@ -51,9 +51,9 @@ TEST(Checks, EveryDoubleOfEveryTypeIsCheckedForFiniteness) {
   const std::vector<void (*)(pev::agent_problem_t&)> problem_edits = {
       [](auto& m) { m.a = kNaN; }, [](auto& m) { m.x0[1] = kInf; },
       [](auto& m) { m.price_per_kwh[2] = -kInf; }, [](auto& m) { m.slot_h = kNaN; },
-      [](auto& m) { m.gamma = kNaN; }, [](auto& m) { m.energy_kwh = kNaN; },
+      [](auto& m) { m.gamma = kNaN; }, [](auto& m) { m.target_energy_kwh[0] = kNaN; },
       [](auto& m) { m.eta = kNaN; }, [](auto& m) { m.energy_weight = kNaN; },
-      [](auto& m) { m.p_max_kw = kNaN; }, [](auto& m) { m.penalty_weight = kNaN; },
+      [](auto& m) { m.target_p_max_kw[1] = kNaN; }, [](auto& m) { m.penalty_weight = kNaN; },
       [](auto& m) { m.grid_quadratic = kNaN; }, [](auto& m) { m.grid_sigma = kNaN; }};
   for (size_t i = 0; i < problem_edits.size(); ++i) {
     auto m = MakeAgentProblem();

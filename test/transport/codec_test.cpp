@@ -44,11 +44,13 @@ void ExpectSame(const pev::agent_problem_t& a, const pev::agent_problem_t& b) {
   EXPECT_EQ(a.price_per_kwh, b.price_per_kwh);
   EXPECT_EQ(a.slot_h, b.slot_h);
   EXPECT_EQ(a.gamma, b.gamma);
-  EXPECT_EQ(a.energy_kwh, b.energy_kwh);
+  EXPECT_EQ(a.target_energy_kwh, b.target_energy_kwh);
+  EXPECT_EQ(a.target_from_slot, b.target_from_slot);
+  EXPECT_EQ(a.target_to_slot, b.target_to_slot);
+  EXPECT_EQ(a.target_value_per_kwh, b.target_value_per_kwh);
   EXPECT_EQ(a.eta, b.eta);
-  EXPECT_EQ(a.departure_slot, b.departure_slot);
   EXPECT_EQ(a.energy_weight, b.energy_weight);
-  EXPECT_EQ(a.p_max_kw, b.p_max_kw);
+  EXPECT_EQ(a.target_p_max_kw, b.target_p_max_kw);
   EXPECT_EQ(a.penalty_kind, b.penalty_kind);
   EXPECT_EQ(a.penalty_weight, b.penalty_weight);
   EXPECT_EQ(a.grid_mode, b.grid_mode);

@@ -57,11 +57,14 @@ inline pev::agent_problem_t MakeAgentProblem() {
   m.price_per_kwh = Ramp(3, 0.31);
   m.slot_h = 0.25;
   m.gamma = 0.9;
-  m.energy_kwh = 33.3;
   m.eta = 0.92;
-  m.departure_slot = 2;
   m.energy_weight = 4.5;
-  m.p_max_kw = 11.0;
+  m.num_targets = 2;
+  m.target_from_slot = {0, 2};
+  m.target_to_slot = {1, 3};
+  m.target_energy_kwh = {33.3, 4.0};
+  m.target_p_max_kw = {11.0, 7.4};
+  m.target_value_per_kwh = {1.0, 1.5};
   m.penalty_kind = pev::agent_problem_t::PENALTY_SQUARED_HINGE;
   m.penalty_weight = 2.5;
   m.grid_mode = pev::agent_problem_t::GRID_CAPACITY;

@@ -9,6 +9,7 @@
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/edge_kernel.hpp"
 #include "core/dynamics/psi.hpp"
+#include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"
 
 namespace pevsched {
@@ -139,9 +140,11 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   const bool drift_on = termination_.drift_tolerance > 0.0;
   const double balance0 = BalanceErrorRel(problem_, x0);
   summary.max_balance_error = balance0;
+  EnergyMultipliers multipliers = ZeroEnergyMultipliers(problem_);
   int64_t k = 0;
   for (;; ++k) {
-    ScaledGradients(problem_, x, &z);
+    if (MultiplierUpdateDue(o.multiplier_every, k)) UpdateEnergyMultipliers(problem_, x, &multipliers);
+    ScaledGradients(problem_, x, &z, o.multiplier_every > 0 ? &multipliers : nullptr);
     const double time = static_cast<double>(k) * o.dt;
     if (observer) observer(IterationView{k, time, x, z});
 

@@ -45,6 +45,11 @@ struct DynamicsOptions {
   double step_min = 1e-6;
   double step_max = 10.0;
 
+  // Firm energy targets: every this many iterations each station moves its multipliers
+  // (core/problem/energy_multipliers.hpp); 0 runs on the true subgradient. Costs without
+  // targets ignore it.
+  int multiplier_every = 20;
+
   bool IsValid(std::string* error) const;
 };
 

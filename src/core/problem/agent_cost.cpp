@@ -1,6 +1,7 @@
 #include "core/problem/agent_cost.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pevsched {
 namespace {
@@ -14,16 +15,27 @@ struct Overloaded : Fs... {
 template <class... Fs>
 Overloaded(Fs...) -> Overloaded<Fs...>;
 
-double PevUnmetEnergy(const PevStationCost& c, const double* x, const unsigned char* active,
-                      int slots) {
-  double delivered = 0.0;
-  const int until = std::min(c.departure_slot, slots);
-  for (int t = 0; t < until; ++t)
-    if (On(active, t)) delivered += x[t];
-  return c.energy_kwh - c.eta * c.slot_h * delivered;
+// u_j'(e), with the subgradient of least magnitude at the kink e = 0.
+double TargetSlope(const PevStationCost& c, const EnergyTarget& target, double e) {
+  const double sign = e > 0.0 ? 1.0 : e < 0.0 ? -1.0 : 0.0;
+  return target.value_per_kwh * sign + 2.0 * c.energy_weight * e;
 }
 
 }  // namespace
+
+const EnergyTarget* PevStationCost::TargetAt(int t) const {
+  for (const EnergyTarget& target : targets)
+    if (t >= target.from_slot && t < target.to_slot) return &target;
+  return nullptr;
+}
+
+double PevStationCost::Shortfall(const EnergyTarget& target, const double* x,
+                                 const unsigned char* active) const {
+  double delivered = 0.0;
+  for (int t = target.from_slot; t < target.to_slot; ++t)
+    if (On(active, t)) delivered += x[t];
+  return target.energy_kwh - eta * slot_h * delivered;
+}
 
 const char* ToString(PenaltyKind kind) {
   return kind == PenaltyKind::kHinge ? "hinge" : "squared_hinge";
@@ -51,11 +63,15 @@ double CostValue(const AgentCost& cost, const double* x, const unsigned char* ac
             for (int t = 0; t < slots; ++t) {
               if (!On(active, t)) continue;
               const double v = x[t];
-              f += c.price_per_kwh[t] * c.slot_h * v + c.gamma * v * v +
-                   c.penalty.Value(v - c.p_max_kw) + c.penalty.Value(-v);
+              f += c.price_per_kwh[t] * c.slot_h * v + c.gamma * v * v;
             }
-            const double unmet = std::max(PevUnmetEnergy(c, x, active, slots), 0.0);
-            return f + c.energy_weight * unmet * unmet;
+            for (const EnergyTarget& target : c.targets) {
+              for (int t = target.from_slot; t < target.to_slot; ++t)
+                if (On(active, t)) f += c.penalty.Value(x[t] - target.p_max_kw) + c.penalty.Value(-x[t]);
+              const double e = c.Shortfall(target, x, active);
+              f += target.value_per_kwh * std::abs(e) + c.energy_weight * e * e;
+            }
+            return f;
           },
           [&](const GridAgentCost& c) {
             double f = 0.0;
@@ -75,7 +91,7 @@ double CostValue(const AgentCost& cost, const double* x, const unsigned char* ac
 }
 
 void CostGradient(const AgentCost& cost, const double* x, const unsigned char* active, int slots,
-                  double* grad) {
+                  double* grad, const double* multipliers) {
   std::visit(
       Overloaded{
           [&](const QuadraticBoxCost& c) {
@@ -87,17 +103,19 @@ void CostGradient(const AgentCost& cost, const double* x, const unsigned char* a
             }
           },
           [&](const PevStationCost& c) {
-            const double unmet = std::max(PevUnmetEnergy(c, x, active, slots), 0.0);
-            const double energy_slope = -2.0 * c.energy_weight * unmet * c.eta * c.slot_h;
-            for (int t = 0; t < slots; ++t) {
-              if (!On(active, t)) {
-                grad[t] = 0.0;
-                continue;
+            for (int t = 0; t < slots; ++t)
+              grad[t] = On(active, t) ? c.price_per_kwh[t] * c.slot_h + 2.0 * c.gamma * x[t] : 0.0;
+            for (size_t j = 0; j < c.targets.size(); ++j) {
+              const EnergyTarget& target = c.targets[j];
+              const double e = c.Shortfall(target, x, active);
+              const double slope = multipliers ? multipliers[j] + 2.0 * c.energy_weight * e
+                                               : TargetSlope(c, target, e);
+              const double energy_slope = -slope * c.eta * c.slot_h;  // de/dx(t) = -eta*slot_h
+              for (int t = target.from_slot; t < target.to_slot; ++t) {
+                if (!On(active, t)) continue;
+                grad[t] += c.penalty.Derivative(x[t] - target.p_max_kw) -
+                           c.penalty.Derivative(-x[t]) + energy_slope;
               }
-              const double v = x[t];
-              grad[t] = c.price_per_kwh[t] * c.slot_h + 2.0 * c.gamma * v +
-                        c.penalty.Derivative(v - c.p_max_kw) - c.penalty.Derivative(-v) +
-                        (t < c.departure_slot ? energy_slope : 0.0);
             }
           },
           [&](const GridAgentCost& c) {
@@ -113,6 +131,11 @@ void CostGradient(const AgentCost& cost, const double* x, const unsigned char* a
           },
       },
       cost);
+}
+
+int EnergyTargetCount(const AgentCost& cost) {
+  const auto* c = std::get_if<PevStationCost>(&cost);
+  return c ? static_cast<int>(c->targets.size()) : 0;
 }
 
 double CostCurvature(const AgentCost& cost) {

@@ -2,6 +2,7 @@
 // The cost families an agent can own. Plain parameter structs in a variant, so that the Ipopt
 // benchmark, the simulator, the fleet and the writers all see the same data (osqp-cpp style).
 #include <variant>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -18,19 +19,38 @@ struct QuadraticBoxCost {
   Penalty penalty;
 };
 
+// One session's firm energy target inside a horizon (DESIGN.md §3 "Firm targets"). Its slots
+// [from_slot, to_slot) are the ones the EV is plugged in within the horizon; the targets of one
+// station never overlap. With e = energy_kwh - eta*slot_h*sum_{t in window} x(t) the term is
+//   u(e) = value*|e| + weight*e^2
+// value above any tariff per stored kWh makes the target exact (the optimum fills the EV
+// whenever the feeder allows), and the same value on e < 0 means no over-delivery unless a price
+// falls below -value*eta. weight (the station's) spreads any shortfall the feeder forces.
+struct EnergyTarget {
+  int from_slot = 0;
+  int to_slot = 0;               // exclusive, <= T (a session that leaves later counts up to T)
+  double energy_kwh = 0.0;       // E_j: what the EV still needs
+  double p_max_kw = 0.0;         // min(charger, this EV's AC limit): the box on its slots
+  double value_per_kwh = 1.0;    // v_j (EUR per stored kWh), > 0
+};
+
 // A charging station over a horizon (DESIGN.md §3). Slots are relative to the horizon start.
-//   sum_t [price(t)*slot_h*x(t) + gamma*x(t)^2] + energy_weight*(energy_kwh - eta*slot_h*sum_{t<d} x(t))_+^2
-//   + penalty * sum_t [h(x(t) - p_max_kw) + h(-x(t))]
+//   sum_t [price(t)*slot_h*x(t) + gamma*x(t)^2] + sum_j u_j(e_j)
+//   + penalty * sum_j sum_{t in W_j} [h(x(t) - p_max_j) + h(-x(t))]
+// Slots outside every window carry price and wear only (they are inactive in a fleet horizon).
 struct PevStationCost {
   Eigen::VectorXd price_per_kwh;  // length T
   double slot_h = 0.25;
   double gamma = 0.0;             // > 0, battery wear, keeps the cost strictly convex
-  double energy_kwh = 0.0;        // remaining need E_i
   double eta = 1.0;
-  int departure_slot = 0;         // d_i: the energy term counts slots t < d_i
-  double energy_weight = 0.0;     // w_i
-  double p_max_kw = 0.0;
+  double energy_weight = 1.0;     // w: the quadratic part of every u_j (per kWh^2), > 0
+  std::vector<EnergyTarget> targets;  // ascending, non-overlapping windows
   Penalty penalty{PenaltyKind::kSquaredHinge, 1.0};
+
+  // The target whose window holds slot t, or nullptr.
+  const EnergyTarget* TargetAt(int t) const;
+  // e_j at x: energy_kwh - eta*slot_h*(sum of x over the target's active window slots).
+  double Shortfall(const EnergyTarget& target, const double* x, const unsigned char* active) const;
 };
 
 enum class GridMode { kTracking, kCapacity };
@@ -50,8 +70,15 @@ using AgentCost = std::variant<QuadraticBoxCost, PevStationCost, GridAgentCost>;
 double CostValue(const AgentCost& cost, const double* x, const unsigned char* active, int slots);
 
 // A subgradient of f_i at x into grad (length slots); inactive slots get 0.
+//
+// `multipliers` (one per PevStationCost target, or null) selects the augmented-Lagrangian
+// gradient the dynamics run on: each target's slope in e is mu_j + 2*w*e_j instead of u_j'(e_j)
+// (core/problem/energy_multipliers.hpp says why and when mu_j moves).
 void CostGradient(const AgentCost& cost, const double* x, const unsigned char* active, int slots,
-                  double* grad);
+                  double* grad, const double* multipliers = nullptr);
+
+// How many energy multipliers the cost carries (its targets; 0 for other families).
+int EnergyTargetCount(const AgentCost& cost);
 
 // A lower bound on the curvature of the smooth part (used to tune accel-linear).
 double CostCurvature(const AgentCost& cost);

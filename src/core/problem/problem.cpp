@@ -29,6 +29,17 @@ bool Problem::IsValid(std::string* error) const {
     } else if (const auto* p = std::get_if<PevStationCost>(&c)) {
       if (!(p->gamma > 0.0)) return fail("pev_station: gamma must be > 0");
       if (p->price_per_kwh.size() != slots) return fail("pev_station: one price per slot");
+      if (!(p->energy_weight > 0.0)) return fail("pev_station: energy weight must be > 0");
+      int end = 0;
+      for (const EnergyTarget& target : p->targets) {
+        if (target.from_slot < end || target.to_slot < target.from_slot || target.to_slot > slots)
+          return fail("pev_station: target windows must be ascending, disjoint and inside the horizon");
+        if (!(target.value_per_kwh > 0.0) || !std::isfinite(target.value_per_kwh))
+          return fail("pev_station: a target's value of unserved energy must be finite and > 0");
+        if (!(target.p_max_kw >= 0.0) || !std::isfinite(target.p_max_kw) || !std::isfinite(target.energy_kwh))
+          return fail("pev_station: a target's energy and power limit must be finite (p_max >= 0)");
+        end = target.to_slot;
+      }
     } else if (const auto* g = std::get_if<GridAgentCost>(&c)) {
       if (!(g->quadratic > 0.0)) return fail("grid: quadratic weight must be > 0");
     }
@@ -43,11 +54,13 @@ double TotalCost(const Problem& problem, const AgentMatrix& x) {
   return f;
 }
 
-void ScaledGradients(const Problem& problem, const AgentMatrix& x, AgentMatrix* z) {
+void ScaledGradients(const Problem& problem, const AgentMatrix& x, AgentMatrix* z,
+                     const std::vector<std::vector<double>>* multipliers) {
   z->resize(problem.agents(), problem.slots);
   for (int i = 0; i < problem.agents(); ++i) {
     double* zi = z->row(i).data();
-    CostGradient(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), problem.slots, zi);
+    const double* mu = multipliers && !(*multipliers)[i].empty() ? (*multipliers)[i].data() : nullptr;
+    CostGradient(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), problem.slots, zi, mu);
     const double inv_a = 1.0 / problem.a[i];
     for (int t = 0; t < problem.slots; ++t) zi[t] *= inv_a;
   }

@@ -1,0 +1,36 @@
+#pragma once
+// The method of multipliers on the firm energy targets (DESIGN.md §3).
+//
+// The exact target u(e) = v|e| + w e^2 is stiff along a session's sum of slots and kinked at
+// e = 0, and fixed-step sign dynamics stall on it. So each station keeps one local multiplier
+// per target and the dynamics run on the smooth augmented Lagrangian mu*e + w*e^2 instead (the
+// `multipliers` argument of CostGradient). Every few iterations the station moves
+//   mu_j <- clamp(mu_j + 2 w e_j, -v_j, v_j).
+// Its fixed points are exactly the optimality conditions of the true cost: e_j > 0 forces
+// mu_j = v_j (slope v + 2we), e_j < 0 forces mu_j = -v_j, and e_j = 0 leaves mu_j anywhere in
+// [-v_j, v_j], the subdifferential of v|e| there. So the optimum, F* and the Ipopt benchmark are
+// those of the true cost; only the path to it changes. No message carries mu: it is a function
+// of the station's own iterates, identical in the simulator and in the fleet.
+#include <cstdint>
+#include <vector>
+
+#include "core/problem/problem.hpp"
+
+namespace pevsched {
+
+// Per agent, one multiplier per energy target (empty rows for other agents), all 0.
+using EnergyMultipliers = std::vector<std::vector<double>>;
+EnergyMultipliers ZeroEnergyMultipliers(const Problem& problem);
+
+// One agent's update from its own x (mu has EnergyTargetCount(cost) entries).
+void UpdateEnergyMultipliers(const AgentCost& cost, const double* x, const unsigned char* active,
+                             double* mu);
+
+// Every agent's update.
+void UpdateEnergyMultipliers(const Problem& problem, const AgentMatrix& x, EnergyMultipliers* mu);
+
+// Whether iteration k moves the multipliers: every `every` iterations from k = 0 (0: never, so
+// the dynamics run on the true subgradient).
+inline bool MultiplierUpdateDue(int every, int64_t k) { return every > 0 && k % every == 0; }
+
+}  // namespace pevsched
