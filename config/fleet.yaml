@@ -15,6 +15,9 @@ fleet:
   # whole day then ended 86 of 96 horizons within 1e-3 of F*, all but one within 1e-2).
   warm_start: true
   warm_max_iterations: 600
+  # What a horizon knows: plugged_in (the EVs plugged in at k, with their declared departure
+  # and energy, as an operator knows) or known (every session overlapping the horizon).
+  arrivals: plugged_in
 
 data:
   dir: data
@@ -24,7 +27,12 @@ station:
   p_max_kw: 11                # charger rating; the EV's own AC limit also applies
   eta: 0.95
   gamma: 0.002                # battery wear, per kW^2 and slot
-  energy_weight: 1.0          # per kWh^2 of energy still missing at departure
+  # Firm targets, one per session: u(e) = v|e| + w e^2 on e = requested - delivered by
+  # departure. v is above every shipped tariff per stored kWh (the highest, SCE TOU-EV-8's
+  # 0.496 $/kWh, is 0.52 per stored kWh), so the optimum fills every EV the feeder allows; the
+  # same v on e < 0 stops over-delivery unless a price falls below -v*eta (NL 2023: >= -0.08).
+  unserved_eur_per_kwh: 1.0   # v, value of unserved energy (EUR per kWh stored)
+  energy_weight: 1.0          # w, per kWh^2: spreads a shortfall the feeder forces
   penalty: squared_hinge      # box 0 <= x <= p_max (DESIGN.md §3: prefer squared)
   penalty_weight: 10          # x* stays within 0.12 kW of [0, p_max]
   tariff: [nl_day_ahead, sce_tou_ev_4, sce_tou_ev_8, pge_a10]
@@ -66,6 +74,9 @@ dynamics:
   mode: edge
   dt: 0.003
   mu2_clip: 4                 # a faster start from s = P, x = 0 without Euler blow-up
+  # Each station moves its per-session multipliers every 20 iterations (method of multipliers
+  # on the firm targets; 0 would run on the kinked subgradient, which stalls near 4e-3).
+  multiplier_every: 20
 
 termination:
   max_iterations: 3000

@@ -32,7 +32,8 @@ nlohmann::json PlanJson(const FleetHorizon& h, const PlanResult& plan) {
   std::vector<std::vector<double>> x;
   for (int i = 0; i < h.stations; ++i) x.emplace_back(plan.x.row(i).data(), plan.x.row(i).data() + h.problem.slots);
   return {{"horizon", h.horizon_id}, {"committed", plan.committed}, {"reason", plan.reason},
-          {"balance_error_rel", plan.balance_error_rel}, {"x_kw", x},
+          {"balance_error_rel", plan.balance_error_rel}, {"projection_kw", plan.projection_kw},
+          {"projection_total_kw", plan.projection_total_kw}, {"x_kw", x},
           {"s_kw", std::vector<double>(plan.x.row(h.stations).data(), plan.x.row(h.stations).data() + h.problem.slots)},
           {"available_kw", std::vector<double>(h.problem.b.data(), h.problem.b.data() + h.problem.slots)},
           {"missing_stations", plan.missing}};
@@ -119,6 +120,8 @@ int Run(const Args& args, FleetProcess& fp) {
   for (int i = 0; i < n; ++i) msg.x.emplace_back(plan.x.row(i).data(), plan.x.row(i).data() + T);
   msg.s.assign(plan.x.row(n).data(), plan.x.row(n).data() + T);
   msg.balance_error_rel = plan.balance_error_rel;
+  msg.projection_kw = plan.projection_kw;
+  msg.projection_total_kw = plan.projection_total_kw;
   msg.committed = plan.committed ? 1 : 0;
   msg.reason = plan.reason;
   // Stations resend their allocation until they hear the plan; keep answering for a while.
@@ -142,6 +145,7 @@ int Run(const Args& args, FleetProcess& fp) {
                        {"time", static_cast<double>(r.result_iteration) * h.dynamics.dt}}},
       {"committed", plan.committed}, {"reason", plan.reason},
       {"balance_error_max", plan.balance_error_rel}, {"reconciliation_max_kw", plan.reconciliation_max},
+      {"projection_kw", plan.projection_kw}, {"projection_total_kw", plan.projection_total_kw},
       {"missing_stations", plan.missing}, {"f_final", f_final}, {"negotiate_s", negotiate_s}};
   if (const auto& b = inbox.Benchmark()) {
     summary["f_star"] = b->f_star;

@@ -340,4 +340,52 @@ CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions&
   return s;
 }
 
+QpSolution SolveQp(const QpModel& model, const IpoptOptions& options) {
+  QpSolution s;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    s.status = IpoptStatus::kInvalidOptions;
+    s.message = error;
+    return s;
+  }
+  const int n = model.num_vars(), m = model.num_rows();
+  bool sized = model.hessian_diag.size() == n && model.var_lower.size() == n && model.var_upper.size() == n &&
+               model.row_upper.size() == m;
+  for (const auto& e : model.triplets) sized = sized && e.row() >= 0 && e.row() < m && e.col() >= 0 && e.col() < n;
+  for (int j = 0; sized && j < n; ++j) sized = model.hessian_diag[j] >= 0.0 && model.var_lower[j] <= model.var_upper[j];
+  if (!sized) {
+    s.status = IpoptStatus::kInvalidProblem;
+    s.message = "QpModel: sizes, indices, bounds or a negative Hessian entry do not fit";
+    return s;
+  }
+  QpResult result;  // outlives the TNLP, which writes into it
+  try {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    if (!ConfigureIpopt(Ipopt::GetRawPtr(app), options, &error) || app->Initialize("") != Ipopt::Solve_Succeeded) {
+      s.status = IpoptStatus::kInvalidOptions;
+      s.message = error.empty() ? "Ipopt failed to initialise" : error;
+      return s;
+    }
+    const Eigen::VectorXd start = Eigen::VectorXd::Zero(n).cwiseMax(model.var_lower).cwiseMin(model.var_upper);
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = new QpTnlp(model, start, &result);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Ipopt::ApplicationReturnStatus ipopt_status = app->OptimizeTNLP(nlp);
+    s.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.status = MapStatus(ipopt_status);
+    if (Ipopt::IsValid(app->Statistics())) s.iterations = app->Statistics()->IterationCount();
+    if (!s.ok()) s.message = std::string("Ipopt returned ") + IpoptReturnName(ipopt_status);
+    if (result.finalized) {
+      s.y = result.y;
+      s.objective = QpObjective(model, s.y);
+    }
+  } catch (const std::exception& e) {
+    s.status = IpoptStatus::kError;
+    s.message = e.what();
+  } catch (...) {
+    s.status = IpoptStatus::kError;
+    s.message = "unknown exception from Ipopt";
+  }
+  return s;
+}
+
 }  // namespace pevsched

@@ -53,4 +53,24 @@ struct CentralisedSolution {
 
 CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions& options);
 
+struct QpModel;  // centralised/qp_model.hpp
+
+// A QpModel solved as it stands, by the same Ipopt set-up as SolveCentralised, for models that
+// have no Problem behind them (e.g. an LP: a zero Hessian). Starts from 0 clipped into the
+// variable bounds.
+struct QpSolution {
+  Eigen::VectorXd y;             // the optimum, when Ipopt finalised one
+  double objective = 0.0;        // 1/2 y'Py + q'y + constant at y
+  IpoptStatus status = IpoptStatus::kError;
+  std::string message;
+  double solve_s = 0.0;
+  int iterations = 0;
+
+  bool ok() const {
+    return status == IpoptStatus::kSolved || status == IpoptStatus::kSolvedToAcceptableLevel;
+  }
+};
+
+QpSolution SolveQp(const QpModel& model, const IpoptOptions& options);
+
 }  // namespace pevsched

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/problem/hard_limits.hpp"
+
 namespace pevsched {
 namespace {
 
@@ -84,6 +86,13 @@ PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const Negot
   }
   if (correction > 1e-9 * std::max(p.b.cwiseAbs().maxCoeff(), 1.0))
     notes.push_back(fmt::format("grid agent absorbed an imbalance of {:.3g} kW", correction));
+  // The hard limits: every x in its EV's box, no session over its need, the cap in capacity
+  // mode; the grid agent takes back what the stations give up, so the balance stays exact.
+  if (plan.x.allFinite()) {
+    const HardLimitsReport moved = ProjectOntoHardLimits(p, n, &plan.x);
+    plan.projection_kw = moved.moved_kw;
+    plan.projection_total_kw = moved.moved_total_kw;
+  }
   plan.balance_error_rel = BalanceErrorRel(p, plan.x);
   plan.committed = plan.x.allFinite() && plan.balance_error_rel <= 1e-9;
   if (!plan.committed) notes.push_back("plan does not balance: the previous plan stays in force");

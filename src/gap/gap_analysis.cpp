@@ -84,6 +84,8 @@ bool FinalFromMessages(const HorizonLog& hl, const Shape& s, AgentMatrix* x, Hor
       for (int t = 0; t < T; ++t) (*x)(i, t) = hl.plan->x[i][t];
     for (int t = 0; t < T; ++t) (*x)(s.n, t) = hl.plan->s[t];
     out->final_source = "plan";
+    out->projection_kw = hl.plan->projection_kw;
+    out->projection_total_kw = hl.plan->projection_total_kw;
     if (hl.plan->committed != pev::plan_t::COMMITTED)
       out->warnings.push_back("the plan was not committed: " + hl.plan->reason);
     return true;

@@ -39,6 +39,7 @@ struct HorizonGap {
   std::string termination_source;  // "gradient", "allocation", "plan"
   std::optional<double> f_final, f_star, relative_gap_final, x_gap_inf_kw, epsilon_bound;
   std::optional<double> balance_error_final;
+  std::optional<double> projection_kw, projection_total_kw;  // the plan's commit projection
   std::string final_source;  // "plan", "allocation", "gradient"
   double f_mismatch_max = 0.0;  // max |f - f_recomputed| over iterations where every agent was heard
   std::vector<int> missing_agents;  // never heard in some iteration

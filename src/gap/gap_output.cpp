@@ -57,6 +57,8 @@ nlohmann::json GapSummary(const GapReport& report) {
                         {"epsilon_bound", Opt(h.epsilon_bound)},
                         {"balance_error_final", Opt(h.balance_error_final)},
                         {"final_source", h.final_source},
+                        {"projection_kw", Opt(h.projection_kw)},
+                        {"projection_total_kw", Opt(h.projection_total_kw)},
                         {"f_mismatch_max", h.f_mismatch_max},
                         {"missing_agents", h.missing_agents},
                         {"complete", h.complete},

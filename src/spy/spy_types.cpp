@@ -64,6 +64,7 @@ void to_json(nlohmann::json& j, const plan_t& m) {
   j = {{"header", m.header},       {"slots", m.slots},
        {"stations", m.stations},   {"x", m.x},
        {"s", m.s},                 {"balance_error_rel", m.balance_error_rel},
+       {"projection_kw", m.projection_kw}, {"projection_total_kw", m.projection_total_kw},
        {"committed", m.committed}, {"reason", m.reason}};
 }
 void to_json(nlohmann::json& j, const benchmark_t& m) {

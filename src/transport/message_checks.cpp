@@ -67,7 +67,8 @@ bool AllFinite(const pev::allocation_t& m) {
   return Finite(m.x) && Finite(m.f) && Finite(m.applied);
 }
 bool AllFinite(const pev::plan_t& m) {
-  return Finite(m.x) && Finite(m.s) && Finite(m.balance_error_rel);
+  return Finite(m.x) && Finite(m.s) && Finite(m.balance_error_rel) && Finite(m.projection_kw) &&
+         Finite(m.projection_total_kw);
 }
 bool AllFinite(const pev::benchmark_t& m) {
   return Finite(m.f_star) && Finite(m.x_star) && Finite(m.lambda) && Finite(m.solve_s);
