@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
+
+#include "day/day_deliverable.hpp"
 
 #include "pev/scenario_clock.hpp"
 #include "pev/tariff.hpp"
@@ -17,17 +20,22 @@ DayKpis ComputeDayKpis(const FleetInputs& in, const DayProblem& day, const DaySc
   k.delivered_by_session = schedule.DeliveredBySession(in.sessions.size());
   const int64_t end = schedule.last_slot() + 1;
   int fully = 0;
-  for (int j : day.session_of_agent) {
+  for (size_t a = 0; a < day.session_of_agent.size(); ++a) {
+    const int j = day.session_of_agent[a];
     const Session& s = in.sessions[j];
     const double got = k.delivered_by_session[j];
     if (s.departure_slot <= end) {
+      const double requested = RequestedInWindowKwh(s, in.config.station_specs[s.station], day.first_slot);
       ++k.sessions_departed;
-      k.energy_requested_kwh += s.energy_kwh;
+      k.energy_requested_kwh += requested;
       k.energy_delivered_kwh += got;
-      if (s.energy_kwh - got <= FullyServedToleranceKwh(s.energy_kwh)) ++fully;
+      k.energy_delivered_in_window_kwh += got;
+      if (requested - got <= FullyServedToleranceKwh(requested)) ++fully;
     } else {
       ++k.sessions_open;
       k.energy_delivered_open_kwh += got;
+      const double target = std::get<PevStationCost>(day.problem.costs[a]).targets.front().energy_kwh;
+      k.energy_delivered_in_window_kwh += std::min(got, target);
     }
   }
   k.unmet_energy_kwh = k.energy_requested_kwh - k.energy_delivered_kwh;

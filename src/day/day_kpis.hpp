@@ -12,6 +12,8 @@ namespace pevsched {
 
 struct DayKpis {
   // Energy accounting over the sessions that departed by the end of the day (departure <= k1 + 1).
+  // A session that arrived before k0 counts only what was deliverable from k0 on
+  // (RequestedInWindowKwh, day/day_deliverable.hpp).
   int sessions_departed = 0;
   double energy_requested_kwh = 0.0;
   double energy_delivered_kwh = 0.0;
@@ -21,6 +23,9 @@ struct DayKpis {
   // Sessions still plugged in at the end: what they received so far.
   int sessions_open = 0;
   double energy_delivered_open_kwh = 0.0;
+  // What counts against the max_deliverable LP (day/day_deliverable.hpp): everything the departed
+  // sessions received, and what each open session received up to its day target E'.
+  double energy_delivered_in_window_kwh = 0.0;
   // Grid: sum over slots of max(fleet - P, 0) (capacity mode) or |fleet - P| (tracking), kW*slot.
   double grid_error_kw_slots = 0.0;
   double energy_cost_eur = 0.0;  // sum over stations and slots of price * slot_h * power drawn
@@ -31,7 +36,8 @@ struct DayKpis {
 };
 
 // A session counts as fully served when what it misses is within 1 % of its request (the
-// energy term is soft, so an optimal plan may leave a sliver unmet when power is dear).
+// energy term is soft, so an optimal plan may leave a sliver unmet when power is dear). The
+// request of a session that arrived before k0 is what was deliverable from k0 on.
 inline double FullyServedToleranceKwh(double requested_kwh) { return 0.01 * requested_kwh; }
 
 DayKpis ComputeDayKpis(const FleetInputs& in, const DayProblem& day, const DaySchedule& schedule);

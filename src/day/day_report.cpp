@@ -24,7 +24,8 @@ std::string Delivered(const std::vector<double>& delivered, int j) {
 
 }  // namespace
 
-nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& k, std::optional<double> offline_cost) {
+nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& k, std::optional<double> offline_cost,
+                        std::optional<double> max_deliverable_kwh) {
   nlohmann::json j = {
       {"sessions_departed", k.sessions_departed},
       {"energy_requested_kwh", k.energy_requested_kwh},
@@ -34,6 +35,7 @@ nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& k, std::option
       {"sessions_fully_served_share", k.sessions_fully_served_share},
       {"sessions_open_at_end", k.sessions_open},
       {"energy_delivered_open_kwh", k.energy_delivered_open_kwh},
+      {"energy_delivered_in_window_kwh", k.energy_delivered_in_window_kwh},
       {GridErrorKey(config), k.grid_error_kw_slots},
       {"energy_cost_eur", k.energy_cost_eur},
       {"energy_drawn_kwh", k.energy_drawn_kwh},
@@ -43,6 +45,9 @@ nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& k, std::option
     j["offline_optimal_cost_eur"] = *offline_cost;
     j["cost_ratio_vs_offline"] = k.day_cost_eur / *offline_cost;
   }
+  if (max_deliverable_kwh)  // 1 when nothing could be delivered (and so nothing was)
+    j["delivered_vs_max_share"] =
+        *max_deliverable_kwh > 0 ? k.energy_delivered_in_window_kwh / *max_deliverable_kwh : 1.0;
   return j;
 }
 

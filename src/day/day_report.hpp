@@ -12,8 +12,10 @@
 
 namespace pevsched {
 
-// The KPI keys of one schedule, with cost_ratio_vs_offline when offline_cost is given.
-nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& kpis, std::optional<double> offline_cost);
+// The KPI keys of one schedule, with cost_ratio_vs_offline when offline_cost is given and
+// delivered_vs_max_share when max_deliverable_kwh (day/day_deliverable.hpp) is.
+nlohmann::json KpisJson(const FleetConfig& config, const DayKpis& kpis, std::optional<double> offline_cost,
+                        std::optional<double> max_deliverable_kwh = std::nullopt);
 
 struct DaySchedules {
   const DaySchedule* fleet = nullptr;
