@@ -18,6 +18,7 @@
 
 #include "config/config_error.hpp"
 #include "day/baselines.hpp"
+#include "day/day_deliverable.hpp"
 #include "day/day_kpis.hpp"
 #include "day/day_report.hpp"
 #include "day/fleet_day.hpp"
@@ -63,8 +64,23 @@ int Report(const Args& a) {
     return 1;
   }
   const double f_star = offline.solution.f_star;
+  const DayDeliverable most = ComputeDayDeliverable(BuildWindowLp(in, day), ipopt);
+  if (!most.ok()) {
+    std::cerr << "pev-day: the max-deliverable LPs: " << ToString(most.max_lp.status) << " " << most.max_lp.message
+              << ", " << ToString(most.servable_lp.status) << " " << most.servable_lp.message << "\n";
+    return 1;
+  }
+  const double max_kwh = most.max_deliverable_kwh;
   const FleetConfig& c = in.config;
-  nlohmann::json summary = KpisJson(c, ComputeDayKpis(in, day, fleet.schedule), f_star);
+  nlohmann::json summary = KpisJson(c, ComputeDayKpis(in, day, fleet.schedule), f_star, max_kwh);
+  summary["max_deliverable_kwh"] = max_kwh;
+  summary["max_deliverable_departed_kwh"] = most.max_deliverable_departed_kwh;
+  summary["sessions_fully_servable_share"] = most.sessions_fully_servable_share;
+  summary["sessions_arrived_before_window"] = most.sessions_arrived_before_window;
+  summary["deliverable_lp"] = {{"ipopt_status", ToString(most.max_lp.status)},
+                               {"ipopt_solve_s", most.max_lp.solve_s},
+                               {"servable_ipopt_status", ToString(most.servable_lp.status)},
+                               {"servable_ipopt_solve_s", most.servable_lp.solve_s}};
   const std::string progress_path = a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress;
   const nlohmann::json progress = ReadProgress(progress_path);
   double horizons_wall = 0.0;
@@ -92,7 +108,7 @@ int Report(const Args& a) {
   summary["station_slots_from_fallback"] = fleet.slots_from_fallback;
   summary["station_slots_missing"] = fleet.slots_missing;
   summary["wall_s"] = horizons_wall;  // the fleet's horizons, as run_day.sh timed them
-  summary["offline"] = KpisJson(c, ComputeDayKpis(in, day, offline.schedule), f_star);
+  summary["offline"] = KpisJson(c, ComputeDayKpis(in, day, offline.schedule), f_star, max_kwh);
   summary["offline"]["ipopt_status"] = ToString(offline.solution.status);
   summary["offline"]["ipopt_solve_s"] = offline.solution.solve_s;
   summary["offline"]["sessions"] = day.session_of_agent.size();
@@ -102,8 +118,8 @@ int Report(const Args& a) {
   if (a.baselines) {
     uncontrolled = RunUncontrolled(in, a.k0, a.k1);
     mpc = RunCentralisedMpc(in, a.k0, a.k1, ipopt);
-    summary["baselines"]["uncontrolled"] = KpisJson(c, ComputeDayKpis(in, day, *uncontrolled), f_star);
-    nlohmann::json m = KpisJson(c, ComputeDayKpis(in, day, mpc->schedule), f_star);
+    summary["baselines"]["uncontrolled"] = KpisJson(c, ComputeDayKpis(in, day, *uncontrolled), f_star, max_kwh);
+    nlohmann::json m = KpisJson(c, ComputeDayKpis(in, day, mpc->schedule), f_star, max_kwh);
     m["horizons"] = mpc->horizons;
     m["horizons_failed"] = mpc->horizons_failed;
     m["ipopt_solve_s"] = mpc->ipopt_solve_s;
@@ -124,11 +140,12 @@ int Report(const Args& a) {
     if (std::system(cmd.c_str()) != 0) std::cerr << "pev-day: plots skipped (python3-matplotlib missing?)\n";
   }
   std::cout << fmt::format(
-      "day {}..{}: delivered {:.1f} of {:.1f} kWh ({:.1f} %), {} {:.2f}, cost {:.2f} vs offline {:.2f} (ratio {:.4f})"
-      " -> {}/summary.json\n",
-      a.k0, a.k1, summary["energy_delivered_kwh"].get<double>(), summary["energy_requested_kwh"].get<double>(),
-      100.0 * summary["energy_delivered_share"].get<double>(), GridErrorKey(c), summary[GridErrorKey(c)].get<double>(),
-      summary["day_cost_eur"].get<double>(), f_star, summary["cost_ratio_vs_offline"].get<double>(), a.out_dir);
+      "day {}..{}: delivered {:.1f} of max-deliverable {:.1f} kWh ({:.1f} %), fully served {:.1f} % vs servable {:.1f} %,"
+      " {} {:.2f} kW·slot, cost ratio vs offline {:.4f} -> {}/summary.json\n",
+      a.k0, a.k1, summary["energy_delivered_in_window_kwh"].get<double>(), max_kwh,
+      100.0 * summary["delivered_vs_max_share"].get<double>(), 100.0 * summary["sessions_fully_served_share"].get<double>(),
+      100.0 * most.sessions_fully_servable_share, GridErrorKey(c), summary[GridErrorKey(c)].get<double>(),
+      summary["cost_ratio_vs_offline"].get<double>(), a.out_dir);
   return 0;
 }
 
