@@ -99,6 +99,9 @@ summary = {
     "balance_error_max": grid.get("balance_error_max"), "f_final": grid.get("f_final"),
     "f_star": grid.get("f_star"), "relative_gap": grid.get("relative_gap"),
     "x_gap_inf_kw": grid.get("x_gap_inf_kw"), "epsilon_bound": grid.get("epsilon_bound"),
+    "negotiated_x_gap_inf_kw": grid.get("negotiated_x_gap_inf_kw"),
+    "negotiated_relative_gap": grid.get("negotiated_relative_gap"),
+    "projection_kw": grid.get("projection_kw"), "projection_total_kw": grid.get("projection_total_kw"),
     "missing_stations": grid.get("missing_stations"), "negotiate_s": grid.get("negotiate_s"),
     "ipopt_solve_s": grid.get("ipopt_solve_s"), "wall_s": wall_s,
     "iterations_per_s": grid.get("iterations_per_s"),
@@ -117,4 +120,5 @@ print(f"horizon: exit codes grid={codes.get('grid')} benchmark={codes.get('bench
 PY
 # A picture of the plan (Debian's matplotlib lives in the system interpreter).
 [ "$plots" = 0 ] || /usr/bin/python3 "$here/tools/plots/plot_horizon.py" "$out" 2>/dev/null || echo "run_horizon: plot skipped (python3-matplotlib missing?)" >&2
-[ "${codes[grid]}" = 0 ]
+# The launcher's exit code is the grid's (124 when it had to be killed at the timeout).
+exit "${codes[grid]:-1}"

@@ -152,10 +152,18 @@ int Run(const Args& args, FleetProcess& fp) {
     summary["relative_gap"] = (f_final - b->f_star) / std::max(std::fabs(b->f_star), 1e-12);
     summary["benchmark_status"] = b->status;
     summary["ipopt_solve_s"] = b->solve_s;
-    double gap = 0.0;
-    for (int i = 0; i <= n; ++i)
-      for (int t = 0; t < T; ++t) gap = std::max(gap, std::fabs(plan.x(i, t) - b->x_star[i][t]));
-    summary["x_gap_inf_kw"] = gap;
+    // The committed plan's distance to x*, and the negotiated one's (before the projection onto
+    // the hard limits), which is what pev-sim's x_gap_inf measures.
+    auto x_gap = [&](const AgentMatrix& x) {
+      double gap = 0.0;
+      for (int i = 0; i <= n; ++i)
+        for (int t = 0; t < T; ++t) gap = std::max(gap, std::fabs(x(i, t) - b->x_star[i][t]));
+      return gap;
+    };
+    summary["x_gap_inf_kw"] = x_gap(plan.x);
+    summary["negotiated_x_gap_inf_kw"] = x_gap(plan.negotiated);
+    summary["negotiated_relative_gap"] =
+        (TotalCost(h.problem, plan.negotiated) - b->f_star) / std::max(std::fabs(b->f_star), 1e-12);
     // When the fleet first got within each relative gap, by the grid's clock (from iteration 0).
     nlohmann::json to_gap = nlohmann::json::object(), it_gap = nlohmann::json::object();
     for (double level : {1e-1, 1e-2, 1e-3, 1e-4}) {

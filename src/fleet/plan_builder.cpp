@@ -88,6 +88,7 @@ PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const Negot
     notes.push_back(fmt::format("grid agent absorbed an imbalance of {:.3g} kW", correction));
   // The hard limits: every x in its EV's box, no session over its need, the cap in capacity
   // mode; the grid agent takes back what the stations give up, so the balance stays exact.
+  plan.negotiated = plan.x;
   if (plan.x.allFinite()) {
     const HardLimitsReport moved = ProjectOntoHardLimits(p, n, &plan.x);
     plan.projection_kw = moved.moved_kw;

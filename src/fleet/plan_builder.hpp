@@ -12,6 +12,7 @@ namespace pevsched {
 
 struct PlanResult {
   AgentMatrix x;            // n + 1 rows (grid agent last), T columns
+  AgentMatrix negotiated;   // x before the hard-limit projection (what the dynamics reached)
   bool committed = false;
   std::string reason;       // why it was not committed, or what was repaired
   double balance_error_rel = 0.0;     // of the plan as committed

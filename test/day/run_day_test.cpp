@@ -240,6 +240,7 @@ TEST(RunDay, WhenTheGridDiesEveryStationAppliesThePlanInForce) {
                            " --kill-after-s 1.5" + sets + " --set termination.max_iterations=100000 --set fleet.warm_max_iterations=0");
   const nlohmann::json s = ReadJson(dir / "killed" / "summary.json");
   EXPECT_EQ(s["exit_codes"]["grid"].get<int>(), 137) << h.output;
+  EXPECT_EQ(h.code, 137) << "run_horizon.sh returns the grid's exit code (README)";
   int applied = 0;
   for (int i = 0; i < kStations; ++i) {
     EXPECT_EQ(s["exit_codes"]["station_" + std::to_string(i)].get<int>(), 5) << "station " << i << ": grid silent";

@@ -44,7 +44,7 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
   EXPECT_NEAR(summary["f_star"].get<double>(), sim_summary["f_star"].get<double>(),
               1e-6 * std::fabs(sim_summary["f_star"].get<double>()));
   // And the fleet ends exactly as far from it as the simulator measured.
-  EXPECT_NEAR(summary["x_gap_inf_kw"].get<double>(), sim_summary["runs"][0]["x_gap_inf"].get<double>(), 1e-6);
+  EXPECT_NEAR(summary["negotiated_x_gap_inf_kw"].get<double>(), sim_summary["runs"][0]["x_gap_inf"].get<double>(), 1e-6);
   EXPECT_LE(summary["balance_error_max"].get<double>(), 1e-9);
   EXPECT_EQ(summary["messages_dropped"].size(), 0u) << summary["messages_dropped"].dump();
 }
@@ -82,6 +82,17 @@ TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging)
     scale = std::max(scale, std::fabs(P[t].get<double>()));
   }
   EXPECT_LE(worst / scale, 1e-9);
+  // The hard limits hold in every slot of the committed plan under noise and loss: the feeder
+  // cap (s >= 0 in capacity mode) and every station's box.
+  for (size_t t = 0; t < P.size(); ++t) {
+    double load = 0.0;
+    for (const auto& row : x) {
+      EXPECT_GE(row[t].get<double>(), 0.0);
+      EXPECT_LE(row[t].get<double>(), 11.0);
+      load += row[t].get<double>();
+    }
+    EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
+  }
   // Converging: the gap shrank well below the start's (x = 0, s = P).
   const auto gradients = GradientsInLog(s["log"].get<std::string>());
   double f0 = 0.0;
