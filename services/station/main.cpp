@@ -102,11 +102,9 @@ int Negotiate(const Args& args, FleetProcess& fp) {
   const int64_t k = h.horizon_id;
   const double planned = committed ? inbox.Plan()->x[self][0] : state.PlanBefore(k).PowerAt(k);
   const int session = h.session_of_station[self];
-  const AppliedCharge applied =
-      ApplyCharge(session >= 0 ? &fp.sessions[session] : nullptr, fp.station_specs[self], k, planned,
-                  session >= 0 ? fp.state.delivered_kwh[session] : 0.0);
-  state.committed[k] = {session, applied.power_kw, applied.energy_kwh, committed ? "plan" : "fallback"};
-  if (committed) state.CommitPlan(k, inbox.Plan()->x[self]);
+  const CommittedSlot applied =
+      ApplyHorizonSlot(fp.sessions, fp.station_specs[self], k, session, committed ? &inbox.Plan()->x[self] : nullptr,
+                       session >= 0 ? fp.state.delivered_kwh[session] : 0.0, &state);
   SaveStationState(args.state_dir, state);
   stats["planned_kw"] = planned;
   stats["committed_kw"] = applied.power_kw;

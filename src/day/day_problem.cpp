@@ -36,7 +36,7 @@ DayProblem BuildDayProblem(const FleetInputs& in, int64_t k0, int64_t k1) {
     cost.penalty = c.station_penalty;
     EnergyTarget target;
     target.p_max_kw = SessionPowerLimitKw(s, spec);
-    target.value_per_kwh = spec.unserved_eur_per_kwh;
+    target.value_per_kwh = SessionValuePerKwh(spec, target.to_slot, T);
     const int64_t end = k1 + 1;
     const double after = spec.eta * target.p_max_kw * kSlotHours * static_cast<double>(std::max<int64_t>(s.departure_slot - end, 0));
     target.energy_kwh = std::max(s.energy_kwh - after, 0.0);

@@ -23,6 +23,11 @@ AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64
   return out;
 }
 
+double SessionValuePerKwh(const StationSpec& spec, int to_slot, int slots) {
+  const double sooner = static_cast<double>(std::max(slots - to_slot, 0)) / std::max(slots, 1);
+  return spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * sooner);
+}
+
 int SessionPluggedAt(const std::vector<Session>& sessions, int station, int64_t slot) {
   for (size_t s = 0; s < sessions.size(); ++s)
     if (sessions[s].station == station && sessions[s].arrival_slot <= slot && slot < sessions[s].departure_slot)

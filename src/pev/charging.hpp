@@ -23,6 +23,10 @@ double SessionPowerLimitKw(const Session& session, const StationSpec& spec);
 AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64_t slot,
                           double planned_kw, double delivered_kwh);
 
+// v_j, the value of a session's unserved energy in a problem of `slots` slots whose target
+// window ends at `to_slot`: v*(1 + rho*(slots - to_slot)/slots) (StationSpec).
+double SessionValuePerKwh(const StationSpec& spec, int to_slot, int slots);
+
 // The session of `station` plugged in at `slot` (index into sessions), or -1.
 int SessionPluggedAt(const std::vector<Session>& sessions, int station, int64_t slot);
 

@@ -43,7 +43,7 @@ PevStationCost StationCost(const FleetConfig& config, const FleetData& data, con
     const double delivered = state.delivered_kwh.empty() ? 0.0 : state.delivered_kwh[index];
     target.energy_kwh = std::max(s.energy_kwh - delivered, 0.0);
     target.p_max_kw = SessionPowerLimitKw(s, spec);
-    target.value_per_kwh = spec.unserved_eur_per_kwh;
+    target.value_per_kwh = SessionValuePerKwh(spec, target.to_slot, T);
     for (int t = target.from_slot; t < target.to_slot; ++t) active[t] = 1;
     c.targets.push_back(target);
   }

@@ -106,6 +106,7 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   const auto gamma = Numbers(n, "gamma", defaults.gamma);
   const auto weight = Numbers(n, "energy_weight", defaults.energy_weight);
   const auto unserved = Numbers(n, "unserved_eur_per_kwh", defaults.unserved_eur_per_kwh);
+  const auto priority = Numbers(n, "departure_priority", defaults.departure_priority);
   const auto tariffs = n.Has("tariff") ? Names(n, "tariff") : std::vector<std::string>{kDayAheadTariff};
   for (double v : p_max) if (!(v > 0)) n.Fail("p_max_kw", "expected powers > 0 (kW)");
   for (double v : eta) if (!(v > 0 && v <= 1)) n.Fail("eta", "expected efficiencies in (0, 1]");
@@ -115,6 +116,8 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   for (double v : unserved)
     if (!(v > 0) || !std::isfinite(v))
       n.Fail("unserved_eur_per_kwh", "expected finite values > 0 (EUR per kWh of unserved energy)");
+  for (double v : priority)
+    if (!(v >= 0) || !std::isfinite(v)) n.Fail("departure_priority", "expected finite values >= 0");
   for (const auto& t : tariffs)
     if (t != kDayAheadTariff && !c->data.tariffs.count(t))
       n.Fail("tariff", "expected nl_day_ahead or a tariff of data.tariffs, got '" + t + "'");
@@ -129,7 +132,7 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   for (int i = 0; i < c->stations; ++i)
     c->station_specs.push_back({p_max[i % p_max.size()], eta[i % eta.size()], gamma[i % gamma.size()],
                                 tariffs[i % tariffs.size()], weight[i % weight.size()],
-                                unserved[i % unserved.size()]});
+                                unserved[i % unserved.size()], priority[i % priority.size()]});
 }
 
 void ReadGridSection(const ConfigNode& n, FleetConfig* c) {

@@ -32,6 +32,9 @@ struct StationSpec {
   std::string tariff;      // name of a tariff in FleetData
   double energy_weight = 1.0;  // w: spreads a forced shortfall (per kWh^2), > 0
   double unserved_eur_per_kwh = 1.0;  // v: value of unserved energy, per stored kWh, > 0
+  // rho >= 0: a session leaving sooner is worth more, v_j = v*(1 + rho*(T - to_j)/T), so when
+  // the feeder cannot serve everyone the sessions that leave first are filled first.
+  double departure_priority = 0.0;
 };
 
 // A station's row of a committed plan: x_i over [horizon, horizon + T).

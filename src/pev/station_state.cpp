@@ -8,6 +8,7 @@
 
 #include "config/config_error.hpp"
 #include "io/output_dir.hpp"
+#include "pev/charging.hpp"
 
 namespace pevsched {
 
@@ -50,6 +51,19 @@ StationState LoadStationState(const std::string& dir, int station) {
     throw ConfigError(path, 0, "committed", std::string("horizon keys must be integers: ") + e.what());
   }
   return state;
+}
+
+CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const StationSpec& spec, int64_t k,
+                               int session, const std::vector<double>* committed_row,
+                               double delivered_kwh, StationState* state) {
+  const double planned = committed_row ? (committed_row->empty() ? 0.0 : (*committed_row)[0])
+                                       : state->PlanBefore(k).PowerAt(k);
+  const AppliedCharge applied =
+      ApplyCharge(session >= 0 ? &sessions[session] : nullptr, spec, k, planned, session >= 0 ? delivered_kwh : 0.0);
+  const CommittedSlot slot{session, applied.power_kw, applied.energy_kwh, committed_row ? "plan" : "fallback"};
+  state->committed[k] = slot;
+  if (committed_row) state->CommitPlan(k, *committed_row);
+  return slot;
 }
 
 FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions, int64_t k) {

@@ -37,6 +37,14 @@ struct StationState {
   void CommitPlan(int64_t k, std::vector<double> x_kw);
 };
 
+// What a station does with horizon k's outcome, in pev-station and in pev-sim --day alike:
+// apply slot k of the committed row (or, when the horizon committed nothing, of the plan in
+// force) through the charger model to the session plugged in at k, record it under k, and keep
+// the committed row as the newest plan. `delivered_kwh` is what that session had before k.
+CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const StationSpec& spec, int64_t k,
+                               int session, const std::vector<double>* committed_row,
+                               double delivered_kwh, StationState* state);
+
 // The fleet's state before horizon k from every station's file in DIR: the energy each
 // session received in slots before k, and each station's newest plan before k. Throws
 // ConfigError on a corrupt file.

@@ -226,7 +226,10 @@ TEST(RunDay, AWarmStartedHorizonOfTheDayEqualsTheSimulatorOnItsState) {
 TEST(RunDay, WhenTheGridDiesEveryStationAppliesThePlanInForce) {
   const std::vector<Ev> evs = ReadScenario(Scenario());
   const fs::path dir = Scratch("day_grid_dies");
-  const std::string sets = " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string();
+  // Reservations known: on this small fleet the EV plugged in at k arrives at k, so only a plan
+  // that knew of it has power for it in force (under plugged_in that plan would say 0).
+  const std::string sets = " --set fleet.stations=8 --set fleet.slots=16 --set fleet.arrivals=known --set fleet.sessions_file=" +
+                           Scenario().string();
   const ShellRun day = Shell(BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
                              "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kFrom + 1) +
                              " --out " + dir.string() + " --port 7884 --round-timeout-ms 20000 --no-plots --no-baselines" +

@@ -224,6 +224,23 @@ TEST_F(GapTool, GarbageIsSkippedWithResync) {
 TEST_F(GapTool, LostGradientAndBenchmarkAreReported) {
   ASSERT_EQ(gap_code_, 0) << gap_output_;
   const fs::path lossy = dir_ / "lossy.lcmlog";
+  // Drop the iteration-10 gradient of a station whose x moved from 9 to 10 (one with an EV
+  // plugged in: an idle station's x stays 0, and losing it would change nothing).
+  int victim = -1;
+  {
+    std::map<int, std::vector<double>> x9, x10;
+    pevsched::LogReader reader(log_.string());
+    pevsched::LogRecord r;
+    while (reader.Next(&r)) {
+      pev::gradient_t g;
+      if (!pevsched::Decode(r.data.data(), r.data.size(), &g)) continue;
+      if (g.header.iteration == 9) x9[g.header.sender_id] = g.x;
+      if (g.header.iteration == 10) x10[g.header.sender_id] = g.x;
+    }
+    for (const auto& [sender, x] : x10)
+      if (victim < 0 && sender < static_cast<int>(x10.size()) - 1 && x9.count(sender) && x9[sender] != x) victim = sender;
+  }
+  ASSERT_GE(victim, 0) << "no station moved between iterations 9 and 10";
   {
     pevsched::LogReader reader(log_.string());
     pevsched::LogWriter writer(lossy.string());
@@ -232,7 +249,7 @@ TEST_F(GapTool, LostGradientAndBenchmarkAreReported) {
       pev::gradient_t g;
       pev::benchmark_t b;
       if (pevsched::Decode(r.data.data(), r.data.size(), &b)) continue;
-      if (pevsched::Decode(r.data.data(), r.data.size(), &g) && g.header.sender_id == 5 &&
+      if (pevsched::Decode(r.data.data(), r.data.size(), &g) && g.header.sender_id == victim &&
           g.header.iteration == 10)
         continue;
       ASSERT_TRUE(writer.Write(r.channel, r.timestamp, r.data.data(), r.data.size()));
@@ -249,7 +266,7 @@ TEST_F(GapTool, LostGradientAndBenchmarkAreReported) {
   EXPECT_EQ(std::stoi(rows[10].at("agents_heard")), std::stoi(full[10].at("agents_heard")) - 1);
   EXPECT_EQ(rows[10].at("stale_agents"), "1");
   EXPECT_EQ(rows[10].at("f_star"), "");  // no benchmark: null, not a made-up number
-  // F(10) uses station 5's x(9): it differs from the full log's, and the next iteration is exact.
+  // F(10) uses the victim's x(9): it differs from the full log's, and the next iteration is exact.
   EXPECT_NE(rows[10].at("f_recomputed"), full[10].at("f_recomputed"));
   EXPECT_EQ(rows[11].at("f"), full[11].at("f"));
   EXPECT_EQ(rows[11].at("balance_error"), full[11].at("balance_error"));
@@ -258,7 +275,7 @@ TEST_F(GapTool, LostGradientAndBenchmarkAreReported) {
   const nlohmann::json& h = s["horizons"][0];
   EXPECT_TRUE(h["f_star"].is_null());
   EXPECT_TRUE(h["x_gap_inf_kw"].is_null());
-  EXPECT_EQ(h["missing_agents"], nlohmann::json::array({5}));
+  EXPECT_EQ(h["missing_agents"], nlohmann::json::array({victim}));
   bool warned = false;
   for (const auto& w : h["warnings"]) warned = warned || w.get<std::string>().find("benchmark") != std::string::npos;
   EXPECT_TRUE(warned) << h["warnings"];

@@ -137,7 +137,8 @@ TEST(HorizonBuilder, KnownArrivalsGiveOneTargetPerSession) {
       EXPECT_EQ(target.to_slot, std::min<int64_t>(s.departure_slot - k, T));
       EXPECT_DOUBLE_EQ(target.energy_kwh, std::max(s.energy_kwh - state.delivered_kwh[expected[j]], 0.0));
       EXPECT_DOUBLE_EQ(target.p_max_kw, std::min(spec.p_max_kw, s.max_power_kw));
-      EXPECT_DOUBLE_EQ(target.value_per_kwh, spec.unserved_eur_per_kwh);
+      const double sooner = static_cast<double>(T - std::min<int64_t>(s.departure_slot - k, T)) / T;
+      EXPECT_DOUBLE_EQ(target.value_per_kwh, spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * sooner));
     }
     stations_with_two += expected.size() >= 2;
     EXPECT_DOUBLE_EQ(c.gamma, spec.gamma);

@@ -2,6 +2,7 @@
 // networks; see README "pev-sim".
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,12 +12,15 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "config/config_error.hpp"
 #include "config/sim_config.hpp"
 #include "config/sweep.hpp"
 #include "sim/experiment.hpp"
 #include "sim/fleet_sim_config.hpp"
+#include "sim/sim_day.hpp"
+#include "pev/fleet_config.hpp"
 #include "io/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
 
@@ -55,6 +59,73 @@ int RunPlots(const std::string& dir) {
   return std::system(cmd.c_str());
 }
 
+// pev-sim --day K0:K1: the receding-horizon day in process (sim/sim_day.hpp).
+int RunDay(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& range,
+           const std::string& out_dir) {
+  int64_t k0 = 0, k1 = -1;
+  pevsched::FleetInputs in;
+  try {
+    const size_t colon = range.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(range);
+      size_t used0 = 0, used1 = 0;
+      k0 = std::stoll(range.substr(0, colon), &used0);
+      k1 = std::stoll(range.substr(colon + 1), &used1);
+      if (used0 != colon || used1 != range.size() - colon - 1) throw std::invalid_argument(range);
+    } catch (const std::logic_error&) {
+      throw pevsched::ConfigError("--day", 0, "--day", "expected K0:K1 (first and last slot), got '" + range + "'");
+    }
+    if (k0 < 0 || k1 < k0) throw pevsched::ConfigError("--day", 0, "--day", "expected 0 <= K0 <= K1, got '" + range + "'");
+    if (config_path.empty()) throw pevsched::ConfigError("--day", 0, "--config", "a fleet config (--config FILE)");
+    in = pevsched::LoadFleetInputs(pevsched::LoadFleetConfig(config_path, overrides));
+  } catch (const pevsched::ConfigError& e) {
+    std::cerr << "pev-sim: " << e.what() << "\n";
+    return Exit(ExitCode::kBadInput);
+  }
+  try {
+    pevsched::StagedOutputDir out(out_dir);
+    const auto start = std::chrono::steady_clock::now();
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    const auto rows = pevsched::RunSimulatedDay(in, k0, k1, (out.path() / "state").string(), [&](const auto& h) {
+      const std::string line = fmt::format("horizon {} ({} of {}): {} iterations, gap {:.2e}, projection {:.3f} kW",
+                                           h.horizon, h.horizon - k0 + 1, k1 - k0 + 1, h.iterations, h.relative_gap,
+                                           h.projection_kw);
+      if (tty) std::cerr << "\r" << line << "   " << std::flush;
+    });
+    if (tty) std::cerr << "\n";
+    std::string csv = "horizon,warm_started,iterations,criterion,f_final,f_star,relative_gap,negotiated_relative_gap,projection_kw,balance_error_rel,wall_s\n";
+    nlohmann::json horizons = nlohmann::json::array();
+    for (const auto& h : rows) {
+      csv += fmt::format("{},{},{},{},{:.10g},{:.10g},{:.6g},{:.6g},{:.6g},{:.3g},{:.3f}\n", h.horizon, h.warm_started ? 1 : 0,
+                         h.iterations, h.criterion, h.f_final, h.f_star, h.relative_gap, h.negotiated_relative_gap,
+                         h.projection_kw, h.balance_error_rel, h.wall_s);
+      horizons.push_back({{"horizon", h.horizon}, {"warm_started", h.warm_started}, {"iterations", h.iterations},
+                          {"criterion", h.criterion}, {"relative_gap", h.relative_gap},
+                          {"negotiated_relative_gap", h.negotiated_relative_gap}, {"projection_kw", h.projection_kw},
+                          {"balance_error_rel", h.balance_error_rel}, {"wall_s", h.wall_s}});
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.WriteFile("horizons.csv", csv);
+    out.WriteFile("summary.json", nlohmann::json{{"from", k0}, {"to", k1}, {"stations", in.config.stations},
+                                                 {"arrivals", pevsched::ToString(in.config.arrivals)},
+                                                 {"horizons", horizons}, {"wall_s", wall_s}}.dump(1) + "\n");
+    out.Commit();
+    std::vector<double> gaps;
+    for (const auto& h : rows) gaps.push_back(h.relative_gap);
+    std::sort(gaps.begin(), gaps.end());
+    std::cout << fmt::format("day {}..{}: {} horizons in {:.1f} s, median gap {:.2e}, worst {:.2e}; state in {}/state "
+                             "(score it: pev-day --state {}/state)\n",
+                             k0, k1, rows.size(), wall_s, gaps[gaps.size() / 2], gaps.back(), out_dir, out_dir);
+  } catch (const pevsched::ConfigError& e) {
+    std::cerr << "pev-sim: " << e.what() << "\n";
+    return Exit(ExitCode::kBadInput);
+  } catch (const std::exception& e) {
+    std::cerr << "pev-sim: " << e.what() << "\n";
+    return Exit(ExitCode::kFailure);
+  }
+  return Exit(ExitCode::kOk);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +142,10 @@ int main(int argc, char** argv) {
                  "sweep a run key over values: key=v1,v2,... (repeatable; the cartesian product "
                  "of all sweeps expands every run)");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  std::string day_range;
+  app.add_option("--day", day_range,
+                 "fleet config only: run horizons K0..K1 as a day in process (K0:K1), writing the station "
+                 "state files to OUT/state for pev-day, and OUT/summary.json, OUT/horizons.csv");
   app.add_option("--state", state_dir,
                  "fleet config only: build the horizon from this MPC state directory (tools/run_day.sh's OUT/state)")
       ->check(CLI::ExistingDirectory);
@@ -80,6 +155,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : Exit(ExitCode::kBadInput);
   }
+
+  if (!day_range.empty()) return RunDay(config_path, overrides, day_range, out_dir);
 
   pevsched::SimConfig config;
   try {

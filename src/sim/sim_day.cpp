@@ -1,0 +1,68 @@
+#include "sim/sim_day.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "centralised/ipopt_solver.hpp"
+#include "core/dynamics/allocation_solver.hpp"
+#include "core/problem/hard_limits.hpp"
+#include "pev/fleet_builder.hpp"
+#include "pev/station_state.hpp"
+
+namespace pevsched {
+
+std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, int64_t k1, const std::string& state_dir,
+                                           const std::function<void(const SimDayHorizon&)>& progress) {
+  const FleetConfig& c = in.config;
+  const int n = c.stations;
+  std::filesystem::create_directories(state_dir);
+  std::vector<SimDayHorizon> out;
+  for (int64_t k = k0; k <= k1; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    const FleetState state = LoadFleetState(state_dir, n, in.sessions.size(), k);
+    FleetHorizon h;
+    std::string error;
+    if (!BuildFleetHorizon(c, in.data, in.sessions, state, k, &h, &error))
+      throw std::runtime_error("horizon " + std::to_string(k) + ": " + error);
+    const NoiseModel noise(h.noise);
+    const AllocationSolver solver(h.problem, h.graph, h.schedule, noise, h.dynamics, h.termination);
+    if (!solver.IsValid(&error)) throw std::runtime_error("horizon " + std::to_string(k) + ": " + error);
+    const AllocationSummary summary = solver.Solve(h.x0);
+
+    SimDayHorizon row;
+    row.horizon = k;
+    row.warm_started = h.warm_started;
+    row.iterations = summary.iterations;
+    row.criterion = ToString(summary.criterion);
+    AgentMatrix plan = summary.x;
+    const bool finite = plan.allFinite();
+    if (finite) row.projection_kw = ProjectOntoHardLimits(h.problem, n, &plan).moved_kw;
+    row.balance_error_rel = finite ? BalanceErrorRel(h.problem, plan) : INFINITY;
+    const bool committed = finite && row.balance_error_rel <= 1e-9;
+    row.f_final = TotalCost(h.problem, plan);
+    const CentralisedSolution opt = SolveCentralised(h.problem, IpoptOptions{.tolerance = c.ipopt_tolerance});
+    if (opt.ok()) {
+      row.f_star = opt.f_star;
+      const double scale = std::max(std::fabs(opt.f_star), 1e-12);
+      row.relative_gap = (row.f_final - opt.f_star) / scale;
+      row.negotiated_relative_gap = (summary.cost - opt.f_star) / scale;
+    }
+    for (int i = 0; i < n; ++i) {
+      StationState station = LoadStationState(state_dir, i);
+      std::vector<double> committed_row;
+      if (committed) committed_row.assign(plan.row(i).data(), plan.row(i).data() + h.problem.slots);
+      const int session = h.session_of_station[i];
+      ApplyHorizonSlot(in.sessions, c.station_specs[i], k, session, committed ? &committed_row : nullptr,
+                       session >= 0 ? state.delivered_kwh[session] : 0.0, &station);
+      SaveStationState(state_dir, station);
+    }
+    row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.push_back(row);
+    if (progress) progress(row);
+  }
+  return out;
+}
+
+}  // namespace pevsched
