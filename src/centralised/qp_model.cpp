@@ -166,7 +166,7 @@ void AddPevStation(const PevStationCost& c, int i, const Problem& problem, const
     }
     // u(e) = v|e| + w e² with e = E − ηΔΣx; with no active slot e = E is a constant.
     if (cols.empty()) {
-      const double e = target.energy_kwh;
+      const double e = target.Excess(target.energy_kwh);
       builder->AddConstant(target.value_per_kwh * std::abs(e) + c.energy_weight * e * e);
       continue;
     }
@@ -178,6 +178,10 @@ void AddPevStation(const PevStationCost& c, int i, const Problem& problem, const
     builder->AddEntry(split.plus, 1.0);
     builder->AddEntry(split.minus, -1.0);
     for (int j : cols) builder->AddEntry(j, c.eta * c.slot_h);
+    if (target.surplus_kwh > 0.0) {  // the free surplus f in [0, S]: p - m - f + ηΔΣx = E
+      split.surplus = builder->AddVariable(0.0, target.surplus_kwh, 0.0, 0.0);
+      builder->AddEntry(split.surplus, -1.0);
+    }
     out->energy_splits.push_back(split);
   }
 }
@@ -246,10 +250,12 @@ Eigen::VectorXd LiftToQp(const QpModel& model, const AgentMatrix& x) {
   for (const QpModel::EnergySplit& split : model.energy_splits) {
     double rest = 0.0;
     for (int e = model.row_start[split.row] + 2; e < model.row_start[split.row + 1]; ++e)
-      rest += model.triplets[e].value() * y[model.triplets[e].col()];
+      if (model.triplets[e].col() != split.surplus) rest += model.triplets[e].value() * y[model.triplets[e].col()];
     const double shortfall = model.row_lower[split.row] - rest;
+    const double free = split.surplus >= 0 ? std::clamp(-shortfall, 0.0, model.var_upper[split.surplus]) : 0.0;
+    if (split.surplus >= 0) y[split.surplus] = free;
     y[split.plus] = std::max(shortfall, 0.0);
-    y[split.minus] = std::max(-shortfall, 0.0);
+    y[split.minus] = std::max(-shortfall - free, 0.0);
   }
   return y;
 }

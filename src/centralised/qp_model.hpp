@@ -14,6 +14,8 @@
 //   energy target  v|e| + w e², e = E − ηΔΣx  ->  e = p − m, p, m ≥ 0, cost v(p+m) + w(p²+m²):
 //                  the row p − m + ηΔΣx = E; at the optimum p·m = 0 (lowering both by
 //                  min(p,m) lowers the cost), so p = e_+, m = e_− and the cost is u(e) exactly.
+//                  A surplus S adds a free f in [0, S] (row p − m − f + ηΔΣx = E), which the
+//                  optimum uses before m.
 #include <string>
 #include <vector>
 
@@ -56,6 +58,7 @@ struct QpModel {
   // Energy targets: the row p − m + (x terms) = E and the columns of p and m.
   struct EnergySplit {
     int row = 0, plus = 0, minus = 0;
+    int surplus = -1;  // the free surplus f in [0, S] (-1: none), entry last in the row
   };
   std::vector<EnergySplit> energy_splits;
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include "core/problem/hard_limits.hpp"
 #include "pev/charging.hpp"
 #include "pev/fleet_builder.hpp"
 
@@ -28,7 +29,9 @@ CentralisedMpcRun RunCentralisedMpc(const FleetInputs& in, int64_t k0, int64_t k
     ++run.horizons;
     run.ipopt_solve_s += sol.solve_s;
     if (sol.ok()) {
+      // Committed as pev-grid commits: projected onto the hard limits.
       plan = sol.x_star;
+      ProjectOntoHardLimits(h.problem, n, &plan);
       plan_from = k;
     } else {
       ++run.horizons_failed;

@@ -3,7 +3,8 @@
 // (ApplyDay) and scored by the same KPIs:
 //   - uncontrolled: every EV charges as fast as it can from arrival until full, blind to P;
 //   - centralised MPC: the same receding horizons the fleet solves (pev/fleet_builder.hpp,
-//     the same information), each solved by Ipopt instead of negotiated;
+//     the same information), each solved by Ipopt instead of negotiated and committed through
+//     the same projection onto the hard limits;
 //   - offline: the whole day solved once by Ipopt with perfect foresight (day/day_problem.hpp).
 #include <cstdint>
 #include <string>

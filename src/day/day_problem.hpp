@@ -8,7 +8,8 @@
 //   and box penalty, p_max = min(charger, EV AC limit). Its energy term counts the slots before
 //   it leaves. A session still plugged in at k1 + 1 is scored on what it must have received by
 //   then to still be served in full at the most its charger can do afterwards:
-//     E' = max(E - eta * p_max * slot_h * (departure - (k1 + 1)), 0).
+//     E' = max(E - eta * p_max * slot_h * (departure - (k1 + 1)), 0),
+//   and may take up to its whole request E by then at no cost (the target's surplus E - E').
 //   Coupling: sum_j x_j(t) + s(t) = P(k0 + t); the grid agent's cost as configured.
 #include <cstdint>
 #include <vector>

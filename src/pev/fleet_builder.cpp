@@ -121,6 +121,24 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
         if (p.IsActive(i, t)) out.x0(i, t) = state.plan_before[i].PowerAt(k + t);
     }
   }
+  // A session no plan provided for (a cold start, or an EV that arrived since) starts spread
+  // evenly over its window at the power that would fill it, within its EV's limit: the
+  // dynamics then only have to move energy along the prices and the cap, instead of carrying
+  // all of it from the grid agent one sign step at a time.
+  if (config.fill_start)
+    for (int i = 0; i < n; ++i) {
+      const auto& cost = std::get<PevStationCost>(p.costs[i]);
+      for (const EnergyTarget& target : cost.targets) {
+        int slots = 0;
+        double planned = 0.0;
+        for (int t = target.from_slot; t < target.to_slot; ++t)
+          if (p.IsActive(i, t)) ++slots, planned += out.x0(i, t);
+        if (slots == 0 || planned > 0.0) continue;
+        const double fill = std::min(target.p_max_kw, target.energy_kwh / (cost.eta * cost.slot_h * slots));
+        for (int t = target.from_slot; t < target.to_slot; ++t)
+          if (p.IsActive(i, t)) out.x0(i, t) = fill;
+      }
+    }
   for (int t = 0; t < T; ++t) out.x0(n, t) = p.b[t] - out.x0.col(t).head(n).sum();
 
   GraphOptions graph = config.graph;

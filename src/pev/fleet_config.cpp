@@ -67,6 +67,7 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->sessions_file = Resolve(base, n.String("sessions_file", ""));
   c->warm_start = n.Bool("warm_start", c->warm_start);
   c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
+  c->fill_start = n.Bool("fill_start", c->fill_start);
   const std::string arrivals = n.String("arrivals", ToString(c->arrivals));
   if (arrivals == "plugged_in") c->arrivals = ArrivalInfo::kPluggedIn;
   else if (arrivals == "known") c->arrivals = ArrivalInfo::kKnown;

@@ -48,6 +48,7 @@ struct FleetConfig {
   bool warm_start = true;         // start horizon k from the last committed plan, shifted
   int64_t warm_max_iterations = 0;  // iteration budget of a warm-started horizon; 0: termination's
   ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
+  bool fill_start = true;         // a session no plan covers starts at its filling power
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory
   // station: (a number or a list cycled over the stations)

@@ -85,6 +85,26 @@ TEST(QpModel, ObjectiveEqualsTotalCostForPevHorizons) {
   }
 }
 
+// A free surplus (a day's session still plugged in after the day) is exact too: no cost while
+// the delivery lies within [E - S, E], u of the distance outside it.
+TEST(QpModel, ObjectiveEqualsTotalCostWithAFreeSurplus) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    Problem p = PevInstance(seed, PevSpec{});
+    for (auto& cost : p.costs)
+      if (auto* c = std::get_if<PevStationCost>(&cost))
+        for (EnergyTarget& target : c->targets) target.surplus_kwh = 0.5 * target.energy_kwh;
+    ExpectExact(p, RandomX(p, 500 + seed, -10.0, 10.0));
+    ExpectExact(p, RandomX(p, 600 + seed, 0.0, 40.0));
+    // And the dead zone costs nothing: the cost with S equals the cost without any target at a
+    // delivery inside [E - S, E] (checked by hand on station 0's first target).
+    auto& c = std::get<PevStationCost>(p.costs[0]);
+    const EnergyTarget& t = c.targets[0];
+    EXPECT_EQ(t.Excess(-0.25 * t.energy_kwh), 0.0);
+    EXPECT_DOUBLE_EQ(t.Excess(-0.75 * t.energy_kwh), -0.25 * t.energy_kwh);
+    EXPECT_DOUBLE_EQ(t.Excess(0.1), 0.1);
+  }
+}
+
 TEST(QpModel, CountsVariablesRowsAndEmptySlots) {
   Problem p = PaperInstance(7, PaperSpec{.agents = 3, .slots = 4});
   p.active = {1, 0, 1, 0,  //

@@ -93,7 +93,9 @@ TEST(HorizonBuilder, WarmStartsFromThePreviousPlanShiftedAndStillBalances) {
 
 TEST(HorizonBuilder, StartsBalancedWithTheGridHoldingP) {
   const FleetInputs& in = Inputs();
-  const FleetHorizon h = Build(64);
+  FleetConfig config = in.config;
+  config.fill_start = false;
+  const FleetHorizon h = BuildFleetHorizon(config, in.data, in.sessions, {}, 64);
   const int n = h.stations;
   EXPECT_EQ(BalanceErrorAbs(h.problem, h.x0), 0.0);
   for (int t = 0; t < h.problem.slots; ++t) {
@@ -169,6 +171,33 @@ TEST(HorizonBuilder, PluggedInHorizonHoldsNoFutureSession) {
     }
   }
   EXPECT_GT(future_sessions_seen, 0) << "the check needs future arrivals to leave out";
+}
+
+// The default cold start: every EV plugged in at k spread evenly over its stay at the power that
+// would fill it (within its limit), computed here from the scenario rows; s = P - sum x.
+TEST(HorizonBuilder, FillStartSpreadsEachSessionsNeedOverItsStay) {
+  const FleetInputs& in = Inputs();
+  ASSERT_TRUE(in.config.fill_start);
+  const int64_t k = 64;
+  const FleetHorizon h = Build(k);
+  const int n = h.stations, T = h.problem.slots;
+  EXPECT_LE(BalanceErrorAbs(h.problem, h.x0), 1e-12);
+  int filled = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = SessionPluggedAt(in.sessions, i, k);
+    const StationSpec& spec = in.config.station_specs[i];
+    for (int t = 0; t < T; ++t) {
+      double expected = 0.0;
+      if (j >= 0 && k + t < in.sessions[j].departure_slot) {
+        const Session& s = in.sessions[j];
+        const int64_t stay = std::min<int64_t>(s.departure_slot - k, T);
+        expected = std::min(std::min(spec.p_max_kw, s.max_power_kw), s.energy_kwh / (spec.eta * 0.25 * stay));
+      }
+      EXPECT_NEAR(h.x0(i, t), expected, 1e-12) << "station " << i << " slot " << t;
+    }
+    filled += j >= 0;
+  }
+  EXPECT_GT(filled, 0);
 }
 
 TEST(HorizonBuilder, GraphIsStationsPlusAHubAndTheSameForEveryHorizon) {

@@ -17,8 +17,9 @@ Overloaded(Fs...) -> Overloaded<Fs...>;
 
 // u_j'(e), with the subgradient of least magnitude at the kink e = 0.
 double TargetSlope(const PevStationCost& c, const EnergyTarget& target, double e) {
-  const double sign = e > 0.0 ? 1.0 : e < 0.0 ? -1.0 : 0.0;
-  return target.value_per_kwh * sign + 2.0 * c.energy_weight * e;
+  const double excess = target.Excess(e);
+  const double sign = excess > 0.0 ? 1.0 : excess < 0.0 ? -1.0 : 0.0;
+  return target.value_per_kwh * sign + 2.0 * c.energy_weight * excess;
 }
 
 }  // namespace
@@ -68,7 +69,7 @@ double CostValue(const AgentCost& cost, const double* x, const unsigned char* ac
             for (const EnergyTarget& target : c.targets) {
               for (int t = target.from_slot; t < target.to_slot; ++t)
                 if (On(active, t)) f += c.penalty.Value(x[t] - target.p_max_kw) + c.penalty.Value(-x[t]);
-              const double e = c.Shortfall(target, x, active);
+              const double e = target.Excess(c.Shortfall(target, x, active));
               f += target.value_per_kwh * std::abs(e) + c.energy_weight * e * e;
             }
             return f;

@@ -32,6 +32,15 @@ struct EnergyTarget {
   double energy_kwh = 0.0;       // E_j: what the EV still needs
   double p_max_kw = 0.0;         // min(charger, this EV's AC limit): the box on its slots
   double value_per_kwh = 1.0;    // v_j (EUR per stored kWh), > 0
+  // Delivery beyond energy_kwh that costs nothing, up to this much (>= 0): only a day's scoring
+  // problem uses it, for a session still plugged in after the day, which must have received
+  // energy_kwh by then and may take up to its whole request. u is then applied to the distance
+  // from [energy_kwh - surplus_kwh, energy_kwh] of delivered energy. Horizons keep 0, which the
+  // multipliers assume.
+  double surplus_kwh = 0.0;
+
+  // The part of e that u is charged on: e above 0, e + surplus below -surplus, else 0.
+  double Excess(double e) const { return e > 0.0 ? e : e < -surplus_kwh ? e + surplus_kwh : 0.0; }
 };
 
 // A charging station over a horizon (DESIGN.md §3). Slots are relative to the horizon start.

@@ -19,8 +19,9 @@ HardLimitsReport ProjectOntoHardLimits(const Problem& p, int grid, AgentMatrix* 
     }
     for (const EnergyTarget& target : c->targets) {
       const double planned = target.energy_kwh - c->Shortfall(target, xi, p.ActiveRow(i));
-      if (planned <= target.energy_kwh || planned <= 0.0) continue;
-      const double scale = std::max(target.energy_kwh, 0.0) / planned;
+      const double need = target.energy_kwh + target.surplus_kwh;
+      if (planned <= need || planned <= 0.0) continue;
+      const double scale = std::max(need, 0.0) / planned;
       for (int t = target.from_slot; t < target.to_slot; ++t) xi[t] *= scale;
     }
   }

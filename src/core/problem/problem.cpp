@@ -36,6 +36,8 @@ bool Problem::IsValid(std::string* error) const {
           return fail("pev_station: target windows must be ascending, disjoint and inside the horizon");
         if (!(target.value_per_kwh > 0.0) || !std::isfinite(target.value_per_kwh))
           return fail("pev_station: a target's value of unserved energy must be finite and > 0");
+        if (!(target.surplus_kwh >= 0.0) || !std::isfinite(target.surplus_kwh))
+          return fail("pev_station: a target's surplus must be finite and >= 0");
         if (!(target.p_max_kw >= 0.0) || !std::isfinite(target.p_max_kw) || !std::isfinite(target.energy_kwh))
           return fail("pev_station: a target's energy and power limit must be finite (p_max >= 0)");
         end = target.to_slot;
