@@ -32,7 +32,12 @@ station:
   # 0.496 $/kWh, is 0.52 per stored kWh), so the optimum fills every EV the feeder allows; the
   # same v on e < 0 stops over-delivery unless a price falls below -v*eta (NL 2023: >= -0.08).
   unserved_eur_per_kwh: 1.0   # v, value of unserved energy (EUR per kWh stored)
-  energy_weight: 1.0          # w, per kWh^2: spreads a shortfall the feeder forces
+  # When the feeder cannot fill everyone, the sessions that leave first are worth more:
+  # v_j = v*(1 + rho*(T - to_j)/T), and a small w spreads only what is left. On the default
+  # day (pev-sim --day, README "Firm targets") rho 4, w 0.01 fully serve 64.6 % of the departed
+  # sessions against 50.8 % with rho 0, w 1, for the same energy.
+  departure_priority: 4       # rho
+  energy_weight: 0.01         # w, per kWh^2
   penalty: squared_hinge      # box 0 <= x <= p_max (DESIGN.md §3: prefer squared)
   penalty_weight: 10          # x* stays within 0.12 kW of [0, p_max]
   tariff: [nl_day_ahead, sce_tou_ev_4, sce_tou_ev_8, pge_a10]
@@ -75,8 +80,9 @@ dynamics:
   dt: 0.003
   mu2_clip: 4                 # a faster start from s = P, x = 0 without Euler blow-up
   # Each station moves its per-session multipliers every 20 iterations (method of multipliers
-  # on the firm targets; 0 would run on the kinked subgradient, which stalls near 4e-3).
+  # on the firm targets, weight c; 0 would run on the kinked subgradient, which stalls).
   multiplier_every: 20
+  multiplier_weight: 1.0      # c, per kWh^2
 
 termination:
   max_iterations: 3000

@@ -85,7 +85,7 @@ endif()
 file(GLOB PEV_DAY_TESTS CONFIGURE_DEPENDS day/*_test.cpp)
 list(FILTER PEV_DAY_TESTS EXCLUDE REGEX "run_day_test")
 if(PEV_DAY_TESTS)
-  pev_test(day_tests SOURCES ${PEV_DAY_TESTS} LIBS pevsched_day)
+  pev_test(day_tests SOURCES ${PEV_DAY_TESTS} LIBS pevsched_day pevsched_sim)
 endif()
 
 # A short day through the real shell-started fleet (tools/run_day.sh), killed and restarted.

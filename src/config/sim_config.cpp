@@ -1,5 +1,6 @@
 #include "config/sim_config.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include "core/noise/counter_rng.hpp"
@@ -131,6 +132,10 @@ DynamicsOptions ReadDynamics(const ConfigNode& node, const DynamicsOptions& defa
   o.step_min = node.Double("step_min", o.step_min);
   o.step_max = node.Double("step_max", o.step_max);
   o.multiplier_every = static_cast<int>(node.Int("multiplier_every", o.multiplier_every));
+  o.multiplier_weight = node.Double("multiplier_weight", o.multiplier_weight);
+  if (o.multiplier_every < 0) node.Fail("multiplier_every", "expected an integer >= 0 (0: no multipliers)");
+  if (!(o.multiplier_weight > 0.0) || !std::isfinite(o.multiplier_weight))
+    node.Fail("multiplier_weight", "expected a finite weight > 0 (per kWh^2)");
   Check(o, node);
   return o;
 }

@@ -83,10 +83,11 @@ void NegotiationAgent::ComputeGradient(int64_t k) {
   const AgentCost& cost = h_.problem.costs[self_];
   const unsigned char* active = h_.problem.ActiveRow(self_);
   const int every = h_.dynamics.multiplier_every;
-  if (MultiplierUpdateDue(every, k)) UpdateEnergyMultipliers(cost, x_.data(), active, multipliers_.data());
+  const double weight = h_.dynamics.multiplier_weight;
+  if (MultiplierUpdateDue(every, k)) UpdateEnergyMultipliers(cost, x_.data(), active, weight, multipliers_.data());
   z_.resize(T_);
   CostGradient(cost, x_.data(), active, T_, z_.data(),
-               every > 0 && !multipliers_.empty() ? multipliers_.data() : nullptr);
+               every > 0 && !multipliers_.empty() ? multipliers_.data() : nullptr, weight);
   for (int t = 0; t < T_; ++t) z_[t] *= inv_a_;
 }
 

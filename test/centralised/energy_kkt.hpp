@@ -2,8 +2,9 @@
 // KKT at a candidate optimum, with the exact kink of the firm energy targets: in every slot each
 // active agent's gradient equals a_i*lambda(t), where a target's slope in its shortfall e is
 // u'(e) = v*sgn(e) + 2we off the kink and may be anything in [-v, v] at e = 0 (plus 2we = 0).
-// Computed from CostGradient with the energy slope cancelled (multiplier -2we), so the slope
-// each slot implies is recovered independently of how the code picks a subgradient.
+// Computed from CostGradient with zero multipliers and weight (its energy slope is then exactly
+// 2we, added back here), so the slope each slot implies is recovered independently of how the
+// code picks a subgradient at the kink.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,10 +27,8 @@ inline EnergyKktCounts ExpectEnergyKkt(const Problem& p, const AgentMatrix& x, c
     const double* xi = x.row(i).data();
     std::vector<double> cancel, g(p.slots);
     const auto* c = std::get_if<PevStationCost>(&p.costs[i]);
-    if (c)
-      for (const EnergyTarget& target : c->targets)
-        cancel.push_back(-2.0 * c->energy_weight * c->Shortfall(target, xi, p.ActiveRow(i)));
-    CostGradient(p.costs[i], xi, p.ActiveRow(i), p.slots, g.data(), cancel.empty() ? nullptr : cancel.data());
+    if (c) cancel.assign(c->targets.size(), 0.0);
+    CostGradient(p.costs[i], xi, p.ActiveRow(i), p.slots, g.data(), cancel.empty() ? nullptr : cancel.data(), 0.0);
     std::vector<char> in_target(p.slots, 0);
     if (c) {
       for (const EnergyTarget& target : c->targets) {
@@ -38,7 +37,7 @@ inline EnergyKktCounts ExpectEnergyKkt(const Problem& p, const AgentMatrix& x, c
         for (int t = target.from_slot; t < target.to_slot; ++t) {
           in_target[t] = 1;
           if (!p.IsActive(i, t)) continue;
-          const double slope = (g[t] - p.a[i] * lambda[t]) / (c->eta * c->slot_h);
+          const double slope = (g[t] - p.a[i] * lambda[t]) / (c->eta * c->slot_h) + 2.0 * c->energy_weight * e;
           lo = std::min(lo, slope);
           hi = std::max(hi, slope);
         }

@@ -11,11 +11,11 @@
 namespace pevsched::fleet_test {
 namespace {
 
-void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::string& dynamics_sets) {
+void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::string& dynamics_sets,
+                                const std::string& round_timeout = " --round-timeout-ms 20000") {
   const fs::path dir = Scratch(name);
   const int iterations = 150;
-  const ShellRun fleet =
-      RunHorizon(dir / "fleet", port, CommonSets(iterations) + dynamics_sets + " --round-timeout-ms 20000");
+  const ShellRun fleet = RunHorizon(dir / "fleet", port, CommonSets(iterations) + dynamics_sets + round_timeout);
   ASSERT_EQ(fleet.code, 0) << fleet.output;
   const ShellRun sim = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " +
                         (dir / "sim").string() + " --no-plots" + CommonSets(iterations) + dynamics_sets);
@@ -37,8 +37,12 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
   }
   EXPECT_LE(worst_cost, 1e-9);
   EXPECT_LE(worst_state, 1e-9);
-  // The trajectory moved, so equality is not trivial.
-  EXPECT_GT(std::fabs(fleet_cost.begin()->second - fleet_cost.rbegin()->second), 1.0);
+  // The trajectory moved, so equality is not trivial (the fill start begins near F*, so look
+  // at the states rather than the cost).
+  double moved = 0.0;
+  for (int i = 0; i < agents; ++i)
+    moved = std::max(moved, std::fabs(gradients.at({iterations, i}).x[0] - gradients.at({0, i}).x[0]));
+  EXPECT_GT(moved, 0.05);
 
   // pev-benchmark solved the same problem pev-sim's Ipopt did, from the messages alone.
   EXPECT_NEAR(summary["f_star"].get<double>(), sim_summary["f_star"].get<double>(),
@@ -51,6 +55,12 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
 
 TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
   ExpectFleetEqualsSimulator("same_as_sim", 7811, "");
+}
+
+// At the default round timeout (2 s), as users run it: a slow round would drop an edge and
+// leave the simulator's trajectory, which this would show.
+TEST(FleetProperty1, AtTheDefaultRoundTimeoutFleetEqualsSimulator) {
+  ExpectFleetEqualsSimulator("same_as_sim_default_timeout", 7820, "", "");
 }
 
 // The same for adaptive-sign: the edge's owner holds the step, so the fleet needs no extra
@@ -93,13 +103,10 @@ TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging)
     }
     EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
   }
-  // Converging: the gap shrank well below the start's (x = 0, s = P).
-  const auto gradients = GradientsInLog(s["log"].get<std::string>());
-  double f0 = 0.0;
-  for (const auto& [key, g] : gradients)
-    if (key.first == 0) f0 += g.f;
-  const double f_star = s["f_star"].get<double>();
-  EXPECT_LT(s["f_final"].get<double>() - f_star, 0.5 * (f0 - f_star));
+  // Converging: with the fill start the horizon begins near F* already, so "the gap shrank"
+  // shows nothing; the committed plan must end within 1e-2 of F* (one run: 1.0e-3) despite
+  // losing 30 % of the messages.
+  EXPECT_LT(std::fabs(s["relative_gap"].get<double>()), 1e-2);
 }
 
 TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {

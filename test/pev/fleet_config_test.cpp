@@ -99,6 +99,13 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
   ExpectError("dyn", "  dynamics: accel-sign", "  dynamics: accel-sine", "dynamics.dynamics", "accel-sine");
   ExpectError("lcm", "  channel_prefix: PEV_", "  channel_prefix: PEV_\n  port: 1", "lcm.port", "port: 1");
   ExpectError("top", "lcm:\n", "extra: 1\nlcm:\n", "extra", "extra: 1");
+  ExpectError("unserved", "  unserved_eur_per_kwh: 1.0", "  unserved_eur_per_kwh: -1", "station.unserved_eur_per_kwh",
+              "unserved_eur_per_kwh: -1");
+  ExpectError("arrivals", "  arrivals: plugged_in", "  arrivals: tomorrow", "fleet.arrivals", "arrivals: tomorrow");
+  ExpectError("priority", "  departure_priority: 4", "  departure_priority: -2", "station.departure_priority",
+              "departure_priority: -2");
+  ExpectError("mweight", "  multiplier_every: 20", "  multiplier_every: 20\n  multiplier_weight: 0",
+              "dynamics.multiplier_weight", "multiplier_weight: 0");
 }
 
 TEST(FleetConfig, DefaultsWithOnlyAFleetSection) {

@@ -38,8 +38,9 @@ nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(testin
 
 TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
   const fs::path out = testing::TempDir("sim_fleet") / "out";
-  // The default budget (3000), as a user runs it: the README promises 1e-3 by about 1450
-  // iterations and about 2e-4 at the end; a 10x worse floor or a slower approach fails here.
+  // The default budget (3000), as a user runs it: the README promises 1e-3 within about 130
+  // iterations (fill start) and a chattering floor near 1e-3 (8e-4 at the end in one run); a
+  // 10x worse floor or a slower approach fails here.
   const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() + " --no-plots");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "trajectory.csv", "problem.json", "states.csv"})
@@ -55,9 +56,9 @@ TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
   const auto& run = s["runs"][0];
   EXPECT_EQ(run["dynamics"], "accel-sign");
   EXPECT_EQ(run["mode"], "edge");
-  EXPECT_LT(std::fabs(run["final_relative_residual"].get<double>()), 5e-4);
+  EXPECT_LT(std::fabs(run["final_relative_residual"].get<double>()), 3e-3);
   ASSERT_TRUE(run["iterations_to_residual"].contains("1e-03")) << run.dump();
-  EXPECT_LE(run["iterations_to_residual"]["1e-03"].get<int>(), 1600);
+  EXPECT_LE(run["iterations_to_residual"]["1e-03"].get<int>(), 400);
   EXPECT_EQ(run["iterations"], 3000);
   EXPECT_LT(run["max_feasibility_error"].get<double>(), 1e-9) << "edge accounting stays balanced under noise";
   EXPECT_EQ(s["noise"]["kind"], "gaussian");
@@ -106,6 +107,13 @@ TEST(PevSimFleet, ScenarioGeneratorReproducesTheShippedSessions) {
   const auto shipped = testing::NaiveCsvRows(testing::DataDir() / "default_sessions.csv");
   EXPECT_FALSE(shipped.empty());
   EXPECT_EQ(fresh, shipped);
+  // The weekend and workplace scenarios, by the commands config/data/SOURCES.md gives.
+  for (const auto& [file, sets] : {std::pair{"weekend_sessions.csv", " --set fleet.start=2023-06-10T00:00"},
+                                   std::pair{"workplace_sessions.csv", " --set sessions.charger_kind=workplace"}}) {
+    r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string() + sets);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(testing::NaiveCsvRows(out), testing::NaiveCsvRows(testing::DataDir() / file)) << file;
+  }
   r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string() +
                               " --set sessions.charger_kind=garage");
   EXPECT_EQ(r.code, 2) << r.output;

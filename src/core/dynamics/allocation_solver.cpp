@@ -143,8 +143,9 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   EnergyMultipliers multipliers = ZeroEnergyMultipliers(problem_);
   int64_t k = 0;
   for (;; ++k) {
-    if (MultiplierUpdateDue(o.multiplier_every, k)) UpdateEnergyMultipliers(problem_, x, &multipliers);
-    ScaledGradients(problem_, x, &z, o.multiplier_every > 0 ? &multipliers : nullptr);
+    if (MultiplierUpdateDue(o.multiplier_every, k))
+      UpdateEnergyMultipliers(problem_, x, o.multiplier_weight, &multipliers);
+    ScaledGradients(problem_, x, &z, o.multiplier_every > 0 ? &multipliers : nullptr, o.multiplier_weight);
     const double time = static_cast<double>(k) * o.dt;
     if (observer) observer(IterationView{k, time, x, z});
 

@@ -59,6 +59,7 @@ bool DynamicsOptions::IsValid(std::string* error) const {
   if (!(step_shrink > 0.0 && step_shrink <= 1.0)) return fail("step_shrink must be in (0, 1]");
   if (!(step_min > 0.0 && step_min <= step_max)) return fail("need 0 < step_min <= step_max");
   if (multiplier_every < 0) return fail("multiplier_every must be >= 0 (0: no multipliers)");
+  if (!(multiplier_weight > 0.0) || !std::isfinite(multiplier_weight)) return fail("multiplier_weight must be finite and > 0");
   if (kind == DynamicsKind::kAdaptiveSign && (dt < step_min || dt > step_max))
     return fail("adaptive-sign: dt (the initial step) must lie in [step_min, step_max]");
   return true;

@@ -49,6 +49,7 @@ struct DynamicsOptions {
   // (core/problem/energy_multipliers.hpp); 0 runs on the true subgradient. Costs without
   // targets ignore it.
   int multiplier_every = 20;
+  double multiplier_weight = 1.0;  // c, the augmented-Lagrangian weight (per kWh^2), > 0
 
   bool IsValid(std::string* error) const;
 };

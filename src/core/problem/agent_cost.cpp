@@ -92,7 +92,7 @@ double CostValue(const AgentCost& cost, const double* x, const unsigned char* ac
 }
 
 void CostGradient(const AgentCost& cost, const double* x, const unsigned char* active, int slots,
-                  double* grad, const double* multipliers) {
+                  double* grad, const double* multipliers, double multiplier_weight) {
   std::visit(
       Overloaded{
           [&](const QuadraticBoxCost& c) {
@@ -109,8 +109,10 @@ void CostGradient(const AgentCost& cost, const double* x, const unsigned char* a
             for (size_t j = 0; j < c.targets.size(); ++j) {
               const EnergyTarget& target = c.targets[j];
               const double e = c.Shortfall(target, x, active);
-              const double slope = multipliers ? multipliers[j] + 2.0 * c.energy_weight * e
-                                               : TargetSlope(c, target, e);
+              const double v = target.value_per_kwh;
+              const double slope =
+                  multipliers ? std::clamp(multipliers[j] + 2.0 * multiplier_weight * e, -v, v) + 2.0 * c.energy_weight * e
+                              : TargetSlope(c, target, e);
               const double energy_slope = -slope * c.eta * c.slot_h;  // de/dx(t) = -eta*slot_h
               for (int t = target.from_slot; t < target.to_slot; ++t) {
                 if (!On(active, t)) continue;

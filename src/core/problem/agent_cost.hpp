@@ -81,10 +81,11 @@ double CostValue(const AgentCost& cost, const double* x, const unsigned char* ac
 // A subgradient of f_i at x into grad (length slots); inactive slots get 0.
 //
 // `multipliers` (one per PevStationCost target, or null) selects the augmented-Lagrangian
-// gradient the dynamics run on: each target's slope in e is mu_j + 2*w*e_j instead of u_j'(e_j)
-// (core/problem/energy_multipliers.hpp says why and when mu_j moves).
+// gradient the dynamics run on: each target's slope in e is clamp(mu_j + 2c*e_j, -v_j, v_j) +
+// 2w*e_j, with c = multiplier_weight, instead of u_j'(e_j) (core/problem/energy_multipliers.hpp
+// says why and when mu_j moves).
 void CostGradient(const AgentCost& cost, const double* x, const unsigned char* active, int slots,
-                  double* grad, const double* multipliers = nullptr);
+                  double* grad, const double* multipliers = nullptr, double multiplier_weight = 0.0);
 
 // How many energy multipliers the cost carries (its targets; 0 for other families).
 int EnergyTargetCount(const AgentCost& cost);

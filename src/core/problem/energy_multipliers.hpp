@@ -3,14 +3,17 @@
 //
 // The exact target u(e) = v|e| + w e^2 is stiff along a session's sum of slots and kinked at
 // e = 0, and fixed-step sign dynamics stall on it. So each station keeps one local multiplier
-// per target and the dynamics run on the smooth augmented Lagrangian mu*e + w*e^2 instead (the
-// `multipliers` argument of CostGradient). Every few iterations the station moves
-//   mu_j <- clamp(mu_j + 2 w e_j, -v_j, v_j).
+// per target and smooths the kink the augmented-Lagrangian way: the slope the dynamics see is
+//   clamp(mu_j + 2c e_j, -v_j, v_j) + 2w e_j      (the gradient of the Moreau envelope of v|e|)
+// and every few iterations the station moves
+//   mu_j <- clamp(mu_j + 2c e_j, -v_j, v_j).
 // Its fixed points are exactly the optimality conditions of the true cost: e_j > 0 forces
 // mu_j = v_j (slope v + 2we), e_j < 0 forces mu_j = -v_j, and e_j = 0 leaves mu_j anywhere in
 // [-v_j, v_j], the subdifferential of v|e| there. So the optimum, F* and the Ipopt benchmark are
-// those of the true cost; only the path to it changes. No message carries mu: it is a function
-// of the station's own iterates, identical in the simulator and in the fleet.
+// those of the true cost; only the path to it changes. The AL weight c is the dynamics'
+// multiplier_weight, independent of the objective's w, so a small w (shortfalls concentrated
+// on the sessions that leave first) does not slow the multipliers down. No message carries mu:
+// it is a function of the station's own iterates, identical in the simulator and in the fleet.
 #include <cstdint>
 #include <vector>
 
@@ -24,10 +27,10 @@ EnergyMultipliers ZeroEnergyMultipliers(const Problem& problem);
 
 // One agent's update from its own x (mu has EnergyTargetCount(cost) entries).
 void UpdateEnergyMultipliers(const AgentCost& cost, const double* x, const unsigned char* active,
-                             double* mu);
+                             double weight, double* mu);
 
 // Every agent's update.
-void UpdateEnergyMultipliers(const Problem& problem, const AgentMatrix& x, EnergyMultipliers* mu);
+void UpdateEnergyMultipliers(const Problem& problem, const AgentMatrix& x, double weight, EnergyMultipliers* mu);
 
 // Whether iteration k moves the multipliers: every `every` iterations from k = 0 (0: never, so
 // the dynamics run on the true subgradient).

@@ -57,12 +57,12 @@ double TotalCost(const Problem& problem, const AgentMatrix& x) {
 }
 
 void ScaledGradients(const Problem& problem, const AgentMatrix& x, AgentMatrix* z,
-                     const std::vector<std::vector<double>>* multipliers) {
+                     const std::vector<std::vector<double>>* multipliers, double multiplier_weight) {
   z->resize(problem.agents(), problem.slots);
   for (int i = 0; i < problem.agents(); ++i) {
     double* zi = z->row(i).data();
     const double* mu = multipliers && !(*multipliers)[i].empty() ? (*multipliers)[i].data() : nullptr;
-    CostGradient(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), problem.slots, zi, mu);
+    CostGradient(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), problem.slots, zi, mu, multiplier_weight);
     const double inv_a = 1.0 / problem.a[i];
     for (int t = 0; t < problem.slots; ++t) zi[t] *= inv_a;
   }

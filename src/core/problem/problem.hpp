@@ -36,7 +36,8 @@ double TotalCost(const Problem& problem, const AgentMatrix& x);
 // z_i(t) = grad f_i(x_i)(t) / a_i, zero where inactive. With `multipliers` (per agent, see
 // core/problem/energy_multipliers.hpp) the energy targets use the augmented-Lagrangian slope.
 void ScaledGradients(const Problem& problem, const AgentMatrix& x, AgentMatrix* z,
-                     const std::vector<std::vector<double>>* multipliers = nullptr);
+                     const std::vector<std::vector<double>>* multipliers = nullptr,
+                     double multiplier_weight = 0.0);
 
 // max_t |sum_i a_i x_i(t) - b(t)|.
 double BalanceErrorAbs(const Problem& problem, const AgentMatrix& x);
