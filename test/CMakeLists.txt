@@ -94,3 +94,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
   pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
            DEPENDS pev-day pev-station pev-grid pev-benchmark pev-record pev-scenario)
 endif()
+
+# Every msgs/*.lcm field name is usable in every language lcm-gen targets.
+add_test(NAME MsgFieldNames.NoKeywordOfAnyLcmLanguage
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/msgs/field_names_test.py ${PROJECT_SOURCE_DIR}/msgs)

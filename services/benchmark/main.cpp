@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
     msg.agents = n + 1;
     msg.f_star = sol.f_star;
     for (int i = 0; i <= n; ++i) msg.x_star.emplace_back(sol.x_star.row(i).data(), sol.x_star.row(i).data() + T);
-    msg.lambda.assign(sol.lambda_star.data(), sol.lambda_star.data() + sol.lambda_star.size());
-    msg.lambda.resize(T, 0.0);
+    msg.lambda_star.assign(sol.lambda_star.data(), sol.lambda_star.data() + sol.lambda_star.size());
+    msg.lambda_star.resize(T, 0.0);
     msg.status = ToString(sol.status);
     msg.solve_s = sol.solve_s;
     for (int rep = 0; rep < 3; ++rep) {  // repeated: the grid may still be negotiating

@@ -1,6 +1,7 @@
 #pragma once
 // The day's KPIs (DESIGN.md §3; README "Day summary keys"), computed the same way for the
 // fleet, the baselines and the offline optimum. Pure: no files.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -35,10 +36,10 @@ struct DayKpis {
   std::vector<double> delivered_by_session;
 };
 
-// A session counts as fully served when what it misses is within 1 % of its request (the
-// energy term is soft, so an optimal plan may leave a sliver unmet when power is dear). The
-// request of a session that arrived before k0 is what was deliverable from k0 on.
-inline double FullyServedToleranceKwh(double requested_kwh) { return 0.01 * requested_kwh; }
+// A session counts as fully served when what it misses is within 1 % of its request or within
+// 10 Wh, a charger's metering resolution (a 12 Wh top-up 2 Wh short is no driver left short).
+// The request of a session that arrived before k0 is what was deliverable from k0 on.
+inline double FullyServedToleranceKwh(double requested_kwh) { return std::max(0.01 * requested_kwh, 0.01); }
 
 DayKpis ComputeDayKpis(const FleetInputs& in, const DayProblem& day, const DaySchedule& schedule);
 

@@ -69,7 +69,7 @@ void to_json(nlohmann::json& j, const plan_t& m) {
 }
 void to_json(nlohmann::json& j, const benchmark_t& m) {
   j = {{"header", m.header}, {"slots", m.slots},   {"agents", m.agents},
-       {"f_star", m.f_star}, {"x_star", m.x_star}, {"lambda", m.lambda},
+       {"f_star", m.f_star}, {"x_star", m.x_star}, {"lambda_star", m.lambda_star},
        {"status", m.status}, {"solve_s", m.solve_s}};
 }
 }  // namespace pev

@@ -71,7 +71,7 @@ bool AllFinite(const pev::plan_t& m) {
          Finite(m.projection_total_kw);
 }
 bool AllFinite(const pev::benchmark_t& m) {
-  return Finite(m.f_star) && Finite(m.x_star) && Finite(m.lambda) && Finite(m.solve_s);
+  return Finite(m.f_star) && Finite(m.x_star) && Finite(m.lambda_star) && Finite(m.solve_s);
 }
 
 bool ShapeOk(const pev::header_t&) { return true; }
@@ -101,7 +101,7 @@ bool ShapeOk(const pev::plan_t& m) {
   return Sized(m.x, m.stations, m.slots) && Sized(m.s, m.slots);
 }
 bool ShapeOk(const pev::benchmark_t& m) {
-  return Sized(m.x_star, m.agents, m.slots) && Sized(m.lambda, m.slots);
+  return Sized(m.x_star, m.agents, m.slots) && Sized(m.lambda_star, m.slots);
 }
 
 void DropCounters::Add(DropReason reason) {

@@ -93,7 +93,7 @@ TEST(Checks, EveryDoubleOfEveryTypeIsCheckedForFiniteness) {
   }
   const std::vector<void (*)(pev::benchmark_t&)> benchmark_edits = {
       [](auto& m) { m.f_star = kNaN; }, [](auto& m) { m.x_star[0][1] = kInf; },
-      [](auto& m) { m.lambda[1] = kNaN; }, [](auto& m) { m.solve_s = kNaN; }};
+      [](auto& m) { m.lambda_star[1] = kNaN; }, [](auto& m) { m.solve_s = kNaN; }};
   for (auto edit : benchmark_edits) {
     auto m = MakeBenchmark();
     edit(m);

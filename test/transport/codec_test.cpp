@@ -107,7 +107,7 @@ void ExpectSame(const pev::benchmark_t& a, const pev::benchmark_t& b) {
   EXPECT_EQ(a.agents, b.agents);
   EXPECT_EQ(a.f_star, b.f_star);
   EXPECT_EQ(a.x_star, b.x_star);
-  EXPECT_EQ(a.lambda, b.lambda);
+  EXPECT_EQ(a.lambda_star, b.lambda_star);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.solve_s, b.solve_s);
 }

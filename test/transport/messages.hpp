@@ -136,7 +136,7 @@ inline pev::benchmark_t MakeBenchmark() {
   m.agents = 3;
   m.f_star = 101.5;
   m.x_star = Grid(3, 2, 4.0);
-  m.lambda = Ramp(2, 0.2);
+  m.lambda_star = Ramp(2, 0.2);
   m.status = "Solve_Succeeded";
   m.solve_s = 0.042;
   return m;
