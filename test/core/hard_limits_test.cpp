@@ -34,8 +34,9 @@ void ExpectWithinHardLimits(const Problem& p, const AgentMatrix& x) {
   for (int t = 0; t < p.slots; ++t) {
     double load = 0.0;
     for (int i = 0; i < n; ++i) load += p.IsActive(i, t) ? p.a[i] * x(i, t) : 0.0;
-    if (std::get<GridAgentCost>(p.costs[n]).mode == GridMode::kCapacity)
+    if (std::get<GridAgentCost>(p.costs[n]).mode == GridMode::kCapacity) {
       EXPECT_LE(load, std::max(p.b[t], 0.0) * (1 + 1e-12) + 1e-12) << "slot " << t;
+    }
   }
   for (int i = 0; i < n; ++i) {
     const auto& c = std::get<PevStationCost>(p.costs[i]);

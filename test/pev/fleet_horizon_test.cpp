@@ -286,7 +286,9 @@ TEST(HorizonBuilder, IpoptOptimumOfTheDefaultHorizonIsPhysical) {
       deficit += e;
     }
     for (int t = 0; t < p.slots; ++t)
-      if (!p.IsActive(i, t)) EXPECT_EQ(xi[t], 0.0) << "power while unplugged, station " << i << " slot " << t;
+      if (!p.IsActive(i, t)) {
+        EXPECT_EQ(xi[t], 0.0) << "power while unplugged, station " << i << " slot " << t;
+      }
   }
   EXPECT_GT(kkt.kinked, 0) << "firm targets: some sessions are filled exactly";
   for (int t = 0; t < p.slots; ++t) {
