@@ -125,6 +125,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   // evenly over its window at the power that would fill it, within its EV's limit: the
   // dynamics then only have to move energy along the prices and the cap, instead of carrying
   // all of it from the grid agent one sign step at a time.
+  bool new_session = false;  // a session no plan covered: the warm start knows nothing of it
   if (config.fill_start)
     for (int i = 0; i < n; ++i) {
       const auto& cost = std::get<PevStationCost>(p.costs[i]);
@@ -134,6 +135,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
         for (int t = target.from_slot; t < target.to_slot; ++t)
           if (p.IsActive(i, t)) ++slots, planned += out.x0(i, t);
         if (slots == 0 || planned > 0.0) continue;
+        new_session = new_session || target.energy_kwh > 0.0;
         const double fill = std::min(target.p_max_kw, target.energy_kwh / (cost.eta * cost.slot_h * slots));
         for (int t = target.from_slot; t < target.to_slot; ++t)
           if (p.IsActive(i, t)) out.x0(i, t) = fill;
@@ -153,8 +155,12 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   out.termination = config.termination;
   // A warm start is usually within the noise floor of the optimum already: a shorter budget
   // only has to absorb what changed (an arrival, a new slot at the end).
-  if (out.warm_started && config.warm_max_iterations > 0)
-    out.termination.max_iterations = std::min(out.termination.max_iterations, config.warm_max_iterations);
+  // An EV that arrived since that plan has to find its place: it gets arrival_max_iterations.
+  if (out.warm_started && config.warm_max_iterations > 0) {
+    const int64_t budget = new_session && config.arrival_max_iterations > 0 ? config.arrival_max_iterations
+                                                                             : config.warm_max_iterations;
+    out.termination.max_iterations = std::min(out.termination.max_iterations, budget);
+  }
   out.seed = Mix64(config.seed ^ Mix64(static_cast<uint64_t>(k) + 0x5EEDULL));
   out.config_hash = config.config_hash;
   *h = std::move(out);

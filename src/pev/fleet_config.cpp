@@ -68,6 +68,9 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->warm_start = n.Bool("warm_start", c->warm_start);
   c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
   c->fill_start = n.Bool("fill_start", c->fill_start);
+  c->arrival_max_iterations = n.Int("arrival_max_iterations", c->arrival_max_iterations);
+  if (c->arrival_max_iterations < 0)
+    n.Fail("arrival_max_iterations", "expected an integer >= 0 (0: fleet.warm_max_iterations)");
   const std::string arrivals = n.String("arrivals", ToString(c->arrivals));
   if (arrivals == "plugged_in") c->arrivals = ArrivalInfo::kPluggedIn;
   else if (arrivals == "known") c->arrivals = ArrivalInfo::kKnown;

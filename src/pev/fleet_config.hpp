@@ -49,6 +49,7 @@ struct FleetConfig {
   int64_t warm_max_iterations = 0;  // iteration budget of a warm-started horizon; 0: termination's
   ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
   bool fill_start = true;         // a session no plan covers starts at its filling power
+  int64_t arrival_max_iterations = 0;  // warm-started budget when an EV arrived since the plan; 0: warm's
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory
   // station: (a number or a list cycled over the stations)

@@ -173,6 +173,24 @@ TEST(HorizonBuilder, PluggedInHorizonHoldsNoFutureSession) {
   EXPECT_GT(future_sessions_seen, 0) << "the check needs future arrivals to leave out";
 }
 
+// A warm-started horizon gets fleet.arrival_max_iterations when an EV no plan covered has
+// arrived, and the warm budget otherwise.
+TEST(HorizonBuilder, AnArrivalSinceThePlanGetsTheArrivalBudget) {
+  const FleetInputs& in = Inputs();
+  FleetConfig config = in.config;
+  config.warm_max_iterations = 600;
+  config.arrival_max_iterations = 1500;
+  for (double power : {0.0, 1.0}) {
+    FleetState state;
+    state.delivered_kwh.assign(in.sessions.size(), 0.0);
+    for (int i = 0; i < config.stations; ++i) state.plan_before.push_back({63, std::vector<double>(config.slots, power)});
+    const FleetHorizon h = BuildFleetHorizon(config, in.data, in.sessions, state, 64);
+    ASSERT_TRUE(h.warm_started);
+    // power 0: every plugged-in EV is new to the plan; power 1: the plan covers them all.
+    EXPECT_EQ(h.termination.max_iterations, power == 0.0 ? 1500 : 600) << "plan power " << power;
+  }
+}
+
 // The default cold start: every EV plugged in at k spread evenly over its stay at the power that
 // would fill it (within its limit), computed here from the scenario rows; s = P - sum x.
 TEST(HorizonBuilder, FillStartSpreadsEachSessionsNeedOverItsStay) {
