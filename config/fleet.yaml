@@ -71,9 +71,9 @@ noise:
   kind: gaussian
   std: 0.01                   # on every received gradient
 
-# With inactive slots masked and squared penalties, accel-sign reaches a relative residual of
-# 1e-3 in ~1450 iterations here (README "PEV horizon in pev-sim"); the chattering floor scales
-# with dt (dt 0.01 stalls near 1e-2, 0.003 reaches ~4e-4).
+# With the fill start and the firm targets' multipliers, accel-sign reaches a relative residual
+# of 1e-3 in ~130 iterations on horizon 64 (README "PEV horizon in pev-sim"); the chattering
+# floor (~1e-3) scales with dt. A smaller dt slows the warm horizons' arrivals on a whole day.
 dynamics:
   dynamics: accel-sign
   mode: edge
