@@ -254,6 +254,35 @@ Eigen::VectorXd SlotPrices(const QpModel& model, const Eigen::VectorXd& row_mult
   return lambda;
 }
 
+// One Ipopt run of the QP from `start`: the solve's status, message, time and iterations into
+// *s (a CentralisedSolution or a QpSolution), the primal and multipliers into *result.
+template <class Solution>
+void RunIpopt(const QpModel& model, const IpoptOptions& options, Eigen::VectorXd start, QpResult* result,
+              Solution* s) {
+  std::string error;
+  try {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    if (!ConfigureIpopt(Ipopt::GetRawPtr(app), options, &error) || app->Initialize("") != Ipopt::Solve_Succeeded) {
+      s->status = IpoptStatus::kInvalidOptions;
+      s->message = error.empty() ? "Ipopt failed to initialise" : error;
+      return;
+    }
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = new QpTnlp(model, std::move(start), result);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Ipopt::ApplicationReturnStatus ipopt_status = app->OptimizeTNLP(nlp);
+    s->solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s->status = MapStatus(ipopt_status);
+    if (Ipopt::IsValid(app->Statistics())) s->iterations = app->Statistics()->IterationCount();
+    if (!s->ok()) s->message = std::string("Ipopt returned ") + IpoptReturnName(ipopt_status);
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge instance
+    s->status = IpoptStatus::kError;
+    s->message = e.what();
+  } catch (...) {  // Ipopt's own exceptions do not derive from std::exception
+    s->status = IpoptStatus::kError;
+    s->message = "unknown exception from Ipopt";
+  }
+}
+
 void FillSolution(const Problem& problem, const QpModel& model, const QpResult& result,
                   CentralisedSolution* s) {
   s->x_star = ExtractAgentMatrix(model, result.y);
@@ -312,30 +341,8 @@ CentralisedSolution SolveCentralised(const Problem& problem, const IpoptOptions&
   s.num_variables = model.num_vars();
   s.num_constraints = model.num_rows();
   QpResult result;  // outlives the TNLP, which writes into it
-  try {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    if (!ConfigureIpopt(Ipopt::GetRawPtr(app), options, &error))
-      return Fail(problem, IpoptStatus::kInvalidOptions, error);
-    if (app->Initialize("") != Ipopt::Solve_Succeeded)
-      return Fail(problem, IpoptStatus::kInvalidOptions, "Ipopt failed to initialise");
-
-    Ipopt::SmartPtr<Ipopt::TNLP> nlp =
-        new QpTnlp(model, LiftToQp(model, EqualShareStart(problem)), &result);
-    const auto start = std::chrono::steady_clock::now();
-    const Ipopt::ApplicationReturnStatus ipopt_status = app->OptimizeTNLP(nlp);
-    s.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-    s.status = MapStatus(ipopt_status);
-    if (Ipopt::IsValid(app->Statistics())) s.iterations = app->Statistics()->IterationCount();
-    if (!s.ok()) s.message = std::string("Ipopt returned ") + IpoptReturnName(ipopt_status);
-    if (result.finalized) FillSolution(problem, model, result, &s);
-  } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge instance
-    s.status = IpoptStatus::kError;
-    s.message = e.what();
-  } catch (...) {  // Ipopt's own exceptions do not derive from std::exception
-    s.status = IpoptStatus::kError;
-    s.message = "unknown exception from Ipopt";
-  }
+  RunIpopt(model, options, LiftToQp(model, EqualShareStart(problem)), &result, &s);
+  if (result.finalized) FillSolution(problem, model, result, &s);
   SizeOutputs(problem, &s);
   return s;
 }
@@ -359,31 +366,10 @@ QpSolution SolveQp(const QpModel& model, const IpoptOptions& options) {
     return s;
   }
   QpResult result;  // outlives the TNLP, which writes into it
-  try {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    if (!ConfigureIpopt(Ipopt::GetRawPtr(app), options, &error) || app->Initialize("") != Ipopt::Solve_Succeeded) {
-      s.status = IpoptStatus::kInvalidOptions;
-      s.message = error.empty() ? "Ipopt failed to initialise" : error;
-      return s;
-    }
-    const Eigen::VectorXd start = Eigen::VectorXd::Zero(n).cwiseMax(model.var_lower).cwiseMin(model.var_upper);
-    Ipopt::SmartPtr<Ipopt::TNLP> nlp = new QpTnlp(model, start, &result);
-    const auto t0 = std::chrono::steady_clock::now();
-    const Ipopt::ApplicationReturnStatus ipopt_status = app->OptimizeTNLP(nlp);
-    s.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.status = MapStatus(ipopt_status);
-    if (Ipopt::IsValid(app->Statistics())) s.iterations = app->Statistics()->IterationCount();
-    if (!s.ok()) s.message = std::string("Ipopt returned ") + IpoptReturnName(ipopt_status);
-    if (result.finalized) {
-      s.y = result.y;
-      s.objective = QpObjective(model, s.y);
-    }
-  } catch (const std::exception& e) {
-    s.status = IpoptStatus::kError;
-    s.message = e.what();
-  } catch (...) {
-    s.status = IpoptStatus::kError;
-    s.message = "unknown exception from Ipopt";
+  RunIpopt(model, options, Eigen::VectorXd::Zero(n).cwiseMax(model.var_lower).cwiseMin(model.var_upper), &result, &s);
+  if (result.finalized) {
+    s.y = result.y;
+    s.objective = QpObjective(model, s.y);
   }
   return s;
 }
