@@ -1,12 +1,17 @@
 // The iteration kernel: accel-sign on Erdős–Rényi graphs of average degree 8, T = 96 slots,
 // n = 40, 1e4 and 1e5 agents. Reports edge-slot updates per second (one ψ evaluation and one
-// flux applied to both ends = one update) and the peak resident memory.
+// flux applied to both ends = one update) and the peak resident memory. The kernel's two
+// ingredients are also timed alone: one noise draw, and one accel-sign ψ.
 #include <sys/resource.h>
+
+#include <cmath>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "centralised/ipopt_solver.hpp"
 #include "core/dynamics/allocation_solver.hpp"
+#include "core/dynamics/psi.hpp"
 #include "core/graph/generators.hpp"
 #include "core/problem/paper_instance.hpp"
 
@@ -71,6 +76,39 @@ void BM_AccelSignEdgeNoiseless(benchmark::State& s) { RunKernel(s, NoiseKind::kN
 void BM_AccelSignEdgeGaussian(benchmark::State& s) { RunKernel(s, NoiseKind::kGaussian, Accounting::kEdge); }
 void BM_AccelSignNodeGaussian(benchmark::State& s) { RunKernel(s, NoiseKind::kGaussian, Accounting::kNode); }
 
+// NoiseModel::Draw(receiver, sender, iteration, slot) as the fleet calls it, one slot at a time:
+// 1e4 (receiver, sender, iteration) triples x 96 slots.
+void BM_NoiseDraw(benchmark::State& state, NoiseKind kind) {
+  NoiseOptions no{kind, 0.01};
+  no.laplace_scale = 0.01;
+  no.uniform_half_width = 0.01;
+  no.outlier_probability = 0.05;
+  no.outlier_std = 1.0;
+  const NoiseModel noise(no);
+  constexpr int kEdges = 10000, kSlots = 96;
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (uint32_t e = 0; e < kEdges; ++e)
+      for (uint32_t t = 0; t < kSlots; ++t) sum += noise.Draw(e, e + 1, 7, t);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["draws_per_s"] = benchmark::Counter(double(kEdges) * kSlots, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// ψ of accel-sign (μ1 = 0.4, μ2 = 2, clip 1) on 1e6 arguments spread over 1e-4 .. 10.
+void BM_AccelSignPsi(benchmark::State& state) {
+  const AccelSignPsi psi{0.4, 2.0, 1.0};
+  std::vector<double> u(1 << 20);
+  for (size_t i = 0; i < u.size(); ++i)
+    u[i] = (i % 2 ? -1.0 : 1.0) * std::pow(10.0, -4.0 + 5.0 * ((i * 2654435761u) % 1000003) / 1000003.0);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (double v : u) sum += psi(v);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["evals_per_s"] = benchmark::Counter(double(u.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_IpoptSameInstance(benchmark::State& state) {
   const Instance in = Make(static_cast<int>(state.range(0)));
   double solve_s = 0.0;
@@ -85,7 +123,12 @@ void BM_IpoptSameInstance(benchmark::State& state) {
 
 BENCHMARK(BM_AccelSignEdgeNoiseless)->Arg(40)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AccelSignEdgeGaussian)->Arg(40)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_AccelSignNodeGaussian)->Arg(40)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_AccelSignNodeGaussian)->Arg(40)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_NoiseDraw, gaussian, NoiseKind::kGaussian)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NoiseDraw, laplace, NoiseKind::kLaplace)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NoiseDraw, uniform, NoiseKind::kUniform)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NoiseDraw, impulsive, NoiseKind::kImpulsive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AccelSignPsi)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IpoptSameInstance)->Arg(40)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
