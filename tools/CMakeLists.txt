@@ -20,7 +20,7 @@ endforeach()
 
 # pev-record: minimal LCM recorder (standard event logs), see README "LCM transport".
 add_executable(pev-record pev-record/main.cpp)
-target_link_libraries(pev-record PRIVATE pevsched_transport CLI11::CLI11 Threads::Threads)
+target_link_libraries(pev-record PRIVATE pevsched_fleet pevsched_transport CLI11::CLI11 Threads::Threads)
 
 # pev-scenario: samples sessions from config/data into a scenario CSV.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pev-scenario/main.cpp)
@@ -46,7 +46,7 @@ target_link_libraries(spy_make_log PRIVATE pevsched_transport)
 # pev-logger: the full recorder (filters, rotation, run summary with sequence gaps), README
 # "pev-logger"; publish_flood feeds it in tools/bench/logger_bench.sh.
 add_executable(pev-logger pev-logger/main.cpp)
-target_link_libraries(pev-logger PRIVATE pevsched_logger CLI11::CLI11 Threads::Threads)
+target_link_libraries(pev-logger PRIVATE pevsched_logger pevsched_fleet CLI11::CLI11 Threads::Threads)
 add_executable(publish_flood bench/publish_flood.cpp)
 target_link_libraries(publish_flood PRIVATE pevsched_transport CLI11::CLI11)
 

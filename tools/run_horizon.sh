@@ -47,7 +47,7 @@ extra=()
 
 start_ns=$(date +%s%N)
 log="$out/horizon_${horizon}.lcmlog"
-"$bin/pev-record" --url "$url" --out "$log" > "$out/record.txt" 2> "$out/record.err" &
+"$bin/pev-record" --url "$url" --fleet-agents $((stations + 1)) --out "$log" > "$out/record.txt" 2> "$out/record.err" &
 rec=$!
 for _ in $(seq 100); do grep -q recording "$out/record.err" 2>/dev/null && break; sleep 0.05; done
 

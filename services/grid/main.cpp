@@ -18,7 +18,7 @@
 #include "fleet/problem_messages.hpp"
 #include "fleet/service_cli.hpp"
 #include "io/output_dir.hpp"
-#include "transport/lcm_bus.hpp"
+#include "fleet/fleet_groups.hpp"
 
 using namespace pevsched;
 
@@ -43,11 +43,12 @@ int Run(const Args& args, FleetProcess& fp) {
   const auto start = std::chrono::steady_clock::now();
   FleetHorizon& h = fp.horizon;
   const int n = h.stations, self = n, T = h.problem.slots;
-  LcmBus bus(fp.lcm_url);
-  if (!bus.good()) {
+  AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, self, fp.channels);
+  if (!opened.good) {
     std::cerr << "pev-grid: cannot open LCM at " << fp.lcm_url << "\n";
     return ExitWith(ServiceExit::kFailure);
   }
+  Bus& bus = *opened.bus;
   const InboxIdentity id{h.fleet_id, h.horizon_id, self, n + 1, T};
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   int64_t seq_horizon = 0, seq_problem = 0, seq_plan = 0;

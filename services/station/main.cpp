@@ -16,7 +16,7 @@
 #include "fleet/service_cli.hpp"
 #include "pev/station_state.hpp"
 #include "pev/charging.hpp"
-#include "transport/lcm_bus.hpp"
+#include "fleet/fleet_groups.hpp"
 
 using namespace pevsched;
 
@@ -29,11 +29,12 @@ struct Args : ServiceArgs {
 int Negotiate(const Args& args, FleetProcess& fp) {
   FleetHorizon& h = fp.horizon;
   const int self = args.station;
-  LcmBus bus(fp.lcm_url);
-  if (!bus.good()) {
+  AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, self, fp.channels);
+  if (!opened.good) {
     std::cerr << "pev-station: cannot open LCM at " << fp.lcm_url << "\n";
     return ExitWith(ServiceExit::kFailure);
   }
+  Bus& bus = *opened.bus;
   const InboxIdentity id{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots};
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   pev::agent_problem_t problem = AgentProblemMessage(h.problem, h.x0, self);

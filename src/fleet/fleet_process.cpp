@@ -69,6 +69,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   fp.horizon.config_hash ^= Fnv1a64(joined);
   const char* env = std::getenv("LCM_DEFAULT_URL");
   fp.lcm_url = !in.config.lcm.url.empty() ? in.config.lcm.url : env ? env : "";
+  fp.agent_groups = in.config.lcm.agent_groups;
   fp.channels = FleetChannels(in.config.lcm.channel_prefix);
   return fp;
 }

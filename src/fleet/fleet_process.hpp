@@ -34,6 +34,7 @@ struct FleetProcess {
   std::vector<StationSpec> station_specs;
   FleetState state;
   std::string lcm_url;
+  bool agent_groups = true;  // lcm.agent_groups
   FleetChannels channels;
   NegotiationOptions negotiation;
 };

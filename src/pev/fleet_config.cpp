@@ -255,6 +255,7 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
     const ConfigNode lcm = root.Child("lcm");
     c.lcm.url = lcm.String("url", c.lcm.url);
     c.lcm.channel_prefix = lcm.String("channel_prefix", c.lcm.channel_prefix);
+    c.lcm.agent_groups = lcm.Bool("agent_groups", c.lcm.agent_groups);
     lcm.RejectUnknownKeys();
   }
   root.RejectUnknownKeys();

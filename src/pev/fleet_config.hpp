@@ -27,6 +27,9 @@ namespace pevsched {
 struct LcmOptions {
   std::string url = "udpm://239.255.76.67:7667?ttl=0";
   std::string channel_prefix = "PEV_";
+  // Each agent publishes its gradients and fluxes on its own udpm group (ports after the URL's),
+  // which only its neighbours, the grid and recorders join (src/fleet/fleet_groups.hpp).
+  bool agent_groups = true;
 };
 
 // What a horizon knows of the sessions (DESIGN.md §3 "What a horizon knows").

@@ -79,7 +79,7 @@ int PluggedAt(const std::vector<Ev>& evs, int station, int64_t k) {
 const fs::path& Uninterrupted() {
   static const fs::path dir = [] {
     const fs::path d = Scratch("day_uninterrupted");
-    const ShellRun r = Shell(DayCommand(d, 7881));
+    const ShellRun r = Shell(DayCommand(d, 28100));
     EXPECT_EQ(r.code, 0) << r.output;
     return d;
   }();
@@ -156,7 +156,7 @@ TEST(RunDay, EveryCommittedPlanBalances) {
 
 TEST(RunDay, KilledMidHorizonAndRestartedEndsAsTheUninterruptedDay) {
   const fs::path dir = Scratch("day_killed");
-  const std::string cmd = DayCommand(dir, 7882);
+  const std::string cmd = DayCommand(dir, 28200);
   const pid_t pid = fork();
   if (pid == 0) {
     setsid();  // its own process group: the kill takes the driver and the whole fleet
@@ -232,14 +232,14 @@ TEST(RunDay, WhenTheGridDiesEveryStationAppliesThePlanInForce) {
                            Scenario().string();
   const ShellRun day = Shell(BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
                              "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kFrom + 1) +
-                             " --out " + dir.string() + " --port 7884 --round-timeout-ms 20000 --no-plots --no-baselines" +
+                             " --out " + dir.string() + " --port 28400 --round-timeout-ms 20000 --no-plots --no-baselines" +
                              sets + kDaySets);
   ASSERT_EQ(day.code, 0) << day.output;
   const int k = kFrom + 2;
   // A long budget, so the negotiation is still running when the grid is killed.
   const ShellRun h = Shell(BinEnv() + SourceDir() + "/tools/run_horizon.sh --config " + SourceDir() +
                            "/config/fleet.yaml --horizon " + std::to_string(k) + " --out " + (dir / "killed").string() +
-                           " --state " + (dir / "state").string() + " --port 7885 --no-plots --kill-station grid" +
+                           " --state " + (dir / "state").string() + " --port 28500 --no-plots --kill-station grid" +
                            " --kill-after-s 1.5" + sets + " --set termination.max_iterations=100000 --set fleet.warm_max_iterations=0");
   const nlohmann::json s = ReadJson(dir / "killed" / "summary.json");
   EXPECT_EQ(s["exit_codes"]["grid"].get<int>(), 137) << h.output;
@@ -271,7 +271,7 @@ TEST(RunDay, RefusesAStateDirectoryOfAnotherDay) {
   fs::create_directories(dir / "state");
   std::ofstream(dir / "state" / "day.json") << R"({"config": "/elsewhere.yaml", "sets": [], "from_slot": 0, "to_slot": 3,
                                                  "next_slot": 1, "horizons": {}})";
-  const ShellRun r = Shell(DayCommand(dir, 7883));
+  const ShellRun r = Shell(DayCommand(dir, 28300));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("belongs to another day"), std::string::npos) << r.output;
 }

@@ -54,26 +54,26 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
 }
 
 TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
-  ExpectFleetEqualsSimulator("same_as_sim", 7811, "");
+  ExpectFleetEqualsSimulator("same_as_sim", 21100, "");
 }
 
 // At the default round timeout (2 s), as users run it: a slow round would drop an edge and
 // leave the simulator's trajectory, which this would show.
 TEST(FleetProperty1, AtTheDefaultRoundTimeoutFleetEqualsSimulator) {
-  ExpectFleetEqualsSimulator("same_as_sim_default_timeout", 7820, "", "");
+  ExpectFleetEqualsSimulator("same_as_sim_default_timeout", 22000, "", "");
 }
 
 // The same for adaptive-sign: the edge's owner holds the step, so the fleet needs no extra
 // messages and still reproduces the simulator.
 TEST(FleetProperty1, AdaptiveSignFleetEqualsSimulator) {
-  ExpectFleetEqualsSimulator("same_as_sim_adaptive", 7819,
+  ExpectFleetEqualsSimulator("same_as_sim_adaptive", 21900,
                              " --set dynamics.dynamics=adaptive-sign --set dynamics.step_min=1e-3"
                              " --set dynamics.step_max=1 --set dynamics.step_grow=1.5");
 }
 
 TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging) {
   const fs::path dir = Scratch("loss");
-  const ShellRun fleet = RunHorizon(dir, 7812, CommonSets(300) + " --loss 0.3 --loss-seed 11 --round-timeout-ms 20");
+  const ShellRun fleet = RunHorizon(dir, 21200, CommonSets(300) + " --loss 0.3 --loss-seed 11 --round-timeout-ms 20");
   ASSERT_EQ(fleet.code, 0) << fleet.output;
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_TRUE(s["committed"].get<bool>());
@@ -111,7 +111,7 @@ TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging)
 
 TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
   const fs::path dir = Scratch("kill");
-  const ShellRun fleet = RunHorizon(dir, 7813, CommonSets(400) + " --round-timeout-ms 200 --kill-station 5 --kill-after-s 3");
+  const ShellRun fleet = RunHorizon(dir, 21300, CommonSets(400) + " --round-timeout-ms 200 --kill-station 5 --kill-after-s 3");
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["exit_codes"]["station_5"].get<int>(), 137) << fleet.output;  // SIGKILL
   if (s["committed"].get<bool>()) {
@@ -141,10 +141,10 @@ TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
 TEST(FleetProperty4, RerunningHorizonKIsIdempotent) {
   const fs::path dir = Scratch("rerun");
   const std::string extra = CommonSets(120) + " --state " + (dir / "state").string() + " --round-timeout-ms 20000";
-  ASSERT_EQ(RunHorizon(dir / "first", 7814, extra).code, 0);
+  ASSERT_EQ(RunHorizon(dir / "first", 21400, extra).code, 0);
   const nlohmann::json first = ReadJson(dir / "state" / "station_3.json");
   const nlohmann::json plan1 = ReadJson(dir / "first" / "plan.json");
-  ASSERT_EQ(RunHorizon(dir / "second", 7815, extra).code, 0);
+  ASSERT_EQ(RunHorizon(dir / "second", 21500, extra).code, 0);
   const nlohmann::json second = ReadJson(dir / "state" / "station_3.json");
   const nlohmann::json plan2 = ReadJson(dir / "second" / "plan.json");
   EXPECT_EQ(first, second);  // the same entry for k, not a second one, not a doubled energy
@@ -154,7 +154,7 @@ TEST(FleetProperty4, RerunningHorizonKIsIdempotent) {
 
 TEST(FleetProperty6, NodeModeUnderNoiseHoldsBalanceUntilDriftTerminates) {
   const fs::path dir = Scratch("node");
-  const ShellRun fleet = RunHorizon(dir, 7816, CommonSets(3000) +
+  const ShellRun fleet = RunHorizon(dir, 21600, CommonSets(3000) +
                                    " --set dynamics.mode=node --set termination.drift_tolerance=1e-6"
                                    " --set noise.std=0.05 --round-timeout-ms 20000");
   ASSERT_EQ(fleet.code, 0) << fleet.output;

@@ -9,7 +9,8 @@
 #include <thread>
 
 #include "fleet_harness.hpp"
-#include "transport/lcm_bus.hpp"
+#include "fleet/fleet_groups.hpp"
+#include "transport/lcm_group_bus.hpp"
 
 #include "pev/flux_t.hpp"
 
@@ -46,13 +47,18 @@ void Publish(Bus& bus, const std::string& channel, const pev::gradient_t& g) {
 TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
   const fs::path dir = Scratch("foreign");
   const std::string sets = CommonSets(200) + " --round-timeout-ms 20000";
-  ASSERT_EQ(RunHorizon(dir / "clean", 7817, sets).code, 0);
+  ASSERT_EQ(RunHorizon(dir / "clean", 21700, sets).code, 0);
 
-  const int port = 7818;
+  const int port = 21800;
   std::atomic<bool> done{false};
   std::atomic<int> newest_iteration{-1};
   std::thread intruder([&] {
-    LcmBus bus("udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0");
+    // The intruder sits on the grid agent's gradient group, which every station joins (the
+    // default fleet: 40 stations and the grid), and sends its junk fluxes on station 0's group.
+    const auto groups = FleetGroups::For("udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0", 41);
+    ASSERT_TRUE(groups.has_value());
+    LcmGroupBus bus(groups->GradientUrl(40));
+    bus.Route("PEV_FLUX", groups->FluxUrl(0));
     bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
       pev::gradient_t g;
       if (Decode(m, &g) && g.header.seq != kForgedSeq)

@@ -34,15 +34,15 @@ TEST(PevLoggerFleet, RecordsAFullHorizonWithZeroLoss) {
   ASSERT_TRUE(fs::exists(Bin() + "/pev-grid")) << "build pev-grid, pev-station, pev-benchmark";
   const ScratchDir dir("logger_fleet");
   const fs::path out = dir / "horizon";
-  const std::string url = UdpmUrl(7879);
+  const std::string url = UdpmUrl(27900);
   // Every LCM instance publishes LCM_SELF_TEST once at start-up, and the logger, started first,
   // also hears pev-record's: compare the fleet's channels only.
-  LoggerRun run = StartLogger({"--lcm-url", url, "--exclude", "LCM_SELF_TEST", "--out",
+  LoggerRun run = StartLogger({"--lcm-url", url, "--fleet-agents", "41", "--exclude", "LCM_SELF_TEST", "--out",
                                (dir / "logger.lcmlog").string()},
                         dir / "summary.json");
   std::string output;
   const int code = Shell("PEV_BIN_DIR=" + Bin() + " " + SourceDir() + "/tools/run_horizon.sh --out " +
-                             out.string() + " --port 7879 --set termination.max_iterations=100 "
+                             out.string() + " --port 27900 --set termination.max_iterations=100 "
                              "--round-timeout-ms 20000",
                          &output);
   ASSERT_EQ(code, 0) << output;

@@ -24,7 +24,7 @@
 #include "logger/run_stats.hpp"
 #include "logger/write_queue.hpp"
 #include "io/stop_signal.hpp"
-#include "transport/lcm_bus.hpp"
+#include "fleet/fleet_groups.hpp"
 
 namespace {
 
@@ -36,6 +36,7 @@ int Exit(ExitCode c) { return static_cast<int>(c); }
 
 struct Options {
   std::string url, channel = ".*", exclude, out, summary;
+  int fleet_agents = 0;
   double rotate_mb = 0, duration_s = 0;
   int flush_interval_ms = 100;
   int queue_capacity = 200000;
@@ -105,6 +106,10 @@ int main(int argc, char** argv) {
   CLI::App app{"pev-logger: record LCM traffic into rotated standard LCM event logs"};
   Options o;
   app.add_option("--lcm-url", o.url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  app.add_option("--fleet-agents", o.fleet_agents,
+                 "also join the per-agent groups of a fleet of this many agents (stations + 1) "
+                 "on the URL's later ports (README \"Fleet\")")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--channel", o.channel, "record channels matching this regex (anchored)")
       ->capture_default_str();
   app.add_option("--exclude", o.exclude, "do not record channels matching this regex (anchored)");
@@ -143,12 +148,14 @@ int main(int argc, char** argv) {
   pevsched::InstallStopSignals();
   pevsched::LcmBusOptions bus_options;
   bus_options.queue_capacity = o.queue_capacity;
-  pevsched::LcmBus bus(o.url, bus_options);
-  if (!bus.good()) {
+  pevsched::AgentBus opened = pevsched::OpenRecorderBus(o.url, o.fleet_agents, bus_options);
+  const std::string shown = pevsched::ResolveLcmUrl(o.url);
+  if (!opened.good) {
     std::fprintf(stderr, "pev-logger: cannot open LCM '%s' (no multicast route? try: ip route "
-                 "add 224.0.0.0/4 dev lo)\n", bus.url().c_str());
+                 "add 224.0.0.0/4 dev lo)\n", shown.c_str());
     return Exit(ExitCode::kFailure);
   }
+  pevsched::Bus& bus = *opened.bus;
   RotatingLog log(o.out, static_cast<int64_t>(o.rotate_mb * 1024 * 1024));
   if (!log.Open()) {
     std::fprintf(stderr, "pev-logger: %s\n", log.error().c_str());
@@ -178,9 +185,8 @@ int main(int argc, char** argv) {
   std::atomic<bool> failed{false};
   std::thread writer(WriterLoop, &queue, &log, o.flush_interval_ms, &result, &failed);
   // Scripts and tests wait for this line: from here on nothing matching is missed.
-  std::fprintf(stderr, "pev-logger: recording '%s' from %s to %s\n", o.channel.c_str(),
-               bus.url().empty() ? "the LCM default URL" : bus.url().c_str(),
-               log.files().front().c_str());
+  std::fprintf(stderr, "pev-logger: recording '%s' from %s (%d groups) to %s\n", o.channel.c_str(),
+               shown.c_str(), opened.groups_joined, log.files().front().c_str());
 
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration<double>(o.duration_s);

@@ -19,7 +19,7 @@
 
 #include "transport/event_log.hpp"
 #include "io/stop_signal.hpp"
-#include "transport/lcm_bus.hpp"
+#include "fleet/fleet_groups.hpp"
 
 namespace {
 
@@ -113,8 +113,12 @@ int main(int argc, char** argv) {
   CLI::App app{"pev-record: record LCM traffic into a standard LCM event log"};
   std::string url, channel = ".*", out;
   double duration_s = 0;
-  int queue_capacity = 10000;
+  int queue_capacity = 10000, fleet_agents = 0;
   app.add_option("--url", url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  app.add_option("--fleet-agents", fleet_agents,
+                 "also join the per-agent groups of a fleet of this many agents (stations + 1) "
+                 "on the --url's later ports (README \"Fleet\")")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("-c,--channel", channel, "channel regex, anchored as LCM does")
       ->capture_default_str();
   app.add_option("-o,--out", out, "log file to write (overwritten)")->required();
@@ -133,12 +137,14 @@ int main(int argc, char** argv) {
   pevsched::InstallStopSignals();
   pevsched::LcmBusOptions options;
   options.queue_capacity = queue_capacity;
-  pevsched::LcmBus bus(url, options);
-  if (!bus.good()) {
+  pevsched::AgentBus opened = pevsched::OpenRecorderBus(url, fleet_agents, options);
+  const std::string shown = pevsched::ResolveLcmUrl(url);
+  if (!opened.good) {
     std::fprintf(stderr, "pev-record: cannot open LCM '%s' (no multicast route? try: ip route "
-                 "add 224.0.0.0/4 dev lo)\n", bus.url().c_str());
+                 "add 224.0.0.0/4 dev lo)\n", shown.c_str());
     return Exit(ExitCode::kFailure);
   }
+  pevsched::Bus& bus = *opened.bus;
   pevsched::LogWriter log(out);
   if (!log.good()) {
     std::fprintf(stderr, "pev-record: %s\n", log.error().c_str());
@@ -158,8 +164,8 @@ int main(int argc, char** argv) {
   WriterResult result;
   std::thread writer(WriterLoop, &queue, &log, &result);
   // Scripts and tests wait for this line: from here on nothing matching is missed.
-  std::fprintf(stderr, "pev-record: recording '%s' from %s to %s\n", channel.c_str(),
-               bus.url().empty() ? "the LCM default URL" : bus.url().c_str(), out.c_str());
+  std::fprintf(stderr, "pev-record: recording '%s' from %s (%d groups) to %s\n", channel.c_str(),
+               shown.c_str(), opened.groups_joined, out.c_str());
 
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + std::chrono::duration<double>(duration_s);

@@ -1,0 +1,79 @@
+#include "fleet/fleet_groups.hpp"
+
+#include <algorithm>
+
+#include "transport/lcm_group_bus.hpp"
+
+namespace pevsched {
+
+std::optional<FleetGroups> FleetGroups::For(const std::string& url, int agents) {
+  const std::optional<UdpmUrl> base = ParseUdpmUrl(url);
+  if (!base || agents <= 0 || base->port + 2 * agents > 65535) return std::nullopt;
+  FleetGroups g;
+  g.base_ = *base;
+  g.agents_ = agents;
+  return g;
+}
+
+AgentGroupSet GroupsOf(const Graph& graph, int self) {
+  AgentGroupSet set;
+  const int grid = graph.nodes - 1;
+  if (self == grid)
+    for (int i = 0; i < grid; ++i) set.gradient_from.push_back(i);
+  for (const Edge& e : graph.edges) {
+    if (e.i != self && e.j != self) continue;
+    const int peer = e.i == self ? e.j : e.i;
+    if (self != grid) set.gradient_from.push_back(peer);
+    if (e.j == self) set.flux_from.push_back(e.i);  // the lower endpoint owns the edge
+  }
+  for (std::vector<int>* v : {&set.gradient_from, &set.flux_from}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  return set;
+}
+
+AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& graph, int self,
+                      const FleetChannels& channels, const LcmBusOptions& options) {
+  AgentBus out;
+  const std::optional<FleetGroups> groups =
+      agent_groups ? FleetGroups::For(url, graph.nodes) : std::nullopt;
+  if (!groups) {
+    auto bus = std::make_unique<LcmBus>(url, options);
+    out.good = bus->good();
+    out.bus = std::move(bus);
+    return out;
+  }
+  auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
+  bus->Route(channels.gradient, groups->GradientUrl(self));
+  bus->Route(channels.flux, groups->FluxUrl(self));
+  const AgentGroupSet set = GroupsOf(graph, self);
+  for (int a : set.gradient_from) bus->Join(groups->GradientUrl(a));
+  for (int a : set.flux_from) bus->Join(groups->FluxUrl(a));
+  out.good = bus->good();
+  out.groups_joined = bus->groups_joined();
+  out.bus = std::move(bus);
+  return out;
+}
+
+AgentBus OpenRecorderBus(const std::string& url, int agents, const LcmBusOptions& options) {
+  AgentBus out;
+  const std::optional<FleetGroups> groups = agents > 0 ? FleetGroups::For(url, agents) : std::nullopt;
+  if (!groups) {
+    auto bus = std::make_unique<LcmBus>(url, options);
+    out.good = bus->good();
+    out.bus = std::move(bus);
+    return out;
+  }
+  auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
+  for (int a = 0; a < agents; ++a) {
+    bus->Join(groups->GradientUrl(a));
+    bus->Join(groups->FluxUrl(a));
+  }
+  out.good = bus->good();
+  out.groups_joined = bus->groups_joined();
+  out.bus = std::move(bus);
+  return out;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,59 @@
+#pragma once
+// Who hears what (README "Fleet": "One multicast group per agent"). On a udpm fleet URL with
+// port P and A = n + 1 agents, agent a publishes its gradients on port P + 1 + a and its fluxes
+// on port P + 1 + A + a, at the URL's address and options; everything else stays on P. An agent
+// joins the gradient groups of its neighbours (the grid joins every station's) and the flux
+// groups of the owners of its edges, so no process receives a datagram it would discard.
+// Recorders join them all. Any other URL (memq://) carries the whole fleet on one bus.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/graph/graph.hpp"
+#include "fleet/fleet_channels.hpp"
+#include "transport/bus.hpp"
+#include "transport/lcm_bus.hpp"
+#include "transport/udpm_url.hpp"
+
+namespace pevsched {
+
+class FleetGroups {
+ public:
+  // nullopt unless `url` is udpm and every port of the layout fits below 65536.
+  static std::optional<FleetGroups> For(const std::string& url, int agents);
+
+  std::string HomeUrl() const { return base_.ToString(); }
+  std::string GradientUrl(int agent) const { return base_.WithPort(base_.port + 1 + agent).ToString(); }
+  std::string FluxUrl(int agent) const {
+    return base_.WithPort(base_.port + 1 + agents_ + agent).ToString();
+  }
+  int agents() const { return agents_; }
+
+ private:
+  UdpmUrl base_;
+  int agents_ = 0;
+};
+
+// The groups agent `self` must join: gradients of its neighbours in `graph` (the grid agent,
+// the last node, hears every station), fluxes of the owners (lower endpoints) of its edges.
+struct AgentGroupSet {
+  std::vector<int> gradient_from, flux_from;
+};
+AgentGroupSet GroupsOf(const Graph& graph, int self);
+
+// The bus for agent `self`: with groups, home = the fleet URL, plus its own routes and joins;
+// without (groups off or not udpm), one LcmBus on the URL. Check good() before use.
+struct AgentBus {
+  std::unique_ptr<Bus> bus;
+  bool good = false;
+  int groups_joined = 1;
+};
+AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& graph, int self,
+                      const FleetChannels& channels, const LcmBusOptions& options = {});
+
+// A recorder's bus: the fleet URL and, when `agents` > 0 and the URL is udpm, every agent's
+// gradient and flux group.
+AgentBus OpenRecorderBus(const std::string& url, int agents, const LcmBusOptions& options = {});
+
+}  // namespace pevsched
