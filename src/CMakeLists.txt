@@ -25,9 +25,9 @@ add_library(pevsched_sim STATIC ${PEV_SIM_SOURCES})
 target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
 
-# PEV application: config/data loading, tariffs, P(t), session sampling and files, the fleet
-# config and the horizon builder (pure maths apart from the loaders).
-file(GLOB PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
+# PEV model: data/ (loaders), scenario/ (clock, tariffs, P(t), sessions), config/ (the fleet
+# config), horizon/ (the horizon builder, pure maths), state/ (charger model, MPC state files).
+file(GLOB_RECURSE PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
 add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
 target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)

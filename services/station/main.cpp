@@ -14,8 +14,8 @@
 #include "fleet/negotiation_agent.hpp"
 #include "fleet/problem_messages.hpp"
 #include "fleet/service_cli.hpp"
-#include "pev/station_state.hpp"
-#include "pev/charging.hpp"
+#include "pev/state/station_state.hpp"
+#include "pev/state/charging.hpp"
 #include "fleet/fleet_groups.hpp"
 
 using namespace pevsched;

@@ -11,7 +11,7 @@
 #include "core/noise/noise_model.hpp"
 #include "core/problem/paper_instance.hpp"
 #include "core/termination/termination.hpp"
-#include "pev/fleet_horizon.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 

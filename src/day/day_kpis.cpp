@@ -6,8 +6,8 @@
 
 #include "day/day_deliverable.hpp"
 
-#include "pev/scenario_clock.hpp"
-#include "pev/tariff.hpp"
+#include "pev/scenario/scenario_clock.hpp"
+#include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
 

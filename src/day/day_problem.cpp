@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "pev/charging.hpp"
-#include "pev/grid_power.hpp"
-#include "pev/tariff.hpp"
+#include "pev/state/charging.hpp"
+#include "pev/scenario/grid_power.hpp"
+#include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "pev/tariff.hpp"
+#include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "day/day_kpis.hpp"
 #include "day/day_schedule.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "config/config_error.hpp"
-#include "pev/station_state.hpp"
-#include "pev/charging.hpp"
+#include "pev/state/station_state.hpp"
+#include "pev/state/charging.hpp"
 
 namespace pevsched {
 

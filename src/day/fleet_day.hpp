@@ -5,7 +5,7 @@
 #include <string>
 
 #include "day/day_schedule.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -9,7 +9,7 @@
 #include "fleet/fleet_channels.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/negotiation_options.hpp"
-#include "pev/fleet_horizon.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
 
 namespace pevsched {

@@ -12,7 +12,7 @@
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/link_nonlinearity.hpp"
 #include "fleet/fleet_inbox.hpp"
-#include "pev/fleet_horizon.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
 
 namespace pevsched {

@@ -2,8 +2,8 @@
 
 #include <exception>
 
-#include "pev/fleet_builder.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/horizon/fleet_builder.hpp"
+#include "pev/config/fleet_config.hpp"
 
 namespace pevsched {
 

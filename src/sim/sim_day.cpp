@@ -8,8 +8,8 @@
 #include "centralised/ipopt_solver.hpp"
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/problem/hard_limits.hpp"
-#include "pev/fleet_builder.hpp"
-#include "pev/station_state.hpp"
+#include "pev/horizon/fleet_builder.hpp"
+#include "pev/state/station_state.hpp"
 
 namespace pevsched {
 

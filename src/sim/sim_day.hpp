@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 namespace pevsched {
 

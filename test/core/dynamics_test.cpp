@@ -2,9 +2,14 @@
 // node == edge without noise, exact balance in edge mode under noise, determinism.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 
 #include "core/dynamics/allocation_solver.hpp"
+#include "core/dynamics/link_nonlinearity.hpp"
 #include "core/dynamics/psi.hpp"
 #include "core/graph/generators.hpp"
 #include "core/problem/paper_instance.hpp"
@@ -147,6 +152,98 @@ TEST(Psi, EveryNonlinearityIsOddBitForBit) {
   // The μ2 term is clipped: beyond the clip ψ grows only through the μ1 term.
   EXPECT_NEAR(accel(10.0), 1.0 + std::pow(10.0, 0.4) + 1.0, 1e-12);
   EXPECT_NEAR(accel(0.5), 1.0 + std::pow(0.5, 0.4) + 0.25, 1e-12);
+}
+
+TEST(Psi, AccelSignOddBitForBitOnRandomArguments) {
+  // Also through the table-driven |u|^0.4 and the std::pow / sqrt branches, on arguments of
+  // every binary exponent (subnormals, huge values, infinity included).
+  std::mt19937_64 rng(3);
+  for (double mu1 : {0.4, 0.5, 0.3}) {
+    const AccelSignPsi accel{mu1, 2.0, 1.0};
+    for (int n = 0; n < 200000; ++n) {
+      const double u = std::bit_cast<double>(rng() & 0x7fffffffffffffffULL);
+      if (std::isnan(u)) continue;
+      const double plus = accel(u), minus = -accel(-u);
+      ASSERT_EQ(std::memcmp(&plus, &minus, sizeof plus), 0) << u;
+    }
+  }
+}
+
+TEST(Psi, AccelSignPowerIsWithinHalfAnUlpOfTheExactPower) {
+  // |u|^mu1 for mu1 = 0.4 is table-driven (psi.hpp); the reference is powl at 64-bit precision,
+  // whose own error (~1e-19 relative) is a thousandth of a double ulp. Within 0.5 ulp means
+  // correctly rounded except where the exact value lies within a few thousandths of an ulp of
+  // a midpoint; the bound allows those.
+  if (std::numeric_limits<long double>::digits < 64) GTEST_SKIP() << "no extended long double";
+  std::mt19937_64 rng(5);
+  double worst = 0.0, worst_at = 0.0;
+  int64_t rounded_away = 0;
+  constexpr int kN = 2000000;
+  for (int n = 0; n < kN; ++n) {
+    double a;
+    if (n % 2) {  // any normal double
+      a = std::ldexp(1.0 + (rng() >> 11) * 0x1p-53, static_cast<int>(rng() % 2046) - 1022);
+    } else {  // the range gradients differ by in practice, 1e-9 .. 1e4
+      a = std::pow(10.0, -9.0 + 13.0 * ((rng() >> 11) * 0x1p-53));
+    }
+    const double got = AbsPower(a, 0.4);
+    const long double exact = std::pow(static_cast<long double>(a), static_cast<long double>(0.4));
+    int e;
+    std::frexp(static_cast<double>(exact), &e);
+    const double ulps = static_cast<double>(std::fabs((got - exact) / std::ldexp(1.0L, e - 53)));
+    if (ulps > worst) worst = ulps, worst_at = a;
+    rounded_away += ulps > 0.5;
+  }
+  EXPECT_LT(worst, 0.51) << "at a = " << worst_at;
+  EXPECT_LT(rounded_away, kN / 1000);
+  // The special cases: 0, subnormal, infinity, and the other mu1 branches.
+  EXPECT_EQ(AbsPower(0.0, 0.4), 0.0);
+  EXPECT_EQ(AbsPower(5e-324, 0.4), std::pow(5e-324, 0.4));
+  EXPECT_EQ(AbsPower(INFINITY, 0.4), INFINITY);
+  EXPECT_EQ(AbsPower(32.0, 0.4), 4.0);
+  EXPECT_EQ(AbsPower(0.7, 0.5), std::sqrt(0.7));
+  EXPECT_EQ(AbsPower(0.7, 0.3), std::pow(0.7, 0.3));
+}
+
+TEST(Kernel, SimulatorMatchesSlotBySlotDrawsAndTheFleetsNonlinearity) {
+  // The kernel takes the noise from one stream per edge and iteration; the fleet calls
+  // NoiseModel::Draw(self, peer, k, t) per slot and LinkNonlinearity. Replaying each iteration
+  // from the observed (x, z) that way, edge by edge in graph order, must give the kernel's
+  // next x bit for bit, in both accountings.
+  const Instance in = MakeInstance(12, 5, 21);
+  const NoiseModel noise(NoiseOptions{NoiseKind::kGaussian, 0.3});
+  for (Accounting mode : {Accounting::kEdge, Accounting::kNode}) {
+    const DynamicsOptions d = Options(DynamicsKind::kAccelSign, mode);
+    const LinkNonlinearity psi(d);
+    std::vector<AgentMatrix> xs, zs;
+    RunDynamics(in, noise, d, 40, [&](const IterationView& v) {
+      xs.push_back(v.x);
+      zs.push_back(v.z);
+    });
+    ASSERT_EQ(xs.size(), 41u);
+    for (size_t k = 0; k + 1 < xs.size(); ++k) {
+      AgentMatrix x = xs[k];
+      const AgentMatrix& z = zs[k];
+      for (const Edge& e : in.graph.edges) {
+        const double wdt = e.w * d.dt, ai = 1.0 / in.problem.a[e.i], aj = 1.0 / in.problem.a[e.j];
+        for (int t = 0; t < in.problem.slots; ++t) {
+          const double u = z(e.i, t) - z(e.j, t);
+          const double nu_i = noise.Draw(e.i, e.j, k, t);
+          if (mode == Accounting::kEdge) {
+            const double q = wdt * psi(u + nu_i);
+            x(e.i, t) -= q * ai;
+            x(e.j, t) += q * aj;
+          } else {
+            const double nu_j = noise.Draw(e.j, e.i, k, t);
+            x(e.i, t) -= wdt * psi(u + nu_i) * ai;
+            x(e.j, t) -= wdt * psi(-u + nu_j) * aj;
+          }
+        }
+      }
+      EXPECT_EQ((x - xs[k + 1]).cwiseAbs().maxCoeff(), 0.0) << ToString(mode) << " k = " << k;
+    }
+    EXPECT_GT((xs.back() - xs.front()).cwiseAbs().maxCoeff(), 1e-3) << ToString(mode);
+  }
 }
 
 TEST(Divergence, NonFiniteStateStopsTheRun) {

@@ -1,8 +1,14 @@
 // The counter-based noise draw: a pure function of (seed, receiver, sender, iteration, slot),
-// with the right moments and no correlation between neighbouring counters.
+// the per-edge stream and the per-slot Draw agree bit for bit, and each kind is a sample of its
+// stated distribution. The distributions are checked against their exact CDFs (std::erfc, exp),
+// computed here, not against values taken from the implementation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <functional>
+#include <random>
 #include <vector>
 
 #include "core/noise/noise_model.hpp"
@@ -10,26 +16,92 @@
 namespace pevsched {
 namespace {
 
-struct Moments {
-  double mean = 0, var = 0;
-};
+constexpr NoiseKind kKinds[] = {NoiseKind::kGaussian, NoiseKind::kLaplace, NoiseKind::kUniform,
+                                NoiseKind::kImpulsive};
 
-template <class F>
-Moments Sample(int count, F draw) {
-  double s = 0, s2 = 0;
-  for (int k = 0; k < count; ++k) {
-    const double v = draw(k);
-    s += v;
-    s2 += v * v;
-  }
-  const double mean = s / count;
-  return {mean, s2 / count - mean * mean};
+NoiseOptions Options(NoiseKind kind, uint64_t seed = 1) {
+  NoiseOptions o{kind, 0.7};
+  o.laplace_scale = 0.5;
+  o.uniform_half_width = 3.0;
+  o.outlier_probability = 0.05;
+  o.outlier_std = 20.0;
+  o.seed = seed;
+  return o;
 }
 
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// N draws spread over many streams and slots, as the kernel takes them: receiver, sender,
+// iteration and slot all vary.
+std::vector<double> Draws(const NoiseModel& m, int count) {
+  std::vector<double> v(count);
+  for (int n = 0; n < count; ++n) {
+    const uint32_t t = n % 96, e = n / 96;
+    v[n] = m.Draw(e % 1009, 1 + e % 13 + e / 1009 % 7, e / 9000, t);
+  }
+  return v;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+double CentralMoment(const std::vector<double>& v, int power) {
+  const double mean = Mean(v);
+  double s = 0;
+  for (double x : v) s += std::pow(x - mean, power);
+  return s / v.size();
+}
+
+// sup_x |F_N(x) - F(x)| over the sorted sample.
+double KolmogorovSmirnov(std::vector<double> v, const std::function<double(double)>& cdf) {
+  std::sort(v.begin(), v.end());
+  const double n = static_cast<double>(v.size());
+  double d = 0.0;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const double f = cdf(v[k]);
+    d = std::max({d, (k + 1) / n - f, f - k / n});
+  }
+  return d;
+}
+// Under the null hypothesis P(sqrt(N) D > 1.95) ~ 0.001 (Kolmogorov's limit law). A sample of
+// the wrong distribution misses by much more: Laplace against Gaussian of the same variance
+// has D ~ 0.04, i.e. sqrt(N) D ~ 40 at N = 1e6.
+constexpr double kKsCritical = 1.95;
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
 TEST(NoiseDraw, SameInputsSameValue) {
-  NoiseModel m(NoiseOptions{NoiseKind::kGaussian, 1.0});
-  for (uint32_t r = 0; r < 5; ++r)
-    EXPECT_EQ(m.Draw(r, 3, 77, 2), NoiseModel(NoiseOptions{NoiseKind::kGaussian, 1.0}).Draw(r, 3, 77, 2));
+  for (NoiseKind kind : kKinds) {
+    const NoiseModel a(Options(kind)), b(Options(kind));
+    for (uint32_t r = 0; r < 50; ++r)
+      EXPECT_TRUE(SameBits(a.Draw(r, 3, 77, r % 9), b.Draw(r, 3, 77, r % 9))) << ToString(kind);
+  }
+}
+
+TEST(NoiseDraw, DrawIsTheEdgeStreamsDrawForRandomTuples) {
+  // Draw(r, s, k, t) (the fleet, slot by slot) against Stream(r, s, k).Draw(t) and Fill (the
+  // simulator, per edge), on random tuples over the whole range of each coordinate.
+  std::mt19937_64 rng(2024);
+  for (NoiseKind kind : kKinds) {
+    const NoiseModel m(Options(kind, rng()));
+    for (int n = 0; n < 20000; ++n) {
+      const uint32_t r = static_cast<uint32_t>(rng()), s = static_cast<uint32_t>(rng());
+      const uint64_t k = n % 2 ? rng() : rng() % 5000;
+      const uint32_t t0 = static_cast<uint32_t>(n % 3 ? rng() % 1000 : rng());
+      const NoiseModel::EdgeStream stream = m.Stream(r, s, k);
+      double filled[7];
+      stream.Fill(t0, 7, filled);
+      for (uint32_t c = 0; c < 7; ++c) {
+        const double d = m.Draw(r, s, k, t0 + c);
+        ASSERT_TRUE(SameBits(d, stream.Draw(t0 + c)))
+            << ToString(kind) << " " << r << " " << s << " " << k << " " << t0 + c;
+        ASSERT_TRUE(SameBits(d, filled[c])) << ToString(kind);
+        ASSERT_TRUE(std::isfinite(d));
+      }
+    }
+  }
 }
 
 TEST(NoiseDraw, EachCoordinateChangesTheValue) {
@@ -45,13 +117,111 @@ TEST(NoiseDraw, EachCoordinateChangesTheValue) {
   EXPECT_NE(base, NoiseModel(other).Draw(1, 2, 3, 4));
 }
 
-TEST(NoiseDraw, GaussianMomentsAndIndependenceOfNeighbouringCounters) {
+TEST(NoiseDraw, DistinctTuplesGiveDistinctDraws) {
+  // 1e6 tuples on a grid (10 receivers x 10 senders x 100 iterations x 100 slots): no two
+  // draws coincide. With ~53 random bits per draw a coincidence would have probability ~1e-4.
+  for (NoiseKind kind : {NoiseKind::kGaussian, NoiseKind::kUniform}) {
+    const NoiseModel m(Options(kind));
+    std::vector<double> v;
+    v.reserve(1000000);
+    for (uint32_t r = 0; r < 10; ++r)
+      for (uint32_t s = 0; s < 10; ++s)
+        for (uint64_t k = 0; k < 100; ++k)
+          for (uint32_t t = 0; t < 100; ++t) v.push_back(m.Draw(r, s, k, t));
+    std::sort(v.begin(), v.end());
+    EXPECT_EQ(std::adjacent_find(v.begin(), v.end()), v.end()) << ToString(kind);
+  }
+}
+
+TEST(NoiseDraw, GaussianMomentsAndKolmogorovSmirnov) {
+  const double sigma = 2.0;
+  const NoiseModel m(NoiseOptions{NoiseKind::kGaussian, sigma});
+  constexpr int kN = 1000000;
+  const std::vector<double> v = Draws(m, kN);
+  // Standard errors at N = 1e6: mean 2e-3, variance 4 sqrt(2/N) = 5.7e-3, fourth moment
+  // 16 sqrt(96/N) = 0.16 (E x^4 = 3 sigma^4 = 48, Var x^4 = 96 sigma^8). Five of them each.
+  EXPECT_NEAR(Mean(v), 0.0, 0.01);
+  EXPECT_NEAR(CentralMoment(v, 2), sigma * sigma, 0.029);
+  EXPECT_NEAR(CentralMoment(v, 4), 3 * std::pow(sigma, 4), 0.8);
+  const double d = KolmogorovSmirnov(v, [&](double x) { return NormalCdf(x / sigma); });
+  EXPECT_LT(d * std::sqrt(double(kN)), kKsCritical) << "D = " << d;
+}
+
+TEST(NoiseDraw, GaussianBinnedFrequenciesMatchTheNormal) {
+  // Chi-square on 72 bins of width 0.1 over [-3.6, 3.6] and the two tails beyond, exact bin
+  // probabilities from erfc: local defects (a layer's wedge, the tail) show here more than in
+  // KS. 73 degrees of freedom: mean 73, sd 12; the bound is mean + 5 sd.
+  const NoiseModel m(NoiseOptions{NoiseKind::kGaussian, 1.0});
+  constexpr int kN = 4000000;
+  const std::vector<double> v = Draws(m, kN);
+  std::vector<double> edges{-INFINITY};
+  for (int b = -36; b <= 36; ++b) edges.push_back(b / 10.0);
+  edges.push_back(INFINITY);
+  std::vector<int64_t> count(edges.size() - 1, 0);
+  for (double x : v) ++count[std::upper_bound(edges.begin(), edges.end(), x) - edges.begin() - 1];
+  double chi2 = 0.0;
+  for (size_t b = 0; b + 1 < edges.size(); ++b) {
+    const double p = NormalCdf(edges[b + 1]) - NormalCdf(edges[b]);
+    const double expected = kN * p;
+    chi2 += (count[b] - expected) * (count[b] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 73 + 5 * 12.1);
+}
+
+TEST(NoiseDraw, ZigguratTailIsPopulatedAtTheNormalRate) {
+  // Beyond r (3.654 for 256 layers) every sample comes from the ziggurat's tail algorithm.
+  // Its rate must be P(|Z| > r) = erfc(r/sqrt 2) ~ 2.58e-4, and the samples beyond r must
+  // follow the conditional law P(|Z| > x | |Z| > r) = erfc(x/sqrt 2) / erfc(r/sqrt 2).
+  const double r = ziggurat::kR;
+  const NoiseModel m(NoiseOptions{NoiseKind::kGaussian, 1.0});
+  constexpr int kN = 8000000;
+  std::vector<double> tail;
+  int positive = 0, beyond_45 = 0;
+  for (int n = 0; n < kN; ++n) {
+    const double x = m.Draw(n % 4999, n % 4999 + 1, n / 4999, n % 96);
+    if (std::fabs(x) > r) {
+      tail.push_back(std::fabs(x));
+      positive += x > 0;
+      beyond_45 += std::fabs(x) > 4.5;
+    }
+  }
+  const double p_tail = std::erfc(r / std::sqrt(2.0));
+  const double expected = kN * p_tail;  // ~2064; Poisson sd ~45
+  EXPECT_NEAR(static_cast<double>(tail.size()), expected, 5 * std::sqrt(expected));
+  EXPECT_NEAR(positive, tail.size() / 2.0, 5 * std::sqrt(tail.size() / 4.0));
+  const double expected_45 = kN * std::erfc(4.5 / std::sqrt(2.0));  // ~54
+  EXPECT_NEAR(beyond_45, expected_45, 5 * std::sqrt(expected_45));
+  const double d = KolmogorovSmirnov(
+      tail, [&](double x) { return 1.0 - std::erfc(x / std::sqrt(2.0)) / p_tail; });
+  EXPECT_LT(d * std::sqrt(double(tail.size())), kKsCritical) << "D = " << d;
+}
+
+TEST(Ziggurat, TheTailAlgorithmSamplesTheConditionalTail) {
+  // The tail alone, with enough samples to see its shape: first bits in layer 0 (bits 0..7
+  // zero) with u ~ 1 (bits 11..63 set), so |u| x[0] > r and every sample comes from the tail
+  // rejection on the following bits. Against the exact P(Z <= x | Z > r); dropping the
+  // rejection step (r + Exp(r)) gives sqrt(N) D ~ 17 here.
+  const double r = ziggurat::kR;
+  const double p_tail = std::erfc(r / std::sqrt(2.0));
+  constexpr int kN = 200000;
+  uint64_t counter = 0;
+  auto next = [&] { return CounterStreamBits(12345, counter++); };
+  std::vector<double> v(kN);
+  for (double& x : v) {
+    x = ziggurat::StandardNormal(~uint64_t{0xff}, next);
+    ASSERT_GT(x, r);
+  }
+  const double d = KolmogorovSmirnov(
+      v, [&](double x) { return 1.0 - std::erfc(x / std::sqrt(2.0)) / p_tail; });
+  EXPECT_LT(d * std::sqrt(double(kN)), kKsCritical) << "D = " << d;
+  // The same bits with u ~ -1 give the mirror image.
+  counter = 0;
+  EXPECT_EQ(ziggurat::StandardNormal(uint64_t{0x700}, next), -v[0]);
+}
+
+TEST(NoiseDraw, GaussianIndependenceOfNeighbouringCounters) {
   NoiseModel m(NoiseOptions{NoiseKind::kGaussian, 2.0});
   constexpr int kN = 200000;
-  const Moments mo = Sample(kN, [&](int k) { return m.Draw(0, 1, k, 0); });
-  // Standard errors: mean 2/sqrt(N) ~ 0.0045, variance 4*sqrt(2/N) ~ 0.013.
-  EXPECT_NEAR(mo.mean, 0.0, 0.025);
-  EXPECT_NEAR(mo.var, 4.0, 0.07);
   // Correlation between draws that differ in one counter only: receiver/sender swap, next
   // iteration, next slot. Under independence each is N(0, 1/N): |rho| < 5/sqrt(N) ~ 0.011.
   auto corr = [&](auto other) {
@@ -62,52 +232,74 @@ TEST(NoiseDraw, GaussianMomentsAndIndependenceOfNeighbouringCounters) {
   EXPECT_LT(std::fabs(corr([&](int k) { return m.Draw(1, 0, k, 0); })), 0.011);
   EXPECT_LT(std::fabs(corr([&](int k) { return m.Draw(0, 1, k + 1, 0); })), 0.011);
   EXPECT_LT(std::fabs(corr([&](int k) { return m.Draw(0, 1, k, 1); })), 0.011);
-}
-
-TEST(NoiseDraw, GaussianTailsMatchTheNormalDistribution) {
-  NoiseModel m(NoiseOptions{NoiseKind::kGaussian, 1.0});
-  constexpr int kN = 200000;
-  int beyond1 = 0, beyond2 = 0;
+  // Along one stream too: slot t against slot t + 1 of the same (receiver, sender, iteration).
+  double sxy = 0;
   for (int k = 0; k < kN; ++k) {
-    const double v = std::fabs(m.Draw(3, 4, k, 7));
-    beyond1 += v > 1.0;
-    beyond2 += v > 2.0;
+    const NoiseModel::EdgeStream s = m.Stream(5, 6, k / 95);
+    sxy += s.Draw(k % 95) * s.Draw(k % 95 + 1);
   }
-  EXPECT_NEAR(beyond1 / double(kN), std::erfc(1.0 / std::sqrt(2.0)), 0.005);
-  EXPECT_NEAR(beyond2 / double(kN), std::erfc(2.0 / std::sqrt(2.0)), 0.002);
+  EXPECT_LT(std::fabs(sxy / kN / 4.0), 0.011);
 }
 
-TEST(NoiseDraw, LaplaceUniformAndImpulsiveMoments) {
-  constexpr int kN = 200000;
+TEST(NoiseDraw, LaplaceMomentsAndKolmogorovSmirnov) {
   NoiseOptions lap{NoiseKind::kLaplace};
   lap.laplace_scale = 0.5;
-  NoiseModel ml(lap);
-  const Moments l = Sample(kN, [&](int k) { return ml.Draw(0, 1, k, 0); });
-  EXPECT_NEAR(l.mean, 0.0, 0.01);
-  EXPECT_NEAR(l.var, 2 * 0.25, 0.02);
-  EXPECT_NEAR(std::sqrt(l.var), lap.StdDev(), 0.02);
+  const NoiseModel m(lap);
+  constexpr int kN = 1000000;
+  const std::vector<double> v = Draws(m, kN);
+  // Variance 2b^2 = 0.5; Var x^2 = E x^4 - (E x^2)^2 = 24 b^4 - 4 b^4 = 1.25: se 1.1e-3.
+  EXPECT_NEAR(Mean(v), 0.0, 0.004);
+  EXPECT_NEAR(CentralMoment(v, 2), 2 * 0.25, 0.006);
+  EXPECT_NEAR(std::sqrt(CentralMoment(v, 2)), lap.StdDev(), 0.006);
+  const double b = lap.laplace_scale;
+  const double d = KolmogorovSmirnov(
+      v, [&](double x) { return x < 0 ? 0.5 * std::exp(x / b) : 1.0 - 0.5 * std::exp(-x / b); });
+  EXPECT_LT(d * std::sqrt(double(kN)), kKsCritical) << "D = " << d;
+}
 
+TEST(NoiseDraw, UniformMomentsBoundsAndKolmogorovSmirnov) {
   NoiseOptions uni{NoiseKind::kUniform};
   uni.uniform_half_width = 3.0;
-  NoiseModel mu(uni);
-  const Moments u = Sample(kN, [&](int k) { return mu.Draw(0, 1, k, 0); });
-  EXPECT_NEAR(u.var, 9.0 / 3.0, 0.05);
-  for (int k = 0; k < 1000; ++k) EXPECT_LE(std::fabs(mu.Draw(2, 1, k, 0)), 3.0);
+  const NoiseModel m(uni);
+  constexpr int kN = 1000000;
+  const std::vector<double> v = Draws(m, kN);
+  // Variance h^2/3 = 3; Var x^2 = h^4/5 - h^4/9 = 7.2: se 2.7e-3.
+  EXPECT_NEAR(Mean(v), 0.0, 0.009);
+  EXPECT_NEAR(CentralMoment(v, 2), 9.0 / 3.0, 0.014);
+  for (double x : v) ASSERT_LT(std::fabs(x), 3.0);
+  const double d = KolmogorovSmirnov(v, [](double x) { return (x + 3.0) / 6.0; });
+  EXPECT_LT(d * std::sqrt(double(kN)), kKsCritical) << "D = " << d;
+}
 
+TEST(NoiseDraw, ImpulsiveVarianceOutlierRateAndKolmogorovSmirnov) {
   NoiseOptions imp{NoiseKind::kImpulsive, 0.1};
   imp.outlier_probability = 0.05;
   imp.outlier_std = 20.0;
-  NoiseModel mi(imp);
+  const NoiseModel m(imp);
+  constexpr int kN = 1000000;
+  const std::vector<double> v = Draws(m, kN);
+  // Variance (1-p) s^2 + p so^2 = 20.0095. Var x^2 = 3 ((1-p) s^4 + p so^4) - var^2 ~ 23600:
+  // se 0.154; five of them.
+  EXPECT_NEAR(CentralMoment(v, 2), imp.StdDev() * imp.StdDev(), 0.77);
+  EXPECT_NEAR(imp.StdDev() * imp.StdDev(), 0.95 * 0.01 + 0.05 * 400.0, 1e-12);
   int outliers = 0;
-  for (int k = 0; k < kN; ++k) outliers += std::fabs(mi.Draw(0, 1, k, 0)) > 1.0;
-  // |v| > 1 is essentially impossible for the std-0.1 part, and happens for ~96% of outliers.
-  EXPECT_NEAR(outliers / double(kN), 0.05 * std::erfc(1.0 / 20.0 / std::sqrt(2.0)), 0.003);
+  for (double x : v) outliers += std::fabs(x) > 1.0;
+  // |x| > 1 is essentially impossible for the std-0.1 part, and happens for ~96% of outliers.
+  const double p_out = 0.05 * std::erfc(1.0 / 20.0 / std::sqrt(2.0));
+  EXPECT_NEAR(outliers / double(kN), p_out, 5 * std::sqrt(p_out / kN));
+  const double d = KolmogorovSmirnov(
+      v, [&](double x) { return 0.95 * NormalCdf(x / 0.1) + 0.05 * NormalCdf(x / 20.0); });
+  EXPECT_LT(d * std::sqrt(double(kN)), kKsCritical) << "D = " << d;
 }
 
 TEST(NoiseDraw, NoneIsZero) {
   NoiseModel m;
   EXPECT_FALSE(m.enabled());
   EXPECT_EQ(m.Draw(1, 2, 3, 4), 0.0);
+  EXPECT_EQ(m.Stream(1, 2, 3).Draw(4), 0.0);
+  double out[3] = {1, 1, 1};
+  m.Stream(1, 2, 3).Fill(0, 3, out);
+  EXPECT_EQ(out[0] + out[1] + out[2], 0.0);
 }
 
 }  // namespace

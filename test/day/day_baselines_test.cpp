@@ -9,7 +9,7 @@
 
 #include "day/baselines.hpp"
 #include "day/day_kpis.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 #include "pev/pev_test_util.hpp"
 
 namespace pevsched {

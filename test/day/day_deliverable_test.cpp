@@ -18,7 +18,7 @@
 #include "day/day_deliverable.hpp"
 #include "day/day_kpis.hpp"
 #include "day/day_report.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 #include "pev/pev_test_util.hpp"
 
 namespace pevsched {

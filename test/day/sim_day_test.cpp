@@ -10,9 +10,9 @@
 
 #include "day/day_kpis.hpp"
 #include "day/fleet_day.hpp"
-#include "pev/charging.hpp"
-#include "pev/fleet_config.hpp"
-#include "pev/grid_power.hpp"
+#include "pev/state/charging.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/scenario/grid_power.hpp"
 #include "pev/pev_test_util.hpp"
 #include "sim/sim_day.hpp"
 

@@ -1,5 +1,5 @@
 // ApplyCharge: what a committed slot does to an EV, checked against the physics it encodes.
-#include "pev/charging.hpp"
+#include "pev/state/charging.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "config/config_error.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

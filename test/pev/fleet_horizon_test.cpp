@@ -8,11 +8,11 @@
 
 #include "centralised/energy_kkt.hpp"
 #include "centralised/ipopt_solver.hpp"
-#include "pev/charging.hpp"
-#include "pev/fleet_builder.hpp"
-#include "pev/fleet_config.hpp"
-#include "pev/grid_power.hpp"
-#include "pev/tariff.hpp"
+#include "pev/state/charging.hpp"
+#include "pev/horizon/fleet_builder.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/scenario/grid_power.hpp"
+#include "pev/scenario/tariff.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

@@ -4,8 +4,8 @@
 
 #include <map>
 
-#include "pev/grid_power.hpp"
-#include "pev/pev_data.hpp"
+#include "pev/scenario/grid_power.hpp"
+#include "pev/data/pev_data.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

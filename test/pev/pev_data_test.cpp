@@ -6,7 +6,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
-#include "pev/pev_data.hpp"
+#include "pev/data/pev_data.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

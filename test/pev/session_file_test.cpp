@@ -5,10 +5,10 @@
 #include <algorithm>
 
 #include "config/config_error.hpp"
-#include "pev/csv_reader.hpp"
-#include "pev/fleet_config.hpp"
-#include "pev/session_file.hpp"
-#include "pev/session_sampler.hpp"
+#include "pev/data/csv_reader.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/scenario/session_file.hpp"
+#include "pev/scenario/session_sampler.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

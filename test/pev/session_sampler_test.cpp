@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pev/pev_data.hpp"
-#include "pev/session_sampler.hpp"
+#include "pev/data/pev_data.hpp"
+#include "pev/scenario/session_sampler.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

@@ -1,5 +1,5 @@
 // Station state files: the plans kept for the warm start and the fallback, and the round trip.
-#include "pev/station_state.hpp"
+#include "pev/state/station_state.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pev/pev_data.hpp"
-#include "pev/scenario_clock.hpp"
-#include "pev/tariff.hpp"
+#include "pev/data/pev_data.hpp"
+#include "pev/scenario/scenario_clock.hpp"
+#include "pev/scenario/tariff.hpp"
 #include "pev_test_util.hpp"
 
 namespace pevsched {

@@ -23,7 +23,7 @@
 #include "day/day_report.hpp"
 #include "day/fleet_day.hpp"
 #include "io/output_dir.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 using namespace pevsched;
 namespace fs = std::filesystem;

@@ -9,9 +9,9 @@
 
 #include "config/config_error.hpp"
 #include "io/output_dir.hpp"
-#include "pev/fleet_config.hpp"
-#include "pev/session_file.hpp"
-#include "pev/session_sampler.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/scenario/session_file.hpp"
+#include "pev/scenario/session_sampler.hpp"
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include "sim/experiment.hpp"
 #include "sim/fleet_sim_config.hpp"
 #include "sim/sim_day.hpp"
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 #include "io/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
 

@@ -1,4 +1,4 @@
-#include "pev/station_state.hpp"
+#include "pev/state/station_state.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -8,7 +8,7 @@
 
 #include "config/config_error.hpp"
 #include "io/output_dir.hpp"
-#include "pev/charging.hpp"
+#include "pev/state/charging.hpp"
 
 namespace pevsched {
 

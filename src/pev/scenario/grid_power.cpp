@@ -1,4 +1,4 @@
-#include "pev/grid_power.hpp"
+#include "pev/scenario/grid_power.hpp"
 
 #include <cmath>
 

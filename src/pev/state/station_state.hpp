@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pev/fleet_horizon.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "pev/fleet_data.hpp"
-#include "pev/fleet_horizon.hpp"
-#include "pev/scenario_clock.hpp"
+#include "pev/data/fleet_data.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 
 namespace pevsched {
 

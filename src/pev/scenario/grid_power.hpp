@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "pev/fleet_data.hpp"
-#include "pev/scenario_clock.hpp"
+#include "pev/data/fleet_data.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 
 namespace pevsched {
 

@@ -1,9 +1,9 @@
-#include "pev/charging.hpp"
+#include "pev/state/charging.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "pev/scenario_clock.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 
 namespace pevsched {
 

@@ -1,4 +1,4 @@
-#include "pev/session_sampler.hpp"
+#include "pev/scenario/session_sampler.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 
 #include <fmt/format.h>
 
-#include "pev/fleet_config.hpp"
-#include "pev/session_file.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/scenario/session_file.hpp"
 
 namespace pevsched {
 

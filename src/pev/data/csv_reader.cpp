@@ -1,4 +1,4 @@
-#include "pev/csv_reader.hpp"
+#include "pev/data/csv_reader.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include "config/config_node.hpp"
-#include "pev/pev_data.hpp"
-#include "pev/tariff.hpp"
+#include "pev/data/pev_data.hpp"
+#include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
 namespace {

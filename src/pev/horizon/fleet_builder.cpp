@@ -1,4 +1,4 @@
-#include "pev/fleet_builder.hpp"
+#include "pev/horizon/fleet_builder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include "core/graph/generators.hpp"
 #include "core/noise/counter_rng.hpp"
-#include "pev/charging.hpp"
-#include "pev/grid_power.hpp"
-#include "pev/tariff.hpp"
+#include "pev/state/charging.hpp"
+#include "pev/scenario/grid_power.hpp"
+#include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
 namespace {

@@ -1,4 +1,4 @@
-#include "pev/pev_data.hpp"
+#include "pev/data/pev_data.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "config/config_error.hpp"
-#include "pev/csv_reader.hpp"
-#include "pev/scenario_clock.hpp"
+#include "pev/data/csv_reader.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 
 namespace pevsched {
 namespace {

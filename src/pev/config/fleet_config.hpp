@@ -16,11 +16,11 @@
 #include "core/noise/noise_model.hpp"
 #include "core/problem/agent_cost.hpp"
 #include "core/termination/termination.hpp"
-#include "pev/fleet_horizon.hpp"
-#include "pev/grid_power.hpp"
-#include "pev/pev_data.hpp"
-#include "pev/scenario_clock.hpp"
-#include "pev/session_sampler.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
+#include "pev/scenario/grid_power.hpp"
+#include "pev/data/pev_data.hpp"
+#include "pev/scenario/scenario_clock.hpp"
+#include "pev/scenario/session_sampler.hpp"
 
 namespace pevsched {
 

@@ -1,11 +1,11 @@
-#include "pev/session_file.hpp"
+#include "pev/scenario/session_file.hpp"
 
 #include <algorithm>
 #include <numeric>
 
 #include <fmt/format.h>
 
-#include "pev/csv_reader.hpp"
+#include "pev/data/csv_reader.hpp"
 
 namespace pevsched {
 namespace {

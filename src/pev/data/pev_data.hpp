@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "pev/fleet_data.hpp"
+#include "pev/data/fleet_data.hpp"
 
 namespace pevsched {
 

@@ -1,4 +1,4 @@
-#include "pev/fleet_data.hpp"
+#include "pev/data/fleet_data.hpp"
 
 #include <algorithm>
 

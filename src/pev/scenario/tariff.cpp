@@ -1,4 +1,4 @@
-#include "pev/tariff.hpp"
+#include "pev/scenario/tariff.hpp"
 
 #include <limits>
 

@@ -1,4 +1,4 @@
-#include "pev/scenario_clock.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 
 #include <cstdio>
 

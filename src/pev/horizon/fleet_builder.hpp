@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "pev/fleet_config.hpp"
-#include "pev/fleet_data.hpp"
-#include "pev/fleet_horizon.hpp"
+#include "pev/config/fleet_config.hpp"
+#include "pev/data/fleet_data.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 

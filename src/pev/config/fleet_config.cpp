@@ -1,4 +1,4 @@
-#include "pev/fleet_config.hpp"
+#include "pev/config/fleet_config.hpp"
 
 #include <cmath>
 #include <filesystem>

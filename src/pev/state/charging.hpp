@@ -6,7 +6,7 @@
 // apply slots through this one function, so they account energy identically.
 #include <cstdint>
 
-#include "pev/fleet_horizon.hpp"
+#include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 
