@@ -1,24 +1,12 @@
 #include "fleet/fleet_inbox.hpp"
 
-#include <cmath>
-#include <exception>
+#include <limits>
 
 #include "core/noise/counter_rng.hpp"
 #include "transport/codec.hpp"
 
 namespace pevsched {
 namespace {
-
-bool Finite(const std::vector<double>& v) {
-  for (double d : v)
-    if (!std::isfinite(d)) return false;
-  return true;
-}
-bool Finite(const std::vector<std::vector<double>>& v) {
-  for (const auto& row : v)
-    if (!Finite(row)) return false;
-  return true;
-}
 
 constexpr int kGradientChannel = 1;
 constexpr int kFluxChannel = 2;
@@ -28,6 +16,13 @@ constexpr int kFluxChannel = 2;
 FleetInbox::FleetInbox(Bus& bus, const FleetChannels& ch, const InboxIdentity& id,
                        const NegotiationOptions& options)
     : id_(id), options_(options), last_heard_(id.agents, std::chrono::steady_clock::now()) {
+  filter_.fleet_id = benchmark_filter_.fleet_id = id.fleet_id;
+  filter_.horizon_id = benchmark_filter_.horizon_id = id.horizon_id;
+  filter_.sender_min = 0;
+  filter_.sender_max = id.agents - 1;
+  benchmark_filter_.sender_min = benchmark_filter_.sender_max = kBenchmarkSender;
+  // Staleness is judged per channel below: a late flux still carries useful cumulative counters.
+  filter_.min_iteration = benchmark_filter_.min_iteration = std::numeric_limits<int32_t>::min();
   bus.Subscribe("^" + ch.horizon + "$", [this](const ReceivedMessage& m) { OnHorizon(m); });
   bus.Subscribe("^" + ch.problem + "$", [this](const ReceivedMessage& m) { OnProblem(m); });
   bus.Subscribe("^" + ch.gradient + "$", [this](const ReceivedMessage& m) { OnGradient(m); });
@@ -35,13 +30,6 @@ FleetInbox::FleetInbox(Bus& bus, const FleetChannels& ch, const InboxIdentity& i
   bus.Subscribe("^" + ch.allocation + "$", [this](const ReceivedMessage& m) { OnAllocation(m); });
   bus.Subscribe("^" + ch.plan + "$", [this](const ReceivedMessage& m) { OnPlan(m); });
   bus.Subscribe("^" + ch.benchmark + "$", [this](const ReceivedMessage& m) { OnBenchmark(m); });
-}
-
-int64_t FleetInbox::dropped_total() const {
-  int64_t total = 0;
-  for (const auto& [reason, count] : dropped_)
-    if (reason != "own_message") total += count;
-  return total;
 }
 
 void FleetInbox::SetRelevantSenders(const std::vector<int>& senders) {
@@ -70,23 +58,11 @@ void FleetInbox::AdvanceTo(int64_t k) {
 }
 
 template <class T>
-bool FleetInbox::DecodeChecked(const ReceivedMessage& m, T* out) {
+bool FleetInbox::Accept(const ReceivedMessage& m, T* out, bool from_benchmark) {
   ++received_;
-  // Decode walks the layout before LCM's decoder can trust a garbage length field.
-  if (!Decode(m, out)) {
-    Drop("undecodable");
-    return false;
-  }
-  return true;
-}
-
-bool FleetInbox::CheckHeader(const pev::header_t& h, bool from_benchmark) {
-  if (h.fleet_id != id_.fleet_id) return Drop("foreign_fleet"), false;
-  if (h.horizon_id != id_.horizon_id) return Drop("foreign_horizon"), false;
-  const bool known = from_benchmark ? h.sender_id == kBenchmarkSender
-                                    : (h.sender_id >= 0 && h.sender_id < id_.agents);
-  if (!known) return Drop("unknown_sender"), false;
-  if (h.sender_id == id_.self && !from_benchmark) return Drop("own_message"), false;
+  const DropReason r = Screen(m, from_benchmark ? benchmark_filter_ : filter_, out);
+  if (r != DropReason::kNone) return Drop(r);
+  if (!from_benchmark && out->header.sender_id == id_.self) return Drop(DropReason::kOwnMessage);
   return true;
 }
 
@@ -100,33 +76,29 @@ bool FleetInbox::InjectedLoss(int sender, int64_t iteration, int channel) const 
 
 void FleetInbox::OnHorizon(const ReceivedMessage& m) {
   pev::horizon_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.header.sender_id != id_.agents - 1) return Drop("unknown_sender");
-  if (msg.slots != id_.slots || !Finite(msg.available_kw)) return Drop("non_finite");
+  if (!Accept(m, &msg)) return;
+  if (msg.header.sender_id != id_.agents - 1) return (void)Drop(DropReason::kUnknownSender);
+  if (msg.slots != id_.slots || msg.stations != id_.agents - 1) return (void)Drop(DropReason::kBadShape);
   horizon_ = msg;
 }
 
 void FleetInbox::OnProblem(const ReceivedMessage& m) {
   pev::agent_problem_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.slots != id_.slots || !Finite(msg.x0) || !Finite(msg.price_per_kwh) ||
-      !std::isfinite(msg.a) || !std::isfinite(msg.gamma) || !Finite(msg.target_energy_kwh))
-    return Drop("non_finite");
+  if (!Accept(m, &msg)) return;
+  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
   problems_[msg.header.sender_id] = msg;
 }
 
 void FleetInbox::OnGradient(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::gradient_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.slots != id_.slots || !Finite(msg.z) || !Finite(msg.x) || !std::isfinite(msg.f) ||
-      !Finite(msg.spread_hi) || !Finite(msg.spread_lo) || !Finite(msg.echo_applied))
-    return Drop("non_finite");
-  if (msg.header.iteration < oldest_) return Drop("stale_iteration");
+  if (!Accept(m, &msg)) return;
+  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
+  if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
   const std::pair<int64_t, int> key{msg.header.iteration, msg.header.sender_id};
-  if (gradients_.count(key)) return Drop("duplicate");
+  if (gradients_.count(key)) return (void)Drop(DropReason::kDuplicate);
   if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kGradientChannel))
-    return Drop("injected_loss");
+    return (void)Drop(DropReason::kInjectedLoss);
   last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
   // (LCM's generated structs leave their numbers uninitialised: never compare a fresh one.)
   const auto last = last_gradient_.find(msg.header.sender_id);
@@ -138,42 +110,39 @@ void FleetInbox::OnGradient(const ReceivedMessage& m) {
 void FleetInbox::OnFlux(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::flux_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.slots != id_.slots || !Finite(msg.cumulative) || !Finite(msg.last))
-    return Drop("non_finite");
+  if (!Accept(m, &msg)) return;
+  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
   if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kFluxChannel))
-    return Drop("injected_loss");
+    return (void)Drop(DropReason::kInjectedLoss);
   auto latest = latest_flux_.find(msg.header.sender_id);
   if (latest == latest_flux_.end() || msg.header.iteration > latest->second.header.iteration)
     latest_flux_[msg.header.sender_id] = msg;
-  if (msg.header.iteration < oldest_) return Drop("stale_iteration");
+  if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
   const std::pair<int64_t, int> key{msg.header.iteration, msg.header.sender_id};
-  if (fluxes_.count(key)) return Drop("duplicate");
+  if (fluxes_.count(key)) return (void)Drop(DropReason::kDuplicate);
   last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
   fluxes_.emplace(key, std::move(msg));
 }
 
 void FleetInbox::OnAllocation(const ReceivedMessage& m) {
   pev::allocation_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.slots != id_.slots || !Finite(msg.x) || !Finite(msg.applied) || !std::isfinite(msg.f))
-    return Drop("non_finite");
+  if (!Accept(m, &msg)) return;
+  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
   allocations_[msg.header.sender_id] = msg;
 }
 
 void FleetInbox::OnPlan(const ReceivedMessage& m) {
   pev::plan_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header)) return;
-  if (msg.header.sender_id != id_.agents - 1) return Drop("unknown_sender");
-  if (msg.slots != id_.slots || !Finite(msg.x) || !Finite(msg.s)) return Drop("non_finite");
+  if (!Accept(m, &msg)) return;
+  if (msg.header.sender_id != id_.agents - 1) return (void)Drop(DropReason::kUnknownSender);
+  if (msg.slots != id_.slots || msg.stations != id_.agents - 1) return (void)Drop(DropReason::kBadShape);
   plan_ = msg;
 }
 
 void FleetInbox::OnBenchmark(const ReceivedMessage& m) {
   pev::benchmark_t msg;
-  if (!DecodeChecked(m, &msg) || !CheckHeader(msg.header, true)) return;
-  if (msg.slots != id_.slots || !Finite(msg.x_star) || !std::isfinite(msg.f_star))
-    return Drop("non_finite");
+  if (!Accept(m, &msg, true)) return;
+  if (msg.slots != id_.slots || msg.agents != id_.agents) return (void)Drop(DropReason::kBadShape);
   benchmark_ = msg;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Receives, validates and buffers a fleet's messages for one process. Anything from another
-// fleet or horizon, from an unknown sender, from a stale iteration, undecodable or carrying
-// non-finite numbers is dropped and counted here, before it can reach an allocation.
+// Receives, validates and buffers a fleet's messages for one process: the fleet's one receive
+// screen. Every message goes through transport's Screen (decode, header, finiteness), then the
+// fleet's own checks (sizes, who may send what, staleness, duplicates, the seeded loss), and
+// anything that fails is dropped and counted by DropReason before it can reach an allocation.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -12,6 +13,7 @@
 #include "fleet/fleet_channels.hpp"
 #include "fleet/negotiation_options.hpp"
 #include "transport/bus.hpp"
+#include "transport/message_checks.hpp"
 
 #include "pev/agent_problem_t.hpp"
 #include "pev/allocation_t.hpp"
@@ -61,17 +63,19 @@ class FleetInbox {
   // When a gradient or flux from `sender` was last accepted (the inbox's creation if never).
   std::chrono::steady_clock::time_point LastHeard(int sender) const;
 
-  const std::map<std::string, int64_t>& dropped() const { return dropped_; }
+  const DropCounters& drops() const { return drops_; }
   int64_t received() const { return received_; }
-  int64_t dropped_total() const;
 
  private:
+  // Screen plus the own-message check; counts the drop and returns false if `m` fails.
   template <class T>
-  bool DecodeChecked(const ReceivedMessage& m, T* out);
-  bool CheckHeader(const pev::header_t& h, bool from_benchmark = false);
+  bool Accept(const ReceivedMessage& m, T* out, bool from_benchmark = false);
+  bool Drop(DropReason reason) {
+    drops_.Add(reason);
+    return false;
+  }
   bool InjectedLoss(int sender, int64_t iteration, int channel) const;
   bool Irrelevant(const ReceivedMessage& m);
-  void Drop(const std::string& reason) { ++dropped_[reason]; }
 
   void OnHorizon(const ReceivedMessage& m);
   void OnProblem(const ReceivedMessage& m);
@@ -93,7 +97,8 @@ class FleetInbox {
   std::optional<pev::horizon_t> horizon_;
   std::optional<pev::plan_t> plan_;
   std::optional<pev::benchmark_t> benchmark_;
-  std::map<std::string, int64_t> dropped_;
+  HeaderFilter filter_, benchmark_filter_;
+  DropCounters drops_;
   int64_t received_ = 0;
   int64_t skipped_ = 0;
   std::vector<char> relevant_;  // by sender id; empty = all

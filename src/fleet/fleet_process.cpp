@@ -41,7 +41,7 @@ void WriteServiceStats(const std::string& dir, const std::string& name, const Fl
   nlohmann::json j = extra_json_object.empty() ? nlohmann::json::object()
                                                : nlohmann::json::parse(extra_json_object);
   j["messages_received"] = inbox.received();
-  j["messages_dropped"] = inbox.dropped();
+  j["messages_dropped"] = inbox.drops().ToMap(true);
   std::filesystem::create_directories(dir);
   WriteFileAtomic(std::filesystem::path(dir) / (name + ".json"), j.dump(1) + "\n");
 }

@@ -11,6 +11,7 @@
 #include "fleet/negotiation_options.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
+#include "transport/codec.hpp"  // PublishMessage: the one checked publish path
 
 namespace pevsched {
 
@@ -44,13 +45,6 @@ struct FleetProcess {
 FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::vector<std::string>& overrides, int64_t k,
                               const std::string& state_dir);
-
-template <class T>
-bool PublishMessage(Bus& bus, const std::string& channel, const T& msg) {
-  std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
-  if (msg.encode(buf.data(), 0, static_cast<int>(buf.size())) < 0) return false;
-  return bus.Publish(channel, buf.data(), buf.size());
-}
 
 pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq);
 

@@ -8,18 +8,12 @@
 #include "core/dynamics/accel_linear_tuning.hpp"
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/termination.hpp"
+#include "transport/codec.hpp"
 
 namespace pevsched {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-template <class T>
-bool PublishLcm(Bus& bus, const std::string& channel, const T& msg) {
-  std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
-  if (msg.encode(buf.data(), 0, static_cast<int>(buf.size())) < 0) return false;
-  return bus.Publish(channel, buf.data(), buf.size());
-}
 
 }  // namespace
 
@@ -109,7 +103,7 @@ void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::st
     g.echo_applied.push_back(counters_[e]);
   }
   g.num_echoes = static_cast<int32_t>(g.echo_owner.size());
-  PublishLcm(bus_, channels_.gradient, g);
+  PublishMessage(bus_, channels_.gradient, g);
 }
 
 // Silent for longer than dead_after_ms, or than three rounds if rounds are longer than that
@@ -288,7 +282,7 @@ void NegotiationAgent::Step(int64_t k) {
     flux.header = Header(k, &seq_flux_);
     flux.slots = T_;
     flux.num_edges = static_cast<int32_t>(flux.peer.size());
-    if (flux.num_edges > 0) PublishLcm(bus_, channels_.flux, flux);
+    if (flux.num_edges > 0) PublishMessage(bus_, channels_.flux, flux);
     AwaitFluxes(k);
     for (size_t n = 0; n < edges_.size(); ++n) {
       const IncidentEdge& e = edges_[n];

@@ -34,6 +34,10 @@ std::string_view ToString(DropReason reason) {
     case DropReason::kStaleIteration: return "stale_iteration";
     case DropReason::kNonFinite: return "non_finite";
     case DropReason::kDuplicate: return "duplicate";
+    case DropReason::kBadShape: return "bad_shape";
+    case DropReason::kInjectedLoss: return "injected_loss";
+    case DropReason::kOwnMessage: return "own_message";
+    case DropReason::kCount: break;
   }
   return "unknown";
 }
@@ -105,55 +109,25 @@ bool ShapeOk(const pev::benchmark_t& m) {
 }
 
 void DropCounters::Add(DropReason reason) {
-  switch (reason) {
-    case DropReason::kNone: break;
-    case DropReason::kUndecodable: ++undecodable; break;
-    case DropReason::kForeignFleet: ++foreign_fleet; break;
-    case DropReason::kForeignHorizon: ++foreign_horizon; break;
-    case DropReason::kUnknownSender: ++unknown_sender; break;
-    case DropReason::kStaleIteration: ++stale_iteration; break;
-    case DropReason::kNonFinite: ++non_finite; break;
-    case DropReason::kDuplicate: ++duplicate; break;
-  }
-}
-
-int64_t DropCounters::Get(DropReason reason) const {
-  switch (reason) {
-    case DropReason::kNone: return 0;
-    case DropReason::kUndecodable: return undecodable;
-    case DropReason::kForeignFleet: return foreign_fleet;
-    case DropReason::kForeignHorizon: return foreign_horizon;
-    case DropReason::kUnknownSender: return unknown_sender;
-    case DropReason::kStaleIteration: return stale_iteration;
-    case DropReason::kNonFinite: return non_finite;
-    case DropReason::kDuplicate: return duplicate;
-  }
-  return 0;
+  if (reason != DropReason::kNone && reason != DropReason::kCount) ++counts[static_cast<size_t>(reason)];
 }
 
 int64_t DropCounters::total() const {
-  return undecodable + foreign_fleet + foreign_horizon + unknown_sender + stale_iteration +
-         non_finite + duplicate;
+  int64_t n = 0;
+  for (size_t r = 1; r < counts.size(); ++r)
+    if (static_cast<DropReason>(r) != DropReason::kOwnMessage) n += counts[r];
+  return n;
 }
 
 DropCounters& DropCounters::operator+=(const DropCounters& o) {
-  undecodable += o.undecodable;
-  foreign_fleet += o.foreign_fleet;
-  foreign_horizon += o.foreign_horizon;
-  unknown_sender += o.unknown_sender;
-  stale_iteration += o.stale_iteration;
-  non_finite += o.non_finite;
-  duplicate += o.duplicate;
+  for (size_t r = 0; r < counts.size(); ++r) counts[r] += o.counts[r];
   return *this;
 }
 
-std::map<std::string, int64_t> DropCounters::ToMap() const {
+std::map<std::string, int64_t> DropCounters::ToMap(bool nonzero_only) const {
   std::map<std::string, int64_t> out;
-  for (DropReason r : {DropReason::kUndecodable, DropReason::kForeignFleet,
-                       DropReason::kForeignHorizon, DropReason::kUnknownSender,
-                       DropReason::kStaleIteration, DropReason::kNonFinite,
-                       DropReason::kDuplicate})
-    out.emplace(ToString(r), Get(r));
+  for (size_t r = 1; r < counts.size(); ++r)
+    if (!nonzero_only || counts[r] != 0) out.emplace(ToString(static_cast<DropReason>(r)), counts[r]);
   return out;
 }
 

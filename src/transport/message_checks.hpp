@@ -2,6 +2,7 @@
 // What a receiver checks before a message may move anything (DESIGN §5): right fleet and
 // horizon, a known sender, a current iteration, finite numbers, no duplicate. Whatever fails
 // is dropped and counted, by reason.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -29,6 +30,10 @@ enum class DropReason {
   kStaleIteration,
   kNonFinite,
   kDuplicate,
+  kBadShape,      // decodes, but its sizes disagree with the horizon (slots, stations)
+  kInjectedLoss,  // dropped on purpose by the seeded loss model (--loss)
+  kOwnMessage,    // our own, heard back on a group we joined (not a fault: not in total())
+  kCount,         // the number of reasons above, for tables
 };
 std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
 
@@ -65,20 +70,14 @@ bool ShapeOk(const pev::plan_t& m);
 bool ShapeOk(const pev::benchmark_t& m);
 
 struct DropCounters {
-  int64_t undecodable = 0;
-  int64_t foreign_fleet = 0;
-  int64_t foreign_horizon = 0;
-  int64_t unknown_sender = 0;
-  int64_t stale_iteration = 0;
-  int64_t non_finite = 0;
-  int64_t duplicate = 0;
+  std::array<int64_t, static_cast<size_t>(DropReason::kCount)> counts{};
 
   void Add(DropReason reason);  // kNone is not a drop and is ignored
-  int64_t Get(DropReason reason) const;
-  int64_t total() const;
+  int64_t Get(DropReason reason) const { return counts[static_cast<size_t>(reason)]; }
+  int64_t total() const;  // every reason but kOwnMessage
   DropCounters& operator+=(const DropCounters& other);
-  // {"undecodable": n, "foreign_fleet": n, ...}, every reason present: ready for nlohmann::json.
-  std::map<std::string, int64_t> ToMap() const;
+  // {"undecodable": n, "foreign_fleet": n, ...}: every reason, or only those that occurred.
+  std::map<std::string, int64_t> ToMap(bool nonzero_only = false) const;
 };
 
 // Duplicate detection over header.seq per (channel, sender): a sequence number already seen,

@@ -143,16 +143,18 @@ TEST(Checks, ScreeningOverMemqCountsEveryReason) {
   EXPECT_EQ(bus.Handle(100), 12);
 
   EXPECT_EQ(accepted, (std::vector<int64_t>{0, 1, 0}));
-  EXPECT_EQ(drops.undecodable, 2);
-  EXPECT_EQ(drops.foreign_fleet, 1);
-  EXPECT_EQ(drops.foreign_horizon, 1);
-  EXPECT_EQ(drops.unknown_sender, 1);
-  EXPECT_EQ(drops.stale_iteration, 1);
-  EXPECT_EQ(drops.non_finite, 2);
-  EXPECT_EQ(drops.duplicate, 1);
+  EXPECT_EQ(drops.Get(DropReason::kUndecodable), 2);
+  EXPECT_EQ(drops.Get(DropReason::kForeignFleet), 1);
+  EXPECT_EQ(drops.Get(DropReason::kForeignHorizon), 1);
+  EXPECT_EQ(drops.Get(DropReason::kUnknownSender), 1);
+  EXPECT_EQ(drops.Get(DropReason::kStaleIteration), 1);
+  EXPECT_EQ(drops.Get(DropReason::kNonFinite), 2);
+  EXPECT_EQ(drops.Get(DropReason::kDuplicate), 1);
   EXPECT_EQ(drops.total(), 9);
   const auto map = drops.ToMap();
-  EXPECT_EQ(map.size(), 7u);
+  EXPECT_EQ(map.size(), static_cast<size_t>(DropReason::kCount) - 1);  // every reason but kNone
+  EXPECT_EQ(drops.ToMap(true).size(), 7u);                            // those that occurred
+  EXPECT_EQ(map.at("own_message"), 0);
   EXPECT_EQ(map.at("undecodable"), 2);
   EXPECT_EQ(map.at("foreign_fleet"), 1);
   EXPECT_EQ(map.at("foreign_horizon"), 1);
