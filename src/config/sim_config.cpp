@@ -3,13 +3,10 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "core/noise/counter_rng.hpp"
+#include "config/seeds.hpp"
 
 namespace pevsched {
 namespace {
-
-// Independent seeds per concern, so changing one draw leaves the others alone.
-uint64_t SubSeed(uint64_t seed, uint64_t salt) { return Mix64(seed ^ (salt * 0x9e3779b97f4a7c15ULL)); }
 
 UniformRange ReadRange(const ConfigNode& node, const std::string& key, UniformRange fallback) {
   if (!node.Has(key)) return fallback;
@@ -47,7 +44,7 @@ QuadraticBoxInstanceOptions ReadInstance(const ConfigNode& node, uint64_t seed) 
   else if (penalty == "squared_hinge") o.penalty.kind = PenaltyKind::kSquaredHinge;
   else node.Fail("penalty", "expected 'hinge' or 'squared_hinge'");
   o.penalty.weight = node.Double("penalty_weight", o.penalty.weight);
-  o.seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(SubSeed(seed, 1) >> 1)));
+  o.seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(DefaultSeed(seed, SeedStream::kInstance))));
   node.RejectUnknownKeys();
   Check(o, node);
   return o;
@@ -66,10 +63,10 @@ void ReadNetwork(const ConfigNode& node, uint64_t seed, GraphOptions* g, EdgeSch
   g->weight = node.Double("weight", g->weight);
   g->weight_lo = node.Double("weight_min", g->weight_lo);
   g->weight_hi = node.Double("weight_max", g->weight_hi);
-  g->seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(SubSeed(seed, 2) >> 1)));
+  g->seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(DefaultSeed(seed, SeedStream::kGraph))));
   s->switching_groups = static_cast<int>(node.Int("switching_groups", s->switching_groups));
   s->dropout = node.Double("dropout", s->dropout);
-  s->seed = SubSeed(g->seed, 3);
+  s->seed = ScheduleSeed(g->seed);
   node.RejectUnknownKeys();
   Check(*s, node);
 }
@@ -87,7 +84,7 @@ NoiseOptions ReadNoise(const ConfigNode& node, uint64_t seed) {
   o.uniform_half_width = node.Double("half_width", 0.0);
   o.outlier_probability = node.Double("outlier_probability", 0.0);
   o.outlier_std = node.Double("outlier_std", 0.0);
-  o.seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(SubSeed(seed, 4) >> 1)));
+  o.seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(DefaultSeed(seed, SeedStream::kNoise))));
   node.RejectUnknownKeys();
   Check(o, node);
   const bool scaled = (o.kind == NoiseKind::kGaussian && o.std > 0) ||
@@ -146,7 +143,7 @@ SimConfig ReadSimConfig(const ConfigNode& root) {
   c.instance = ReadInstance(root.Child("problem"), c.seed);
   c.graph.nodes = c.instance.agents;
   if (root.Has("network")) ReadNetwork(root.Child("network"), c.seed, &c.graph, &c.schedule);
-  else c.graph.seed = SubSeed(c.seed, 2) >> 1;
+  else c.graph.seed = DefaultSeed(c.seed, SeedStream::kGraph);
   {
     std::string error;
     if (!c.graph.IsValid(&error)) root.Fail("network", error);

@@ -5,13 +5,13 @@
 #include <vector>
 
 #include "config/config_node.hpp"
+#include "core/dynamics/allocation_instance.hpp"
 #include "core/dynamics/dynamics_options.hpp"
 #include "core/graph/edge_schedule.hpp"
 #include "core/graph/generators.hpp"
 #include "core/noise/noise_model.hpp"
 #include "core/problem/paper_instance.hpp"
 #include "core/termination/termination.hpp"
-#include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 
@@ -28,9 +28,16 @@ struct OutputOptions {
 struct SimConfig {
   uint64_t seed = 1;
   QuadraticBoxInstanceOptions instance;
-  // Set by ReadFleetSimConfig (sim/fleet_sim_config.hpp): run this PEV horizon (problem, graph,
-  // schedule, x0) instead of the quadratic_box instance; `instance` and `graph` are then unused.
-  std::optional<FleetHorizon> fleet;
+  // Set by ReadFleetSimConfig (sim/fleet_sim_config.hpp): run this built PEV horizon (its
+  // problem, graph, schedule and x0) instead of the quadratic_box instance, whose `instance`
+  // and `graph` are then unused; `fleet` names it in the summary.
+  std::optional<AllocationInstance> built;
+  struct FleetTag {
+    int64_t fleet_id = 1, horizon_id = 0;
+    int stations = 0;
+    uint64_t config_hash = 0;
+  };
+  std::optional<FleetTag> fleet;
   GraphOptions graph;
   EdgeScheduleOptions schedule;
   NoiseOptions noise;

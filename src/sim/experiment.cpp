@@ -59,11 +59,11 @@ bool RunExperiment(const SimConfig& config, const ProgressFn& progress, Experime
   // s = P, x = 0); the paper's instances start from the equal share.
   EdgeSchedule schedule;
   AgentMatrix x0;
-  if (config.fleet) {
-    ex->problem = config.fleet->problem;
-    ex->graph = config.fleet->graph;
-    schedule = config.fleet->schedule;
-    x0 = config.fleet->x0;
+  if (config.built) {
+    ex->problem = config.built->problem;
+    ex->graph = config.built->graph;
+    schedule = config.built->schedule;
+    x0 = config.built->x0;
     if (!ex->problem.IsValid(error)) return false;
   } else {
     ex->problem = MakeQuadraticBoxInstance(config.instance);

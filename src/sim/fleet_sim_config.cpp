@@ -30,7 +30,8 @@ SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file, co
   if (c.runs.empty()) c.runs.push_back({fleet.dynamics, fleet.dynamics_label});
   c.output = fleet.output;
   c.ipopt_tolerance = fleet.ipopt_tolerance;
-  c.fleet = std::move(horizon);
+  c.fleet = SimConfig::FleetTag{horizon.fleet_id, horizon.horizon_id, horizon.stations, horizon.config_hash};
+  c.built = static_cast<AllocationInstance&&>(std::move(horizon));
   return c;
 }
 

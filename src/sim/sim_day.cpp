@@ -26,8 +26,7 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
     std::string error;
     if (!BuildFleetHorizon(c, in.data, in.sessions, state, k, &h, &error))
       throw std::runtime_error("horizon " + std::to_string(k) + ": " + error);
-    const NoiseModel noise(h.noise);
-    const AllocationSolver solver(h.problem, h.graph, h.schedule, noise, h.dynamics, h.termination);
+    const AllocationSolver solver(h);
     if (!solver.IsValid(&error)) throw std::runtime_error("horizon " + std::to_string(k) + ": " + error);
     const AllocationSummary summary = solver.Solve(h.x0);
 

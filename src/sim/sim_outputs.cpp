@@ -94,7 +94,7 @@ nlohmann::json TunedJson(const ExperimentResult& result) {
 }
 
 // A PEV horizon's identity and what the centralised optimum plans for it.
-nlohmann::json FleetJson(const FleetHorizon& h, const ExperimentResult& result) {
+nlohmann::json FleetJson(const SimConfig::FleetTag& h, const ExperimentResult& result) {
   const Problem& p = result.problem;
   const AgentMatrix& x = result.optimum.x_star;
   const int n = h.stations;

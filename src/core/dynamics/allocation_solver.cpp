@@ -78,6 +78,10 @@ AllocationSolver::AllocationSolver(const Problem& problem, const Graph& graph,
       dynamics_(dynamics),
       termination_(termination) {}
 
+AllocationSolver::AllocationSolver(const AllocationInstance& in)
+    : AllocationSolver(in.problem, in.graph, in.schedule, NoiseModel(in.noise), in.dynamics,
+                       in.termination) {}
+
 bool AllocationSolver::IsValid(std::string* error) const {
   if (!problem_.IsValid(error) || !dynamics_.IsValid(error) || !termination_.IsValid(error) ||
       !noise_.options().IsValid(error))

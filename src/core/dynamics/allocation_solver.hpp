@@ -4,6 +4,7 @@
 #include <functional>
 #include <string>
 
+#include "core/dynamics/allocation_instance.hpp"
 #include "core/dynamics/dynamics_options.hpp"
 #include "core/graph/edge_schedule.hpp"
 #include "core/graph/graph.hpp"
@@ -47,6 +48,8 @@ class AllocationSolver {
   AllocationSolver(const Problem& problem, const Graph& graph, const EdgeSchedule& schedule,
                    const NoiseModel& noise, const DynamicsOptions& dynamics,
                    const TerminationOptions& termination);
+  // The instance's pieces; `instance` must outlive the solver (its x0 is Solve()'s usual start).
+  explicit AllocationSolver(const AllocationInstance& instance);
 
   // Checks that the pieces fit together (sizes, options). Solve() requires it.
   bool IsValid(std::string* error) const;
@@ -62,7 +65,7 @@ class AllocationSolver {
   const Problem& problem_;
   const Graph& graph_;
   const EdgeSchedule& schedule_;
-  const NoiseModel& noise_;
+  NoiseModel noise_;  // a value: it is only its options
   DynamicsOptions dynamics_;
   TerminationOptions termination_;
   int monitor_every_ = 1;

@@ -7,15 +7,12 @@
 
 #include <fmt/format.h>
 
-#include "core/noise/counter_rng.hpp"
+#include "config/seeds.hpp"
 
 namespace pevsched {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Independent seeds per concern, as in sim_config.cpp (the same salts for network and noise).
-uint64_t SubSeed(uint64_t seed, uint64_t salt) { return Mix64(seed ^ (salt * 0x9e3779b97f4a7c15ULL)); }
 
 std::string ReadBytes(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
@@ -227,11 +224,11 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
                                          : ConfigNode::Parse("station: {}", file, {}).Child("station"),
                      &c);
   if (root.Has("grid")) ReadGridSection(root.Child("grid"), &c);
-  c.sampling.seed = SubSeed(c.seed, 5) >> 1;
+  c.sampling.seed = DefaultSeed(c.seed, SeedStream::kSampling);
   if (root.Has("sessions")) ReadSessionsSection(root.Child("sessions"), &c);
 
   c.graph.nodes = c.stations;
-  c.graph.seed = SubSeed(c.seed, 2) >> 1;
+  c.graph.seed = DefaultSeed(c.seed, SeedStream::kGraph);
   if (root.Has("network")) {
     const ConfigNode net = root.Child("network");
     c.hub_weight = net.Double("hub_weight", c.hub_weight);  // read first: ReadNetwork rejects unknown keys
@@ -240,7 +237,7 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
     std::string error;
     if (!c.graph.IsValid(&error)) net.Fail("", error);
   }
-  c.noise.seed = SubSeed(c.seed, 4) >> 1;
+  c.noise.seed = DefaultSeed(c.seed, SeedStream::kNoise);
   if (root.Has("noise")) c.noise = ReadNoise(root.Child("noise"), c.seed);
   if (root.Has("dynamics")) {
     const RunSpec run = ReadRun(root.Child("dynamics"), DynamicsOptions{});

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/graph/generators.hpp"
-#include "core/noise/counter_rng.hpp"
+#include "config/seeds.hpp"
 #include "pev/state/charging.hpp"
 #include "pev/scenario/grid_power.hpp"
 #include "pev/scenario/tariff.hpp"
@@ -150,7 +150,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   out.schedule = EdgeSchedule(out.graph, config.schedule);
 
   out.noise = config.noise;
-  out.noise.seed = Mix64(config.noise.seed ^ Mix64(static_cast<uint64_t>(k)));
+  out.noise.seed = HorizonNoiseSeed(config.noise.seed, k);
   out.dynamics = config.dynamics;
   out.termination = config.termination;
   // A warm start is usually within the noise floor of the optimum already: a shorter budget
@@ -161,7 +161,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
                                                                              : config.warm_max_iterations;
     out.termination.max_iterations = std::min(out.termination.max_iterations, budget);
   }
-  out.seed = Mix64(config.seed ^ Mix64(static_cast<uint64_t>(k) + 0x5EEDULL));
+  out.seed = HorizonSeed(config.seed, k);
   out.config_hash = config.config_hash;
   *h = std::move(out);
   return true;

@@ -5,12 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/dynamics/dynamics_options.hpp"
-#include "core/graph/edge_schedule.hpp"
-#include "core/graph/graph.hpp"
-#include "core/noise/noise_model.hpp"
-#include "core/problem/problem.hpp"
-#include "core/termination/termination.hpp"
+#include "core/dynamics/allocation_instance.hpp"
 
 namespace pevsched {
 
@@ -57,19 +52,15 @@ struct FleetState {
   std::vector<PlanRow> plan_before;  // per station, or empty
 };
 
-// Everything needed to run one horizon, identical in the simulator and in the fleet.
-struct FleetHorizon {
+// Everything needed to run one horizon, identical in the simulator and in the fleet. As an
+// AllocationInstance: problem has n + 1 agents, T slots, b = P(t), inactive station slots
+// masked; graph is the stations plus the grid hub, edges sorted (i, j), hub edges last; x0 is
+// the feasible start s = P, x = 0, filled or warm-started.
+struct FleetHorizon : AllocationInstance {
   int64_t fleet_id = 1;
   int64_t horizon_id = 0;  // = k, the first slot
   int stations = 0;        // n; agent n is the grid agent
-  Problem problem;         // n + 1 agents, T slots, b = P(t); inactive station slots masked
-  AgentMatrix x0;          // feasible start: s = P, x = 0 (or warm start)
   bool warm_started = false;  // x0 came from a plan committed before k
-  Graph graph;             // stations + the grid hub, edges sorted (i, j), hub edges last
-  EdgeSchedule schedule;
-  NoiseOptions noise;
-  DynamicsOptions dynamics;
-  TerminationOptions termination;
   uint64_t seed = 1;
   uint64_t config_hash = 0;
   std::vector<int> session_of_station;  // index into sessions of the EV plugged at slot k, or -1
