@@ -23,6 +23,22 @@ constexpr uint64_t HashCounter(uint64_t seed, uint64_t a, uint64_t b, uint64_t c
   return Mix64(h ^ stream);
 }
 
+// A counter stream: a prefix (seed, a, b, c) hashed once into a key, then one SplitMix64 round
+// per 64-bit draw, Mix64(key + index * golden gamma) — SplitMix64's own output sequence started
+// at the key, so draws along a stream are as good as SplitMix64's and distinct indices of one
+// key give distinct bits (the map index -> Mix64(key + index * gamma) is a bijection). Separate
+// from HashCounter (other IV), whose values the graph, schedule and fleet loss draws rely on.
+constexpr uint64_t CounterStreamKey(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {
+  uint64_t h = Mix64(seed ^ 0xbb67ae8584caa73bULL);
+  h = Mix64(h ^ a);
+  h = Mix64(h ^ b);
+  return Mix64(h ^ c);
+}
+
+constexpr uint64_t CounterStreamBits(uint64_t key, uint64_t index) {
+  return Mix64(key + index * 0x9e3779b97f4a7c15ULL);
+}
+
 // Uniform on the open interval (0, 1), 53 random bits.
 constexpr double ToOpenUnit(uint64_t bits) {
   return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);

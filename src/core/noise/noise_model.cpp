@@ -4,6 +4,11 @@
 
 namespace pevsched {
 
+double NoiseModel::EdgeStream::StandardNormalSlow(uint32_t slot, uint64_t first_bits) const {
+  uint32_t lane = 0;
+  return ziggurat::StandardNormal(first_bits, [&] { return Bits(slot, ++lane); });
+}
+
 const char* ToString(NoiseKind kind) {
   switch (kind) {
     case NoiseKind::kNone: return "none";
