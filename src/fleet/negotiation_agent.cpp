@@ -5,8 +5,9 @@
 #include <cmath>
 #include <optional>
 
-#include "core/dynamics/accel_linear_tuning.hpp"
+#include "core/dynamics/resolved_step.hpp"
 #include "core/problem/energy_multipliers.hpp"
+#include "core/termination/spread_consensus.hpp"
 #include "core/termination/termination.hpp"
 #include "transport/codec.hpp"
 
@@ -40,20 +41,14 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
   }
   counters_.assign(edges_.size(), std::vector<double>(T_, 0.0));
   applied_through_.assign(edges_.size(), -1);
-  step_ = h_.dynamics.dt;
-  if (h_.dynamics.kind == DynamicsKind::kAccelLinear) {
-    HeavyBallTuning tuning;
-    if (h_.dynamics.alpha <= 0.0 || h_.dynamics.beta < 0.0) tuning = TuneHeavyBall(p, h_.graph);
-    step_ = h_.dynamics.alpha > 0.0 ? h_.dynamics.alpha : tuning.alpha;
-    beta_ = h_.dynamics.beta >= 0.0 ? h_.dynamics.beta : tuning.beta;
-  }
+  const ResolvedStep resolved = ResolveStep(h_.dynamics, p, h_.graph);
+  step_ = resolved.step;
+  beta_ = resolved.beta;
   if (h_.dynamics.kind == DynamicsKind::kAdaptiveSign) {
     step_state_[0].assign(edges_.size(), std::vector<double>(T_, h_.dynamics.dt));
     sign_state_[0].assign(edges_.size(), std::vector<signed char>(T_, 0));
   }
-  window_ = h_.termination.spread_window > 0
-                ? h_.termination.spread_window
-                : std::max(1, h_.schedule.groups() * std::max(h_.graph.Diameter(), 1) + 1);
+  window_ = SpreadWindow(h_.termination, h_.schedule, h_.graph);
   x_.assign(h_.x0.row(self_).data(), h_.x0.row(self_).data() + T_);
   x_prev_ = x_;
   x_before_ = x_;
@@ -175,36 +170,27 @@ int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, do
   *heard_cost = CostValue(p.costs[self_], x_.data(), p.ActiveRow(self_), T_);
   for (int i = 0; i < n; ++i)
     if (heard[i]) *heard_cost += heard[i]->f;
-  if (term.drift_tolerance > 0.0 && k > 0 &&
-      BalanceErrorRel(p, x) - balance0_ > term.drift_tolerance) {
-    *criterion = ToString(TerminationCriterion::kFeasibilityDrift);
-    return pev::gradient_t::FINISH_PREVIOUS;
-  }
+  // The simulator's rule (CheckTermination) on the fleet as heard.
+  TerminationInputs in;
+  in.iteration = k;
+  in.time = static_cast<double>(k) * h_.dynamics.dt;
+  in.finite = x.allFinite();
+  in.balance0 = balance0_;
+  in.balance = term.drift_tolerance > 0.0 && in.finite ? BalanceErrorRel(p, x) : balance0_;
   if (term.spread_tolerance > 0.0 && k > 0 && k % window_ == 0) {
     double worst = 0.0;
     for (int i = 0; i < n; ++i) {
-      const std::vector<double>* hi = i == self_ ? &hi_ : heard[i] ? &heard[i]->spread_hi : nullptr;
-      const std::vector<double>* lo = i == self_ ? &lo_ : heard[i] ? &heard[i]->spread_lo : nullptr;
-      if (!hi) continue;
-      double best = 0.0;
-      for (int t = 0; t < T_; ++t)
-        if (p.IsActive(i, t)) best = std::max(best, (*hi)[t] - (*lo)[t]);
-      worst = std::max(worst, best);
+      if (i == self_) worst = std::max(worst, AgentSpread(p, i, hi_.data(), lo_.data()));
+      else if (heard[i]) worst = std::max(worst, AgentSpread(p, i, heard[i]->spread_hi.data(), heard[i]->spread_lo.data()));
     }
-    if (worst < term.spread_tolerance) {
-      *criterion = ToString(TerminationCriterion::kGradientSpread);
-      return pev::gradient_t::FINISH_HERE;
-    }
+    in.spread_estimate = worst;
   }
-  if (k >= term.max_iterations) {
-    *criterion = ToString(TerminationCriterion::kIterationBudget);
-    return pev::gradient_t::FINISH_HERE;
-  }
-  if (term.max_time > 0.0 && static_cast<double>(k) * h_.dynamics.dt >= term.max_time) {
-    *criterion = ToString(TerminationCriterion::kTimeBudget);
-    return pev::gradient_t::FINISH_HERE;
-  }
-  return pev::gradient_t::GOING_ON;
+  const std::optional<TerminationCriterion> stop = CheckTermination(term, in);
+  if (!stop) return pev::gradient_t::GOING_ON;
+  *criterion = ToString(*stop);
+  // Drift: the previous iterate is the result. Divergence has no good iterate left either way.
+  return *stop == TerminationCriterion::kFeasibilityDrift ? pev::gradient_t::FINISH_PREVIOUS
+                                                          : pev::gradient_t::FINISH_HERE;
 }
 
 void NegotiationAgent::UpdateConsensus(int64_t k) {
@@ -217,11 +203,7 @@ void NegotiationAgent::UpdateConsensus(int64_t k) {
     if (!present_[e.peer] || !h_.schedule.IsActive(e.edge, k)) continue;
     const pev::gradient_t* g = inbox_.Gradient(k, e.peer);
     if (!g) continue;
-    for (int t = 0; t < T_; ++t) {
-      if (mask_[t] == 0.0 || !h_.problem.IsActive(e.peer, t)) continue;
-      hi_[t] = std::max(hi_[t], g->spread_hi[t]);
-      lo_[t] = std::min(lo_[t], g->spread_lo[t]);
-    }
+    MergeSpread(h_.problem, self_, e.peer, g->spread_hi.data(), g->spread_lo.data(), hi_.data(), lo_.data());
   }
 }
 
@@ -269,7 +251,7 @@ void NegotiationAgent::Step(int64_t k) {
         const double s = Sgn(view + nu);
         d[t] = e.w * AdaptStep(o, s, &step_state_[0][n][t], &sign_state_[0][n][t]) * s;
       } else {
-        d[t] = m * wdt * psi_(view + nu);
+        d[t] = EdgeFlux(psi_, wdt, m, view + nu);
       }
     }
     if (edge_mode) {

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "core/dynamics/accel_linear_tuning.hpp"
+#include "core/dynamics/resolved_step.hpp"
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/edge_kernel.hpp"
 #include "core/dynamics/psi.hpp"
@@ -122,12 +122,9 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   const KernelContext ctx{&graph_, &schedule_, &noise_, inv_a.data(),
                           mask.empty() ? nullptr : mask.data(), edge_live.data(), T};
 
-  double step = o.dt, beta = 0.0;
+  const ResolvedStep resolved = ResolveStep(o, problem_, graph_);
+  const double step = resolved.step, beta = resolved.beta;
   if (o.kind == DynamicsKind::kAccelLinear) {
-    HeavyBallTuning tuning;
-    if (o.alpha <= 0.0 || o.beta < 0.0) tuning = TuneHeavyBall(problem_, graph_);
-    step = o.alpha > 0.0 ? o.alpha : tuning.alpha;
-    beta = o.beta >= 0.0 ? o.beta : tuning.beta;
     summary.alpha = step;
     summary.beta = beta;
   }
@@ -135,10 +132,7 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   if (o.kind == DynamicsKind::kAdaptiveSign)
     adaptive.Reset(graph_.edges.size(), T, o.dt, o.mode == Accounting::kNode);
 
-  const int window = termination_.spread_window > 0
-                         ? termination_.spread_window
-                         : std::max(1, schedule_.groups() * std::max(graph_.Diameter(), 1) + 1);
-  SpreadConsensus consensus(problem_, window);
+  SpreadConsensus consensus(problem_, SpreadWindow(termination_, schedule_, graph_));
 
   AgentMatrix x = x0, x_prev = x0, x_before, z(n, T), momentum;
   const bool drift_on = termination_.drift_tolerance > 0.0;
@@ -153,36 +147,23 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
     const double time = static_cast<double>(k) * o.dt;
     if (observer) observer(IterationView{k, time, x, z});
 
-    if (!AllFinite(x)) {
-      summary.criterion = TerminationCriterion::kDiverged;
-      break;
-    }
-    const bool monitor = drift_on || (monitor_every_ > 0 && k % monitor_every_ == 0);
-    if (monitor) {
-      const double balance = BalanceErrorRel(problem_, x);
-      if (drift_on && k > 0 && balance - balance0 > termination_.drift_tolerance) {
-        summary.criterion = TerminationCriterion::kFeasibilityDrift;
-        summary.result_iteration = k - 1;
-        break;
-      }
-      summary.max_balance_error = std::max(summary.max_balance_error, balance);
-    }
-    if (termination_.spread_tolerance > 0.0) {
+    TerminationInputs in;
+    in.iteration = k;
+    in.time = time;
+    in.finite = AllFinite(x);
+    in.balance0 = balance0;
+    const bool monitor = in.finite && (drift_on || (monitor_every_ > 0 && k % monitor_every_ == 0));
+    in.balance = monitor ? BalanceErrorRel(problem_, x) : balance0;
+    if (termination_.spread_tolerance > 0.0 && in.finite) {
       double estimate = 0.0;
-      if (consensus.Update(k, z, graph_, schedule_, &estimate) &&
-          estimate < termination_.spread_tolerance) {
-        summary.criterion = TerminationCriterion::kGradientSpread;
-        break;
-      }
+      if (consensus.Update(k, z, graph_, schedule_, &estimate)) in.spread_estimate = estimate;
     }
-    if (k >= termination_.max_iterations) {
-      summary.criterion = TerminationCriterion::kIterationBudget;
+    if (const auto stop = CheckTermination(termination_, in)) {
+      summary.criterion = *stop;
+      if (*stop == TerminationCriterion::kFeasibilityDrift) summary.result_iteration = k - 1;
       break;
     }
-    if (termination_.max_time > 0.0 && time >= termination_.max_time) {
-      summary.criterion = TerminationCriterion::kTimeBudget;
-      break;
-    }
+    if (monitor) summary.max_balance_error = std::max(summary.max_balance_error, in.balance);
 
     if (drift_on) x_before = x;
     if (o.kind == DynamicsKind::kAccelLinear) momentum = beta * (x - x_prev);

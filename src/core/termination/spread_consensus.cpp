@@ -4,14 +4,32 @@
 
 namespace pevsched {
 
+int SpreadWindow(const TerminationOptions& termination, const EdgeSchedule& schedule, const Graph& graph) {
+  return termination.spread_window > 0 ? termination.spread_window
+                                       : std::max(1, schedule.groups() * std::max(graph.Diameter(), 1) + 1);
+}
+
+void MergeSpread(const Problem& problem, int self, int peer, const double* peer_hi,
+                 const double* peer_lo, double* hi, double* lo) {
+  for (int t = 0; t < problem.slots; ++t) {
+    if (!problem.IsActive(self, t) || !problem.IsActive(peer, t)) continue;
+    hi[t] = std::max(hi[t], peer_hi[t]);
+    lo[t] = std::min(lo[t], peer_lo[t]);
+  }
+}
+
+double AgentSpread(const Problem& problem, int agent, const double* hi, const double* lo) {
+  double best = 0.0;
+  for (int t = 0; t < problem.slots; ++t)
+    if (problem.IsActive(agent, t)) best = std::max(best, hi[t] - lo[t]);
+  return best;
+}
+
 SpreadConsensus::SpreadConsensus(const Problem& problem, int window)
     : problem_(problem), window_(std::max(window, 1)) {}
 
 double SpreadConsensus::AgentEstimate(int agent) const {
-  double best = 0.0;
-  for (int t = 0; t < problem_.slots; ++t)
-    if (problem_.IsActive(agent, t)) best = std::max(best, hi_(agent, t) - lo_(agent, t));
-  return best;
+  return AgentSpread(problem_, agent, hi_.row(agent).data(), lo_.row(agent).data());
 }
 
 bool SpreadConsensus::Update(int64_t iteration, const AgentMatrix& z, const Graph& graph,
@@ -30,17 +48,11 @@ bool SpreadConsensus::Update(int64_t iteration, const AgentMatrix& z, const Grap
   // Messages carry the previous iteration's hi/lo: a synchronous round.
   hi_prev_ = hi_;
   lo_prev_ = lo_;
-  const int T = problem_.slots;
   for (size_t e = 0; e < graph.edges.size(); ++e) {
     if (!schedule.IsActive(static_cast<int>(e), iteration)) continue;
     const int i = graph.edges[e].i, j = graph.edges[e].j;
-    for (int t = 0; t < T; ++t) {
-      if (!problem_.IsActive(i, t) || !problem_.IsActive(j, t)) continue;
-      hi_(i, t) = std::max(hi_(i, t), hi_prev_(j, t));
-      hi_(j, t) = std::max(hi_(j, t), hi_prev_(i, t));
-      lo_(i, t) = std::min(lo_(i, t), lo_prev_(j, t));
-      lo_(j, t) = std::min(lo_(j, t), lo_prev_(i, t));
-    }
+    MergeSpread(problem_, i, j, hi_prev_.row(j).data(), lo_prev_.row(j).data(), hi_.row(i).data(), lo_.row(i).data());
+    MergeSpread(problem_, j, i, hi_prev_.row(i).data(), lo_prev_.row(i).data(), hi_.row(j).data(), lo_.row(j).data());
   }
   return false;
 }

@@ -7,8 +7,20 @@
 
 #include "core/graph/edge_schedule.hpp"
 #include "core/problem/problem.hpp"
+#include "core/termination/termination.hpp"
 
 namespace pevsched {
+
+// The window: the config's spread_window, or B·diameter + 1.
+int SpreadWindow(const TerminationOptions& termination, const EdgeSchedule& schedule, const Graph& graph);
+
+// One agent's side of a round on one active edge: take the neighbour's previous max and min on
+// the slots where both take part.
+void MergeSpread(const Problem& problem, int self, int peer, const double* peer_hi,
+                 const double* peer_lo, double* hi, double* lo);
+
+// One agent's belief: max over its active slots of hi − lo.
+double AgentSpread(const Problem& problem, int agent, const double* hi, const double* lo);
 
 class SpreadConsensus {
  public:

@@ -15,6 +15,18 @@ const char* ToString(TerminationCriterion c) {
   return "?";
 }
 
+std::optional<TerminationCriterion> CheckTermination(const TerminationOptions& o,
+                                                     const TerminationInputs& in) {
+  if (!in.finite) return TerminationCriterion::kDiverged;
+  if (o.drift_tolerance > 0.0 && in.iteration > 0 && in.balance - in.balance0 > o.drift_tolerance)
+    return TerminationCriterion::kFeasibilityDrift;
+  if (o.spread_tolerance > 0.0 && in.spread_estimate && *in.spread_estimate < o.spread_tolerance)
+    return TerminationCriterion::kGradientSpread;
+  if (in.iteration >= o.max_iterations) return TerminationCriterion::kIterationBudget;
+  if (o.max_time > 0.0 && in.time >= o.max_time) return TerminationCriterion::kTimeBudget;
+  return std::nullopt;
+}
+
 bool TerminationOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* why) {
     if (error) *error = why;

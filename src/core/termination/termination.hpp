@@ -1,6 +1,7 @@
 #pragma once
 // When a run stops (DESIGN.md §2 "Termination criteria").
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace pevsched {
@@ -27,5 +28,21 @@ struct TerminationOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// What the termination rule looks at, at the start of iteration k (before the step).
+struct TerminationInputs {
+  int64_t iteration = 0;
+  double time = 0.0;            // k·dt
+  bool finite = true;           // every state value is finite
+  // The relative balance error now and at the start; NaN when not measured this iteration.
+  double balance = 0.0, balance0 = 0.0;
+  // At the end of a consensus window: the largest spread any agent believes in.
+  std::optional<double> spread_estimate;
+};
+
+// The one rule, in order: diverged, feasibility drift (the result is then the previous
+// iterate), gradient spread, iteration budget, time budget. nullopt: go on.
+std::optional<TerminationCriterion> CheckTermination(const TerminationOptions& options,
+                                                     const TerminationInputs& in);
 
 }  // namespace pevsched

@@ -1,0 +1,26 @@
+#pragma once
+// The step the dynamics actually take: dt, or for accel-linear the heavy-ball α and β (tuned
+// from the spectrum unless the config gives them). The simulator and every fleet agent resolve
+// it here, so they step alike.
+#include "core/dynamics/dynamics_options.hpp"
+#include "core/graph/graph.hpp"
+#include "core/problem/problem.hpp"
+
+namespace pevsched {
+
+struct ResolvedStep {
+  double step = 0.0;  // the Euler step: dt, or accel-linear's α
+  double beta = 0.0;  // the heavy-ball momentum (0 for every other dynamics)
+};
+
+ResolvedStep ResolveStep(const DynamicsOptions& dynamics, const Problem& problem, const Graph& graph);
+
+// One flux of edge (i, j) in slot t: m·W_ij·step·ψ(Δ + ν), where m says both ends take part,
+// Δ = z_i − z_j is the holder's view and ν its noise. The kernel's loops and a fleet agent's
+// per-edge loop both call this, so they compute the same bits.
+template <class Psi>
+inline double EdgeFlux(const Psi& psi, double w_step, double m, double view_plus_noise) {
+  return m * w_step * psi(view_plus_noise);
+}
+
+}  // namespace pevsched
