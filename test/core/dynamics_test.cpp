@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/dynamics/link_nonlinearity.hpp"
 #include "core/dynamics/psi.hpp"
@@ -206,44 +207,66 @@ TEST(Psi, AccelSignPowerIsWithinHalfAnUlpOfTheExactPower) {
 }
 
 TEST(Kernel, SimulatorMatchesSlotBySlotDrawsAndTheFleetsNonlinearity) {
-  // The kernel takes the noise from one stream per edge and iteration; the fleet calls
-  // NoiseModel::Draw(self, peer, k, t) per slot and LinkNonlinearity. Replaying each iteration
-  // from the observed (x, z) that way, edge by edge in graph order, must give the kernel's
-  // next x bit for bit, in both accountings.
+  // The kernels take the noise from one stream per edge and iteration; the fleet calls
+  // NoiseModel::Draw(self, peer, k, t) per slot, LinkNonlinearity and AdaptStep. Replaying each
+  // iteration from the observed (x, z) that way, edge by edge in graph order, must give the
+  // kernel's next x bit for bit, for accel-sign and adaptive-sign in both accountings.
   const Instance in = MakeInstance(12, 5, 21);
+  const int T = in.problem.slots;
   const NoiseModel noise(NoiseOptions{NoiseKind::kGaussian, 0.3});
-  for (Accounting mode : {Accounting::kEdge, Accounting::kNode}) {
-    const DynamicsOptions d = Options(DynamicsKind::kAccelSign, mode);
-    const LinkNonlinearity psi(d);
-    std::vector<AgentMatrix> xs, zs;
-    RunDynamics(in, noise, d, 40, [&](const IterationView& v) {
-      xs.push_back(v.x);
-      zs.push_back(v.z);
-    });
-    ASSERT_EQ(xs.size(), 41u);
-    for (size_t k = 0; k + 1 < xs.size(); ++k) {
-      AgentMatrix x = xs[k];
-      const AgentMatrix& z = zs[k];
-      for (const Edge& e : in.graph.edges) {
-        const double wdt = e.w * d.dt, ai = 1.0 / in.problem.a[e.i], aj = 1.0 / in.problem.a[e.j];
-        for (int t = 0; t < in.problem.slots; ++t) {
-          const double u = z(e.i, t) - z(e.j, t);
-          const double nu_i = noise.Draw(e.i, e.j, k, t);
-          if (mode == Accounting::kEdge) {
-            const double q = wdt * psi(u + nu_i);
-            x(e.i, t) -= q * ai;
-            x(e.j, t) += q * aj;
-          } else {
+  for (DynamicsKind kind : {DynamicsKind::kAccelSign, DynamicsKind::kAdaptiveSign})
+    for (Accounting mode : {Accounting::kEdge, Accounting::kNode}) {
+      const DynamicsOptions d = Options(kind, mode);
+      const LinkNonlinearity psi(d);
+      std::vector<AgentMatrix> xs, zs;
+      RunDynamics(in, noise, d, 40, [&](const IterationView& v) {
+        xs.push_back(v.x);
+        zs.push_back(v.z);
+      });
+      ASSERT_EQ(xs.size(), 41u);
+      // adaptive-sign's per (holder, edge, slot) step and last sign, as AdaptiveStepState.
+      const size_t cells = in.graph.edges.size() * T;
+      std::vector<double> step[2] = {std::vector<double>(cells, d.dt),
+                                     std::vector<double>(cells, d.dt)};
+      std::vector<signed char> last[2] = {std::vector<signed char>(cells, 0),
+                                          std::vector<signed char>(cells, 0)};
+      for (size_t k = 0; k + 1 < xs.size(); ++k) {
+        AgentMatrix x = xs[k];
+        const AgentMatrix& z = zs[k];
+        for (size_t n = 0; n < in.graph.edges.size(); ++n) {
+          const Edge& e = in.graph.edges[n];
+          const double wdt = e.w * d.dt, ai = 1.0 / in.problem.a[e.i], aj = 1.0 / in.problem.a[e.j];
+          for (int t = 0; t < T; ++t) {
+            const double u = z(e.i, t) - z(e.j, t);
+            const double nu_i = noise.Draw(e.i, e.j, k, t);
             const double nu_j = noise.Draw(e.j, e.i, k, t);
-            x(e.i, t) -= wdt * psi(u + nu_i) * ai;
-            x(e.j, t) -= wdt * psi(-u + nu_j) * aj;
+            const size_t c = n * T + t;
+            if (kind == DynamicsKind::kAdaptiveSign) {
+              const double s_i = Sgn(u + nu_i);
+              const double q_i = e.w * AdaptStep(d, s_i, &step[0][c], &last[0][c]) * s_i;
+              x(e.i, t) -= q_i * ai;
+              if (mode == Accounting::kEdge) {
+                x(e.j, t) += q_i * aj;
+              } else {
+                const double s_j = Sgn(-u + nu_j);
+                x(e.j, t) -= e.w * AdaptStep(d, s_j, &step[1][c], &last[1][c]) * s_j * aj;
+              }
+            } else if (mode == Accounting::kEdge) {
+              const double q = wdt * psi(u + nu_i);
+              x(e.i, t) -= q * ai;
+              x(e.j, t) += q * aj;
+            } else {
+              x(e.i, t) -= wdt * psi(u + nu_i) * ai;
+              x(e.j, t) -= wdt * psi(-u + nu_j) * aj;
+            }
           }
         }
+        ASSERT_EQ((x - xs[k + 1]).cwiseAbs().maxCoeff(), 0.0)
+            << ToString(kind) << "/" << ToString(mode) << " k = " << k;
       }
-      EXPECT_EQ((x - xs[k + 1]).cwiseAbs().maxCoeff(), 0.0) << ToString(mode) << " k = " << k;
+      EXPECT_GT((xs.back() - xs.front()).cwiseAbs().maxCoeff(), 1e-3)
+          << ToString(kind) << "/" << ToString(mode);
     }
-    EXPECT_GT((xs.back() - xs.front()).cwiseAbs().maxCoeff(), 1e-3) << ToString(mode);
-  }
 }
 
 TEST(Divergence, NonFiniteStateStopsTheRun) {

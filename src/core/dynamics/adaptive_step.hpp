@@ -40,6 +40,8 @@ void ApplyAdaptiveFluxes(const KernelContext& ctx, const DynamicsOptions& o, int
                          const AgentMatrix& z, AgentMatrix* x, AdaptiveStepState* st) {
   const int T = ctx.slots;
   const auto& edges = ctx.graph->edges;
+  double nu_i[kNoisy ? kNoiseBatch : 1];
+  double nu_j[kNoisy && !kEdgeMode ? kNoiseBatch : 1];
   for (size_t e = 0; e < edges.size(); ++e) {
     if (!ctx.edge_live[e] || !ctx.schedule->IsActive(static_cast<int>(e), k)) continue;
     const int i = edges[e].i, j = edges[e].j;
@@ -49,24 +51,38 @@ void ApplyAdaptiveFluxes(const KernelContext& ctx, const DynamicsOptions& o, int
     double* xi = x->row(i).data();
     double* xj = x->row(j).data();
     const size_t base = e * T;
-    for (int t = 0; t < T; ++t) {
-      // An absent slot neither moves the state nor teaches the step anything.
-      if (kMasked && ctx.active[static_cast<size_t>(i) * T + t] *
-                             ctx.active[static_cast<size_t>(j) * T + t] == 0.0)
-        continue;
-      const double u = zi[t] - zj[t];
-      const double nu_i = kNoisy ? ctx.noise->Draw(i, j, k, t) : 0.0;
-      const double s_i = Sgn(u + nu_i);
-      const double q_i = w * AdaptStep(o, s_i, &st->step[0][base + t], &st->last_sign[0][base + t]) * s_i;
-      xi[t] -= q_i * ctx.inv_a[i];
-      if constexpr (kEdgeMode) {
-        xj[t] += q_i * ctx.inv_a[j];
-      } else {
-        const double nu_j = kNoisy ? ctx.noise->Draw(j, i, k, t) : 0.0;
-        const double s_j = Sgn(-u + nu_j);
-        const double q_j =
-            w * AdaptStep(o, s_j, &st->step[1][base + t], &st->last_sign[1][base + t]) * s_j;
-        xj[t] -= q_j * ctx.inv_a[j];
+    NoiseModel::EdgeStream stream_i, stream_j;
+    if constexpr (kNoisy) {
+      stream_i = ctx.noise->Stream(i, j, static_cast<uint64_t>(k));
+      if constexpr (!kEdgeMode) stream_j = ctx.noise->Stream(j, i, static_cast<uint64_t>(k));
+    }
+    for (int t0 = 0; t0 < T; t0 += kNoiseBatch) {
+      const int len = std::min(kNoiseBatch, T - t0);
+      if constexpr (kNoisy) {
+        stream_i.Fill(static_cast<uint32_t>(t0), len, nu_i);
+        if constexpr (!kEdgeMode) stream_j.Fill(static_cast<uint32_t>(t0), len, nu_j);
+      }
+      for (int c = 0; c < len; ++c) {
+        const int t = t0 + c;
+        // An absent slot neither moves the state nor teaches the step anything.
+        if (kMasked && ctx.active[static_cast<size_t>(i) * T + t] *
+                               ctx.active[static_cast<size_t>(j) * T + t] == 0.0)
+          continue;
+        const double u = zi[t] - zj[t];
+        const double nu_ij = kNoisy ? nu_i[c] : 0.0;
+        const double s_i = Sgn(u + nu_ij);
+        const double q_i =
+            w * AdaptStep(o, s_i, &st->step[0][base + t], &st->last_sign[0][base + t]) * s_i;
+        xi[t] -= q_i * ctx.inv_a[i];
+        if constexpr (kEdgeMode) {
+          xj[t] += q_i * ctx.inv_a[j];
+        } else {
+          const double nu_ji = kNoisy ? nu_j[c] : 0.0;
+          const double s_j = Sgn(-u + nu_ji);
+          const double q_j =
+              w * AdaptStep(o, s_j, &st->step[1][base + t], &st->last_sign[1][base + t]) * s_j;
+          xj[t] -= q_j * ctx.inv_a[j];
+        }
       }
     }
   }

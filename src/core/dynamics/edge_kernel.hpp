@@ -1,6 +1,7 @@
 #pragma once
 // The inner loop: one synchronous round of fluxes over the active edges, slot by slot. Agent
 // rows are contiguous, so each edge streams two rows of z and two rows of x. No allocation.
+#include <algorithm>
 #include <cstdint>
 
 #include "core/graph/edge_schedule.hpp"
@@ -19,14 +20,21 @@ struct KernelContext {
   int slots;
 };
 
+// Slots per batch of noise: each edge fills its draws for up to this many slots from its
+// stream (the prefix hashed once per edge and iteration), then runs the flux loop over them.
+inline constexpr int kNoiseBatch = 128;
+
 // Adds −dt·W_ij·ψ(Δ_ij)/a_i to x_i for every active edge and slot. In edge accounting the owner
 // i's view fixes one flux q that both ends apply; in node accounting each end uses its own view.
+// The noise on i's view of slot t is noise->Draw(i, j, k, t), taken from Stream(i, j, k).
 template <class Psi, bool kEdgeMode, bool kNoisy, bool kMasked>
 void ApplyEdgeFluxes(const KernelContext& ctx, const Psi& psi, double dt, int64_t k,
                      const AgentMatrix& z, AgentMatrix* x) {
   const int T = ctx.slots;
   const auto& edges = ctx.graph->edges;
   const bool all_live = ctx.schedule->IsStatic();
+  double nu_i[kNoisy ? kNoiseBatch : 1];
+  double nu_j[kNoisy && !kEdgeMode ? kNoiseBatch : 1];
   for (size_t e = 0; e < edges.size(); ++e) {
     if (!ctx.edge_live[e]) continue;
     if (!all_live && !ctx.schedule->IsActive(static_cast<int>(e), k)) continue;
@@ -39,19 +47,32 @@ void ApplyEdgeFluxes(const KernelContext& ctx, const Psi& psi, double dt, int64_
     const double ai = ctx.inv_a[i], aj = ctx.inv_a[j];
     const double* mi = kMasked ? ctx.active + static_cast<size_t>(i) * T : nullptr;
     const double* mj = kMasked ? ctx.active + static_cast<size_t>(j) * T : nullptr;
-    for (int t = 0; t < T; ++t) {
-      const double m = kMasked ? mi[t] * mj[t] : 1.0;
-      const double u = zi[t] - zj[t];
-      if constexpr (kEdgeMode) {
-        const double nu = kNoisy ? ctx.noise->Draw(i, j, k, t) : 0.0;
-        const double q = m * wdt * psi(u + nu);
-        xi[t] -= q * ai;
-        xj[t] += q * aj;
-      } else {
-        const double nu_i = kNoisy ? ctx.noise->Draw(i, j, k, t) : 0.0;
-        const double nu_j = kNoisy ? ctx.noise->Draw(j, i, k, t) : 0.0;
-        xi[t] -= m * wdt * psi(u + nu_i) * ai;
-        xj[t] -= m * wdt * psi(-u + nu_j) * aj;
+    NoiseModel::EdgeStream stream_i, stream_j;
+    if constexpr (kNoisy) {
+      stream_i = ctx.noise->Stream(i, j, static_cast<uint64_t>(k));
+      if constexpr (!kEdgeMode) stream_j = ctx.noise->Stream(j, i, static_cast<uint64_t>(k));
+    }
+    for (int t0 = 0; t0 < T; t0 += kNoiseBatch) {
+      const int len = std::min(kNoiseBatch, T - t0);
+      if constexpr (kNoisy) {
+        stream_i.Fill(static_cast<uint32_t>(t0), len, nu_i);
+        if constexpr (!kEdgeMode) stream_j.Fill(static_cast<uint32_t>(t0), len, nu_j);
+      }
+      for (int c = 0; c < len; ++c) {
+        const int t = t0 + c;
+        const double m = kMasked ? mi[t] * mj[t] : 1.0;
+        const double u = zi[t] - zj[t];
+        if constexpr (kEdgeMode) {
+          const double nu = kNoisy ? nu_i[c] : 0.0;
+          const double q = m * wdt * psi(u + nu);
+          xi[t] -= q * ai;
+          xj[t] += q * aj;
+        } else {
+          const double nu_ij = kNoisy ? nu_i[c] : 0.0;
+          const double nu_ji = kNoisy ? nu_j[c] : 0.0;
+          xi[t] -= m * wdt * psi(u + nu_ij) * ai;
+          xj[t] -= m * wdt * psi(-u + nu_ji) * aj;
+        }
       }
     }
   }
