@@ -39,6 +39,13 @@ void ApplyEdgeFluxes(const KernelContext& ctx, const Psi& psi, double dt, int64_
     if (!ctx.edge_live[e]) continue;
     if (!all_live && !ctx.schedule->IsActive(static_cast<int>(e), k)) continue;
     const int i = edges[e].i, j = edges[e].j;
+    // Edges come in (i, j) order, so the rows of j are scattered over memory: while this edge
+    // runs, the next edge's rows are asked for one cache line (8 slots) at a time.
+    const Edge& next = edges[e + 1 < edges.size() ? e + 1 : e];
+    const double* next_zi = z.row(next.i).data();
+    const double* next_zj = z.row(next.j).data();
+    const double* next_xi = x->row(next.i).data();
+    const double* next_xj = x->row(next.j).data();
     const double wdt = edges[e].w * dt;
     const double* zi = z.row(i).data();
     const double* zj = z.row(j).data();
@@ -60,6 +67,12 @@ void ApplyEdgeFluxes(const KernelContext& ctx, const Psi& psi, double dt, int64_
       }
       for (int c = 0; c < len; ++c) {
         const int t = t0 + c;
+        if (t % 8 == 0 || t == T - 1) {
+          __builtin_prefetch(next_zi + t, 0);
+          __builtin_prefetch(next_zj + t, 0);
+          __builtin_prefetch(next_xi + t, 1);
+          __builtin_prefetch(next_xj + t, 1);
+        }
         const double m = kMasked ? mi[t] * mj[t] : 1.0;
         const double u = zi[t] - zj[t];
         if constexpr (kEdgeMode) {
