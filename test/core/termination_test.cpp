@@ -95,3 +95,42 @@ TEST(DriftTermination, NodeModeUnderNoiseStopsAndReturnsTheCleanIterate) {
 
 }  // namespace
 }  // namespace pevsched
+
+namespace pevsched {
+namespace {
+
+// The one rule the simulator and the fleet share: its order and its thresholds.
+TEST(CheckTermination, OrderAndThresholds) {
+  TerminationOptions o;
+  o.max_iterations = 100;
+  o.max_time = 2.0;
+  o.spread_tolerance = 1e-3;
+  o.drift_tolerance = 1e-6;
+  TerminationInputs in;
+  in.iteration = 50;
+  in.time = 0.5;
+  EXPECT_FALSE(CheckTermination(o, in).has_value());
+  in.spread_estimate = 2e-3;  // a window ended, not yet below the tolerance
+  EXPECT_FALSE(CheckTermination(o, in).has_value());
+  in.spread_estimate = 5e-4;
+  EXPECT_EQ(CheckTermination(o, in), TerminationCriterion::kGradientSpread);
+  in.balance = in.balance0 + 2e-6;  // drift beats the spread
+  EXPECT_EQ(CheckTermination(o, in), TerminationCriterion::kFeasibilityDrift);
+  in.finite = false;  // divergence beats everything
+  EXPECT_EQ(CheckTermination(o, in), TerminationCriterion::kDiverged);
+
+  TerminationInputs start;  // iteration 0 never drifts: there is no previous iterate
+  start.balance = 1.0;
+  EXPECT_FALSE(CheckTermination(o, start).has_value());
+  TerminationInputs budget;
+  budget.iteration = 100;
+  budget.time = 2.5;  // both budgets are spent: the iteration budget is reported
+  EXPECT_EQ(CheckTermination(o, budget), TerminationCriterion::kIterationBudget);
+  budget.iteration = 99;
+  EXPECT_EQ(CheckTermination(o, budget), TerminationCriterion::kTimeBudget);
+  o.max_time = 0.0;  // off
+  EXPECT_FALSE(CheckTermination(o, budget).has_value());
+}
+
+}  // namespace
+}  // namespace pevsched
