@@ -33,6 +33,32 @@ AgentGroupSet GroupsOf(const Graph& graph, int self) {
   return set;
 }
 
+DeliveryCount CountDeliveries(const Graph& graph, int processes, int recorders) {
+  const int agents = graph.nodes;
+  std::vector<int64_t> gradient_joiners(agents, 0), flux_joiners(agents, 0);
+  std::vector<char> owns(agents, 0);
+  for (int a = 0; a < agents; ++a) {
+    const AgentGroupSet set = GroupsOf(graph, a);
+    for (int from : set.gradient_from) ++gradient_joiners[from];
+    for (int from : set.flux_from) ++flux_joiners[from];
+  }
+  for (const Edge& e : graph.edges) owns[e.i] = 1;
+  DeliveryCount c;
+  c.minimum = 2 * static_cast<int64_t>(graph.edges.size());
+  int64_t messages = 0;
+  for (int a = 0; a < agents; ++a) {
+    c.with_groups += gradient_joiners[a] + recorders;
+    ++messages;
+    if (owns[a]) {
+      c.with_groups += flux_joiners[a] + recorders;
+      ++messages;
+    }
+  }
+  // On one group every message reaches every other process (the sender hears its own too).
+  c.without_groups = messages * (agents + processes);
+  return c;
+}
+
 AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& graph, int self,
                       const FleetChannels& channels, const LcmBusOptions& options) {
   AgentBus out;

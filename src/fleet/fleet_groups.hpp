@@ -5,6 +5,7 @@
 // joins the gradient groups of its neighbours (the grid joins every station's) and the flux
 // groups of the owners of its edges, so no process receives a datagram it would discard.
 // Recorders join them all. Any other URL (memq://) carries the whole fleet on one bus.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,17 @@ struct AgentGroupSet {
   std::vector<int> gradient_from, flux_from;
 };
 AgentGroupSet GroupsOf(const Graph& graph, int self);
+
+// Datagrams delivered per iteration of an edge-accounting horizon (each message once to each
+// process that receives it), against the minimum: every agent hears each neighbour's z once.
+struct DeliveryCount {
+  int64_t minimum = 0;         // 2|E|
+  int64_t with_groups = 0;     // gradients to their group's joiners, fluxes to owners' peers
+  int64_t without_groups = 0;  // every process hears every gradient and flux
+};
+// `processes`: every process on the bus besides the agents (benchmark, recorders); the
+// recorders (`recorders` of them) join every group.
+DeliveryCount CountDeliveries(const Graph& graph, int processes, int recorders);
 
 // The bus for agent `self`: with groups, home = the fleet URL, plus its own routes and joins;
 // without (groups off or not udpm), one LcmBus on the URL. Check good() before use.

@@ -55,6 +55,20 @@ TEST(FleetGroups, EachAgentJoinsItsNeighboursGradientsAndItsOwnersFluxes) {
   EXPECT_EQ(grid.flux_from, (std::vector<int>{0, 1, 2}));
 }
 
+// The same graph: 4 gradients and 3 fluxes (agents 0, 1, 2 own edges) per iteration. Gradients
+// reach 2 + 3 + 2 + 3 = 10 agents (= 2|E|, the minimum, since the hub makes the grid everyone's
+// neighbour), fluxes 2 + 2 + 1; one recorder hears all 7.
+TEST(FleetGroups, DeliveriesPerIterationAgainstTheMinimum) {
+  Graph g;
+  g.nodes = 3;
+  g.edges = {{0, 1, 1.0}, {1, 2, 1.0}};
+  AddHub(&g, 1.0);
+  const DeliveryCount c = CountDeliveries(g, 2, 1);
+  EXPECT_EQ(c.minimum, 10);
+  EXPECT_EQ(c.with_groups, 10 + 5 + 7);
+  EXPECT_EQ(c.without_groups, 7 * (4 + 2));
+}
+
 // Ports 7995-7997 are this test's own (README "Tests").
 TEST(LcmGroupBus, DeliversOnlyJoinedGroupsAndNeverTheSendersOwnRoute) {
   const std::string home = "udpm://239.255.76.67:7995?ttl=0";
