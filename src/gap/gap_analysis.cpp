@@ -7,17 +7,13 @@
 
 #include <fmt/format.h>
 
+#include "core/problem/optimality_gap.hpp"
 #include "fleet/problem_messages.hpp"
 
 namespace pevsched {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// pev-sim's scale for the relative residual (sim/experiment.cpp), so the two compare exactly.
-double Relative(double residual, double f_star) {
-  return residual / std::max(std::fabs(f_star), 1e-300);
-}
 
 struct Shape {
   int n = 0;  // stations; agent n is the grid agent
@@ -161,7 +157,7 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
     row.spread = have_problem ? GradientSpread(problem, z) : kNaN;
     row.f_star = f_star.value_or(kNaN);
     row.residual = row.f - row.f_star;
-    row.relative_gap = Relative(row.residual, row.f_star);
+    row.relative_gap = RelativeGap(row.f, row.f_star);
     if (options.station >= 0 && options.station < agents)
       row.station_x.assign(x.row(options.station).data(), x.row(options.station).data() + T);
     if (have_problem && row.stale_agents == 0)
@@ -196,17 +192,12 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
       out.f_final = TotalCost(problem, xf);
       out.balance_error_final = BalanceErrorRel(problem, xf);
     }
-    if (f_star && out.f_final) out.relative_gap_final = Relative(*out.f_final - *f_star, *f_star);
+    if (f_star && out.f_final) out.relative_gap_final = RelativeGap(*out.f_final, *f_star);
     const auto& b = hl.benchmark;
-    if (b && static_cast<int>(b->x_star.size()) == agents && b->slots == T) {
-      double gap = 0.0;
-      for (int i = 0; i < agents; ++i)
-        for (int t = 0; t < T; ++t) gap = std::max(gap, std::fabs(xf(i, t) - b->x_star[i][t]));
-      out.x_gap_inf_kw = gap;
-    }
+    if (b && static_cast<int>(b->x_star.size()) == agents && b->slots == T) out.x_gap_inf_kw = XGapInf(xf, b->x_star);
   }
   if (options.dt && options.max_degree && have_problem)
-    out.epsilon_bound = *options.dt / (2.0 * problem.a.minCoeff()) * *options.max_degree;
+    out.epsilon_bound = EpsilonBound(*options.dt, problem.a.minCoeff(), *options.max_degree);
   else
     out.warnings.push_back("epsilon_bound needs --dt, --max-degree and the rebuilt problem");
   return out;
