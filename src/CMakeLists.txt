@@ -41,11 +41,12 @@ target_include_directories(pevsched_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(pevsched_transport PUBLIC pev_msgs lcm_system)
 
 # The fleet: one agent's side of the negotiation over a Bus, the plan, states, services' common
-# start-up. Above the maths library, the PEV model and the transport.
+# start-up, and each service's whole horizon as a session on a Bus (grid, station, benchmark:
+# the last one solves with Ipopt). Above the maths library, the PEV model and the transport.
 file(GLOB PEV_FLEET_SOURCES CONFIGURE_DEPENDS fleet/*.cpp)
 add_library(pevsched_fleet STATIC ${PEV_FLEET_SOURCES})
 target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_pev pevsched_transport pevsched_io
-                      nlohmann_json::nlohmann_json fmt::fmt)
+                      pevsched_centralised nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-spy's library: the lcm-spy table and JSON decoding of our types (README "pev-spy").
 file(GLOB PEV_SPY_SOURCES CONFIGURE_DEPENDS spy/*.cpp)
