@@ -59,6 +59,15 @@ if(PEV_FLEET_TESTS)
            DEPENDS pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
 
+# The same properties in one process: the grid's, the benchmark's and the stations' sessions on
+# threads over an InProcessHub (src/transport/in_process_bus.hpp). Seconds, not minutes, and no
+# multicast: not serial. (fleet/*_test.cpp above does not descend into fleet/in_process/.)
+file(GLOB PEV_FLEET_INPROCESS_TESTS CONFIGURE_DEPENDS fleet/in_process/*_test.cpp)
+if(PEV_FLEET_INPROCESS_TESTS)
+  pev_test(fleet_inprocess_tests SOURCES ${PEV_FLEET_INPROCESS_TESTS} LIBS pevsched_fleet pevsched_centralised
+           nlohmann_json::nlohmann_json)
+endif()
+
 # pev-spy: the real binary run on logs written in the test.
 file(GLOB PEV_SPY_TESTS CONFIGURE_DEPENDS spy/*_test.cpp)
 if(PEV_SPY_TESTS)
