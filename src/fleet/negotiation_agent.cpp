@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/dynamics/edge_kernel.hpp"  // EdgeFlux
 #include "core/dynamics/resolved_step.hpp"
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"

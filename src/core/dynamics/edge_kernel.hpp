@@ -20,6 +20,14 @@ struct KernelContext {
   int slots;
 };
 
+// One flux of edge (i, j) in slot t: m·W_ij·step·ψ(Δ + ν), where m says both ends take part,
+// Δ is the holder's view (z_i − z_j for i) and ν its noise. The kernel below and a fleet
+// agent's per-edge loop both call this, so they compute the same bits.
+template <class Psi>
+inline double EdgeFlux(const Psi& psi, double w_step, double m, double view_plus_noise) {
+  return m * w_step * psi(view_plus_noise);
+}
+
 // Slots per batch of noise: each edge fills its draws for up to this many slots from its
 // stream (the prefix hashed once per edge and iteration), then runs the flux loop over them.
 inline constexpr int kNoiseBatch = 128;
@@ -77,14 +85,14 @@ void ApplyEdgeFluxes(const KernelContext& ctx, const Psi& psi, double dt, int64_
         const double u = zi[t] - zj[t];
         if constexpr (kEdgeMode) {
           const double nu = kNoisy ? nu_i[c] : 0.0;
-          const double q = m * wdt * psi(u + nu);
+          const double q = EdgeFlux(psi, wdt, m, u + nu);
           xi[t] -= q * ai;
           xj[t] += q * aj;
         } else {
           const double nu_ij = kNoisy ? nu_i[c] : 0.0;
           const double nu_ji = kNoisy ? nu_j[c] : 0.0;
-          xi[t] -= m * wdt * psi(u + nu_ij) * ai;
-          xj[t] -= m * wdt * psi(-u + nu_ji) * aj;
+          xi[t] -= EdgeFlux(psi, wdt, m, u + nu_ij) * ai;
+          xj[t] -= EdgeFlux(psi, wdt, m, -u + nu_ji) * aj;
         }
       }
     }

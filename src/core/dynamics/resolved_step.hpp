@@ -15,12 +15,4 @@ struct ResolvedStep {
 
 ResolvedStep ResolveStep(const DynamicsOptions& dynamics, const Problem& problem, const Graph& graph);
 
-// One flux of edge (i, j) in slot t: m·W_ij·step·ψ(Δ + ν), where m says both ends take part,
-// Δ = z_i − z_j is the holder's view and ν its noise. The kernel's loops and a fleet agent's
-// per-edge loop both call this, so they compute the same bits.
-template <class Psi>
-inline double EdgeFlux(const Psi& psi, double w_step, double m, double view_plus_noise) {
-  return m * w_step * psi(view_plus_noise);
-}
-
 }  // namespace pevsched
