@@ -1,9 +1,10 @@
 // The fleet's properties (DESIGN.md §5) in one process: the grid's, the benchmark's and every
-// station's session on threads over one InProcessHub, so each takes a second, not minutes. The
+// station's session on threads over one InProcessHub, so each takes seconds, not minutes. The
 // process tests (test/fleet/*_test.cpp, real binaries on udpm) stay the end-to-end proof; these
-// check the protocol itself, and what processes cannot show cheaply: bit equality with the
-// simulator over the whole trajectory, loss of allocations and plans, a crash at an exact
-// iteration, the fallback the stations apply when the grid dies.
+// check the protocol itself, and what the process tests do not: bit equality with the
+// simulator over the whole trajectory (they allow 1e-9), loss of allocations and plans (--loss
+// drops only gradients and fluxes), a crash at an exact iteration (not after a wall-clock
+// delay), and the exact value the stations fall back to when the grid dies.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,7 +53,7 @@ void ExpectWithinHardLimits(const FleetHorizon& h, const AgentMatrix& x) {
   }
 }
 
-TEST(FleetInProcess, NoLossFleetEqualsTheSimulatorBitForBit) {
+TEST(FleetInProcess, NoLossTrajectoryAndResultEqualTheSimulatorBitForBit) {
   const fs::path dir = Scratch("no_loss");
   const FleetProcess fp = LoadFleet(SmallFleet(60), dir / "state");
   const FleetHorizon& h = fp.horizon;
@@ -301,6 +302,7 @@ TEST(FleetInProcess, ForeignTrafficIsDroppedCountedAndMovesNothing) {
     g.slots = T;
     g.z.assign(T, 1e3);  // would yank any allocation that accepted it
     g.x.assign(T, 50.0);
+    g.num_active = g.num_spread = T;
     g.spread_hi.assign(T, 0.0);
     g.spread_lo.assign(T, 0.0);
     g.f = 0.0;
