@@ -12,7 +12,7 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
   const FleetHorizon& h = fp.horizon;
   const int n = h.stations, T = h.problem.slots;
   BenchmarkReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, kBenchmarkSender, n + 1, T};
+  const InboxIdentity id{h.fleet_id, h.horizon_id, kBenchmarkSender, n + 1, T, &h};
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
     report.exit = code;

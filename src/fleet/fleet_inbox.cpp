@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "core/noise/counter_rng.hpp"
+#include "transport/active_slots.hpp"
 #include "transport/codec.hpp"
 
 namespace pevsched {
@@ -23,6 +24,8 @@ FleetInbox::FleetInbox(Bus& bus, const FleetChannels& ch, const InboxIdentity& i
   benchmark_filter_.sender_min = benchmark_filter_.sender_max = kBenchmarkSender;
   // Staleness is judged per channel below: a late flux still carries useful cumulative counters.
   filter_.min_iteration = benchmark_filter_.min_iteration = std::numeric_limits<int32_t>::min();
+  if (id.instance && id.instance->problem.agents() == id.agents && id.instance->problem.slots == id.slots)
+    for (int a = 0; a < id.agents; ++a) active_.push_back(ActiveSlotList(id.instance->problem.ActiveRow(a), id.slots));
   bus.Subscribe("^" + ch.horizon + "$", [this](const ReceivedMessage& m) { OnHorizon(m); });
   bus.Subscribe("^" + ch.problem + "$", [this](const ReceivedMessage& m) { OnProblem(m); });
   bus.Subscribe("^" + ch.gradient + "$", [this](const ReceivedMessage& m) { OnGradient(m); });
@@ -66,6 +69,48 @@ bool FleetInbox::Accept(const ReceivedMessage& m, T* out, bool from_benchmark) {
   return true;
 }
 
+bool FleetInbox::Unpack(pev::gradient_t* g) const {
+  const int sender = g->header.sender_id;
+  if (active_.empty() || g->slots != id_.slots) return false;
+  const std::vector<int>& slots = active_[static_cast<size_t>(sender)];
+  if (g->num_active != static_cast<int>(slots.size()) || (g->num_spread != 0 && g->num_spread != g->num_active))
+    return false;
+  const auto x0 = id_.instance->x0.row(sender);
+  std::vector<double> z(id_.slots, 0.0), x(x0.data(), x0.data() + id_.slots);
+  std::vector<double> hi(id_.slots, 0.0), lo(id_.slots, 0.0);
+  Scatter(g->z, slots, &z);
+  Scatter(g->x, slots, &x);
+  if (g->num_spread > 0) {
+    Scatter(g->spread_hi, slots, &hi);
+    Scatter(g->spread_lo, slots, &lo);
+  }
+  for (std::vector<double>& echo : g->echo_applied) {
+    std::vector<double> full(id_.slots, 0.0);
+    Scatter(echo, slots, &full);
+    echo = std::move(full);
+  }
+  g->z = std::move(z);
+  g->x = std::move(x);
+  g->spread_hi = std::move(hi);
+  g->spread_lo = std::move(lo);
+  g->num_active = g->num_spread = id_.slots;
+  return true;
+}
+
+bool FleetInbox::Unpack(pev::flux_t* f) const {
+  if (active_.empty() || f->slots != id_.slots) return false;
+  const std::vector<int>& slots = active_[static_cast<size_t>(f->header.sender_id)];
+  if (f->num_active != static_cast<int>(slots.size())) return false;
+  for (auto* rows : {&f->cumulative, &f->last})
+    for (std::vector<double>& row : *rows) {
+      std::vector<double> full(id_.slots, 0.0);
+      Scatter(row, slots, &full);
+      row = std::move(full);
+    }
+  f->num_active = id_.slots;
+  return true;
+}
+
 bool FleetInbox::InjectedLoss(int sender, int64_t iteration, int channel) const {
   if (options_.loss_probability <= 0.0) return false;
   const uint64_t h = HashCounter(options_.loss_seed, static_cast<uint64_t>(id_.self),
@@ -93,8 +138,8 @@ void FleetInbox::OnGradient(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::gradient_t msg;
   if (!Accept(m, &msg)) return;
-  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
   if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
+  if (!Unpack(&msg)) return (void)Drop(DropReason::kBadShape);
   const std::pair<int64_t, int> key{msg.header.iteration, msg.header.sender_id};
   if (gradients_.count(key)) return (void)Drop(DropReason::kDuplicate);
   if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kGradientChannel))
@@ -111,7 +156,7 @@ void FleetInbox::OnFlux(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::flux_t msg;
   if (!Accept(m, &msg)) return;
-  if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
+  if (!Unpack(&msg)) return (void)Drop(DropReason::kBadShape);
   if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kFluxChannel))
     return (void)Drop(DropReason::kInjectedLoss);
   auto latest = latest_flux_.find(msg.header.sender_id);

@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "core/dynamics/allocation_instance.hpp"
 #include "fleet/fleet_channels.hpp"
 #include "fleet/negotiation_options.hpp"
 #include "transport/bus.hpp"
@@ -31,6 +32,10 @@ struct InboxIdentity {
   int self = 0;    // this process's sender id
   int agents = 1;  // n + 1: stations 0..n-1 and the grid agent n
   int slots = 1;
+  // The horizon: whose slots are active, and x0. Lean gradients and fluxes carry active slots
+  // only, and the inbox unpacks them to full rows against this (x off the active slots is x0);
+  // without it every gradient and flux is dropped as bad_shape.
+  const AllocationInstance* instance = nullptr;
 };
 
 class FleetInbox {
@@ -75,6 +80,9 @@ class FleetInbox {
     return false;
   }
   bool InjectedLoss(int sender, int64_t iteration, int channel) const;
+  // Unpacks a lean message to full rows of T slots; false if its sizes are not the sender's.
+  bool Unpack(pev::gradient_t* g) const;
+  bool Unpack(pev::flux_t* f) const;
   bool Irrelevant(const ReceivedMessage& m);
 
   void OnHorizon(const ReceivedMessage& m);
@@ -102,6 +110,7 @@ class FleetInbox {
   int64_t received_ = 0;
   int64_t skipped_ = 0;
   std::vector<char> relevant_;  // by sender id; empty = all
+  std::vector<std::vector<int>> active_;  // by sender id: its active slots
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
 };
 

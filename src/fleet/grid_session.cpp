@@ -59,7 +59,7 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   const FleetHorizon& h = fp.horizon;
   const int n = h.stations, self = n, T = h.problem.slots;
   GridReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, self, n + 1, T};
+  const InboxIdentity id{h.fleet_id, h.horizon_id, self, n + 1, T, &h};
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
     report.exit = code;

@@ -10,6 +10,7 @@
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"
 #include "core/termination/termination.hpp"
+#include "transport/active_slots.hpp"
 #include "transport/codec.hpp"
 
 namespace pevsched {
@@ -33,6 +34,7 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
       inv_a_(1.0 / horizon.problem.a[self]),
       psi_(horizon.dynamics) {
   const Problem& p = h_.problem;
+  active_ = ActiveSlotList(p.ActiveRow(self_), T_);
   mask_.resize(T_);
   for (int t = 0; t < T_; ++t) mask_[t] = p.IsActive(self_, t) ? 1.0 : 0.0;
   for (size_t e = 0; e < h_.graph.edges.size(); ++e) {
@@ -85,18 +87,23 @@ void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::st
   pev::gradient_t g{};
   g.header = Header(k, &seq_gradient_);
   g.slots = T_;
-  g.z = z_;
-  g.x = x_;
+  g.num_active = static_cast<int32_t>(active_.size());
+  g.z = Gather(z_.data(), active_);
+  g.x = Gather(x_.data(), active_);
   g.f = CostValue(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_);
-  g.spread_hi = hi_;
-  g.spread_lo = lo_;
+  // The consensus travels only while the spread stop is on: nobody reads it otherwise.
+  if (h_.termination.spread_tolerance > 0.0) {
+    g.spread_hi = Gather(hi_.data(), active_);
+    g.spread_lo = Gather(lo_.data(), active_);
+  }
+  g.num_spread = static_cast<int32_t>(g.spread_hi.size());
   g.finished = finished;
   g.criterion = criterion;
   // The grid agent's counters never leave it: the plan is built where they are.
   for (size_t e = 0; e < edges_.size() && !IsGrid(); ++e) {
     if (edges_[e].owner) continue;
     g.echo_owner.push_back(edges_[e].peer);
-    g.echo_applied.push_back(counters_[e]);
+    g.echo_applied.push_back(Gather(counters_[e].data(), active_));
   }
   g.num_echoes = static_cast<int32_t>(g.echo_owner.size());
   PublishMessage(bus_, channels_.gradient, g);
@@ -195,6 +202,7 @@ int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, do
 }
 
 void NegotiationAgent::UpdateConsensus(int64_t k) {
+  if (h_.termination.spread_tolerance <= 0.0) return;  // as AllocationSolver: no stop, no consensus
   if (k % window_ == 0) {
     hi_ = z_;
     lo_ = z_;
@@ -229,11 +237,11 @@ void NegotiationAgent::Step(int64_t k) {
     if (!computes) continue;
     if (edge_mode) {
       flux.peer.push_back(e.peer);
-      flux.last.emplace_back(T_, 0.0);
+      flux.last.emplace_back(active_.size(), 0.0);
     }
     const pev::gradient_t* g = inbox_.Gradient(k, e.peer);
     if (!present_[e.peer] || !g || !h_.schedule.IsActive(e.edge, k)) {
-      if (edge_mode) flux.cumulative.push_back(counters_[n]);
+      if (edge_mode) flux.cumulative.push_back(Gather(counters_[n].data(), active_));
       continue;
     }
     std::vector<double>& d = delta[n];
@@ -257,13 +265,14 @@ void NegotiationAgent::Step(int64_t k) {
     }
     if (edge_mode) {
       for (int t = 0; t < T_; ++t) counters_[n][t] += d[t];
-      flux.last.back() = d;
-      flux.cumulative.push_back(counters_[n]);
+      flux.last.back() = Gather(d.data(), active_);
+      flux.cumulative.push_back(Gather(counters_[n].data(), active_));
     }
   }
   if (edge_mode) {
     flux.header = Header(k, &seq_flux_);
     flux.slots = T_;
+    flux.num_active = static_cast<int32_t>(active_.size());
     flux.num_edges = static_cast<int32_t>(flux.peer.size());
     if (flux.num_edges > 0) PublishMessage(bus_, channels_.flux, flux);
     AwaitFluxes(k);

@@ -71,6 +71,7 @@ class NegotiationAgent {
   const int T_;
   const double a_, inv_a_;
   std::vector<double> mask_;  // own participation as 0/1
+  std::vector<int> active_;   // own active slots: what lean messages carry
   LinkNonlinearity psi_;
   double step_ = 0.0, beta_ = 0.0;
   int window_ = 1;

@@ -15,7 +15,7 @@ StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationS
   const FleetHorizon& h = fp.horizon;
   const int self = options.station;
   StationReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots};
+  const InboxIdentity id{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots, &h};
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
     report.exit = code;

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
 
 #include "core/problem/optimality_gap.hpp"
 #include "fleet/problem_messages.hpp"
+#include "transport/active_slots.hpp"
 
 namespace pevsched {
 namespace {
@@ -26,10 +28,7 @@ Shape FindShape(const HorizonLog& hl) {
   // No announcement: the grid agent is the highest sender heard.
   for (const auto& [id, p] : hl.problems) s = {std::max(s.n, id), p.slots};
   for (const auto& [k, by] : hl.gradients)
-    for (const auto& [id, g] : by) {
-      s.n = std::max(s.n, id);
-      s.slots = static_cast<int>(g.x.size());
-    }
+    for (const auto& [id, g] : by) s.n = std::max(s.n, id);
   return s;
 }
 
@@ -132,19 +131,26 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
   std::set<int> missing;
   std::optional<AgentMatrix> x_at_end;
   int bad_shape = 0;
+  // Gradients are lean (the sender's active slots only, msgs/gradient_t.lcm): their slots come
+  // from the sender's agent_problem_t.
+  std::map<int, std::vector<int>> active;
+  for (const auto& [id, p] : hl.problems)
+    if (id >= 0 && id < agents && static_cast<int>(p.active.size()) == T)
+      active[id] = ActiveSlotList(p.active.data(), T);
   for (const auto& [k, by] : hl.gradients) {
     GapRow row;
     row.iteration = k;
     for (const auto& [id, g] : by) {
-      if (id < 0 || id >= agents || static_cast<int>(g.x.size()) != T ||
-          static_cast<int>(g.z.size()) != T) {
+      const auto slots = active.find(id);
+      if (id < 0 || id >= agents || slots == active.end() || g.x.size() != slots->second.size() ||
+          g.z.size() != slots->second.size()) {
         ++bad_shape;
         continue;
       }
       ++row.agents_heard;
-      for (int t = 0; t < T; ++t) {
-        x(id, t) = g.x[t];
-        z(id, t) = g.z[t];
+      for (size_t c = 0; c < slots->second.size(); ++c) {
+        x(id, slots->second[c]) = g.x[c];
+        z(id, slots->second[c]) = g.z[c];
       }
       f[id] = g.f;
     }

@@ -44,14 +44,15 @@ void to_json(nlohmann::json& j, const agent_problem_t& m) {
 }
 void to_json(nlohmann::json& j, const gradient_t& m) {
   j = {{"header", m.header},       {"slots", m.slots},
-       {"z", m.z},                 {"x", m.x},
-       {"f", m.f},                 {"spread_hi", m.spread_hi},
+       {"num_active", m.num_active}, {"z", m.z},
+       {"x", m.x},                 {"f", m.f},
+       {"num_spread", m.num_spread}, {"spread_hi", m.spread_hi},
        {"spread_lo", m.spread_lo}, {"finished", m.finished},
        {"criterion", m.criterion}, {"num_echoes", m.num_echoes},
        {"echo_owner", m.echo_owner}, {"echo_applied", m.echo_applied}};
 }
 void to_json(nlohmann::json& j, const flux_t& m) {
-  j = {{"header", m.header}, {"slots", m.slots},           {"num_edges", m.num_edges},
+  j = {{"header", m.header}, {"slots", m.slots}, {"num_active", m.num_active}, {"num_edges", m.num_edges},
        {"peer", m.peer},     {"cumulative", m.cumulative}, {"last", m.last}};
 }
 void to_json(nlohmann::json& j, const allocation_t& m) {

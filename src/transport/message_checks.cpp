@@ -89,13 +89,13 @@ bool ShapeOk(const pev::agent_problem_t& m) {
          Sized(m.target_value_per_kwh, m.num_targets);
 }
 bool ShapeOk(const pev::gradient_t& m) {
-  return Sized(m.z, m.slots) && Sized(m.x, m.slots) && Sized(m.spread_hi, m.slots) &&
-         Sized(m.spread_lo, m.slots) && Sized(m.echo_owner, m.num_echoes) &&
-         Sized(m.echo_applied, m.num_echoes, m.slots);
+  return m.num_active <= m.slots && Sized(m.z, m.num_active) && Sized(m.x, m.num_active) &&
+         Sized(m.spread_hi, m.num_spread) && Sized(m.spread_lo, m.num_spread) &&
+         Sized(m.echo_owner, m.num_echoes) && Sized(m.echo_applied, m.num_echoes, m.num_active);
 }
 bool ShapeOk(const pev::flux_t& m) {
-  return Sized(m.peer, m.num_edges) && Sized(m.cumulative, m.num_edges, m.slots) &&
-         Sized(m.last, m.num_edges, m.slots);
+  return m.num_active <= m.slots && Sized(m.peer, m.num_edges) &&
+         Sized(m.cumulative, m.num_edges, m.num_active) && Sized(m.last, m.num_edges, m.num_active);
 }
 bool ShapeOk(const pev::allocation_t& m) {
   return Sized(m.x, m.slots) && Sized(m.peer, m.num_edges) && Sized(m.owner, m.num_edges) &&

@@ -16,9 +16,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "transport/active_slots.hpp"
 #include "transport/codec.hpp"
 #include "transport/event_log.hpp"
 
+#include "pev/agent_problem_t.hpp"
 #include "pev/gradient_t.hpp"
 
 namespace pevsched::fleet_test {
@@ -75,16 +77,32 @@ inline nlohmann::json ReadJson(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-// Every gradient_t in the log, by (iteration, sender).
+// Every gradient_t in the log, by (iteration, sender), with x and z unpacked to full rows (on
+// the bus they are lean, the sender's active slots only): the slots and x0 come from each
+// sender's agent_problem_t, which the log holds before any gradient.
 inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::path& log) {
   std::map<std::pair<int, int>, pev::gradient_t> out;
+  std::map<int, pev::agent_problem_t> problems;
   LogReader reader(log.string());
   EXPECT_TRUE(reader.good()) << reader.error();
   LogRecord rec;
   while (reader.Next(&rec)) {
+    if (rec.channel == "PEV_PROBLEM") {
+      pev::agent_problem_t p;
+      if (Decode(rec.data.data(), rec.data.size(), &p)) problems[p.header.sender_id] = p;
+      continue;
+    }
     if (rec.channel != "PEV_GRADIENT") continue;
     pev::gradient_t g;
     if (!Decode(rec.data.data(), rec.data.size(), &g)) continue;
+    const auto p = problems.find(g.header.sender_id);
+    EXPECT_NE(p, problems.end()) << "gradient of sender " << g.header.sender_id << " before its problem";
+    if (p == problems.end()) continue;
+    const std::vector<int> slots = ActiveSlotList(p->second.active.data(), p->second.slots);
+    std::vector<double> x = p->second.x0, z(x.size(), 0.0);
+    EXPECT_TRUE(Scatter(g.x, slots, &x) && Scatter(g.z, slots, &z));
+    g.x = std::move(x);
+    g.z = std::move(z);
     out.emplace(std::make_pair(g.header.iteration, g.header.sender_id), g);
   }
   return out;

@@ -30,6 +30,7 @@ pev::gradient_t Forged(int64_t fleet, int64_t horizon, int sender, int iteration
   g.slots = 96;
   g.z.assign(96, 1e3);  // would yank any allocation that accepted it
   g.x.assign(96, 50.0);
+  g.num_active = g.num_spread = 96;  // the grid agent's: active in every slot
   g.spread_hi.assign(96, 0.0);
   g.spread_lo.assign(96, 0.0);
   g.f = 0.0;

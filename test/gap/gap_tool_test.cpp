@@ -195,8 +195,11 @@ TEST_F(GapTool, TruncatedLogYieldsRowsUpToTheCut) {
   const auto rows = ReadCsv(dir_ / "gap_cut" / "gap.csv");
   ASSERT_FALSE(rows.empty());
   EXPECT_LT(rows.size(), full.size());
-  // Every iteration before the last one read was heard in full and matches the intact log.
-  for (size_t i = 0; i + 1 < rows.size(); ++i) EXPECT_EQ(Own(rows[i]), Own(full[i])) << "row " << i;
+  // Every iteration but the last two read was heard in full and matches the intact log. (Two:
+  // the recorder hears each agent's group on its own socket, so the log may hold a station's
+  // gradient(k + 1) before the grid's gradient(k).)
+  ASSERT_GT(rows.size(), 2u);
+  for (size_t i = 0; i + 2 < rows.size(); ++i) EXPECT_EQ(Own(rows[i]), Own(full[i])) << "row " << i;
   EXPECT_TRUE(ReadJson(dir_ / "gap_cut" / "summary.json")["log_damaged"].get<bool>());
 }
 

@@ -135,6 +135,7 @@ TEST(PevLogger, RotatesIntoCompleteLogs) {
   constexpr int kN = 400;
   pev::gradient_t m = MakeGradient();
   m.slots = 96;  // about 3 KB, so 0.05 MB holds ~17 messages
+  m.num_active = m.num_spread = 96;
   m.z = m.x = m.spread_hi = m.spread_lo = std::vector<double>(96, 1.0);
   m.num_echoes = 0;
   m.echo_owner.clear();

@@ -64,6 +64,8 @@ pev::gradient_t Gradient(int station, int iteration, int64_t horizon) {
   g.header.iteration = iteration;
   g.header.seq = iteration;
   g.slots = 3;
+  g.num_active = 3;
+  g.num_spread = 3;
   g.z = {0.1, 0.2, 0.3};
   g.x = {1, 2, 3};
   g.f = 4.5;
@@ -215,7 +217,7 @@ TEST_F(SpyTest, DecodePrintsEveryFieldAsJsonLines) {
   const auto& first = lines[0];
   EXPECT_EQ(first["type"], "gradient_t");
   EXPECT_EQ(first["timestamp_us"], kT0);
-  for (const char* f : {"header", "slots", "z", "x", "f", "spread_hi", "spread_lo", "finished",
+  for (const char* f : {"header", "slots", "num_active", "z", "x", "f", "num_spread", "spread_hi", "spread_lo", "finished",
                         "criterion", "num_echoes", "echo_owner", "echo_applied"})
     EXPECT_TRUE(first["msg"].contains(f)) << f;
   for (const char* f : {"fleet_id", "horizon_id", "sender_id", "iteration", "seq"})

@@ -157,6 +157,7 @@ TEST(Codec, MemqRoundTripOfEveryMessageType) {
 TEST(Codec, EmptyArraysRoundTrip) {
   pev::gradient_t m = MakeGradient();
   m.slots = 0;
+  m.num_active = m.num_spread = 0;
   m.z = m.x = m.spread_hi = m.spread_lo = {};
   m.num_echoes = 0;
   m.echo_owner = {};
@@ -197,15 +198,15 @@ TEST(Codec, DecodeOfBadBytesReturnsFalse) {
   // Another type's bytes.
   const Bytes flux = Encode(MakeFlux());
   EXPECT_FALSE(Decode(flux.data(), flux.size(), &out));
-  // A negative length field (slots sits right after fingerprint and header: byte 40).
+  // A negative length field (num_active follows fingerprint, header and slots: byte 44).
   Bytes negative = good;
-  for (int i = 0; i < 4; ++i) negative[40 + i] = 0xff;
+  for (int i = 0; i < 4; ++i) negative[44 + i] = 0xff;
   EXPECT_FALSE(Decode(negative.data(), negative.size(), &out));
   // A zero-length string (LCM strings carry their NUL, so 0 is malformed).
   pev::gradient_t g = MakeGradient();
   const size_t criterion_len_at = good.size() - g.criterion.size() - 1 - 4 - 4 -
                                   4 * g.echo_owner.size() -
-                                  8 * static_cast<size_t>(g.num_echoes * g.slots);
+                                  8 * static_cast<size_t>(g.num_echoes * g.num_active);
   Bytes empty_string = good;
   for (int i = 0; i < 4; ++i) empty_string[criterion_len_at + i] = 0;
   EXPECT_FALSE(Decode(empty_string.data(), empty_string.size(), &out));
@@ -220,7 +221,7 @@ TEST(Codec, HugeLengthFieldsAreRejectedBeforeDecoding) {
   pev::gradient_t out{};
   for (uint32_t len : {0x7fffffffu, 0x10000000u, 0x01000000u, 4097u}) {
     Bytes b = good;
-    for (int i = 0; i < 4; ++i) b[40 + i] = static_cast<uint8_t>(len >> (24 - 8 * i));
+    for (int i = 0; i < 4; ++i) b[44 + i] = static_cast<uint8_t>(len >> (24 - 8 * i));
     EXPECT_FALSE(LayoutPlausible("gradient_t", b.data(), b.size())) << len;
     EXPECT_FALSE(Decode(b.data(), b.size(), &out)) << len;
   }
@@ -232,8 +233,8 @@ TEST(Codec, HugeLengthFieldsAreRejectedBeforeDecoding) {
   f.cumulative = f.last = {};
   Bytes flux = Encode(f);
   EXPECT_TRUE(LayoutPlausible("flux_t", flux.data(), flux.size()));
-  for (int i = 0; i < 4; ++i) flux[44 + i] = i == 0 ? 0x7f : 0xff;  // num_edges
-  for (int i = 0; i < 4; ++i) flux[40 + i] = 0;                     // slots
+  for (int i = 0; i < 4; ++i) flux[48 + i] = i == 0 ? 0x7f : 0xff;  // num_edges
+  for (int i = 0; i < 4; ++i) flux[44 + i] = 0;                     // num_active
   EXPECT_FALSE(Decode(flux.data(), flux.size(), &f));
   EXPECT_TRUE(LayoutPlausible("unknown_t", nullptr, 0));
 }

@@ -77,6 +77,8 @@ inline pev::gradient_t MakeGradient(int32_t sender = 1, int32_t iteration = 9, i
   pev::gradient_t m{};
   m.header = Header(sender, iteration, seq);
   m.slots = 3;
+  m.num_active = 3;
+  m.num_spread = 3;
   m.z = Ramp(3, -0.5);
   m.x = Ramp(3, 7.0);
   m.f = 12.75;
@@ -94,6 +96,7 @@ inline pev::flux_t MakeFlux() {
   pev::flux_t m{};
   m.header = Header(3, 10, 18);
   m.slots = 2;
+  m.num_active = 2;
   m.num_edges = 3;
   m.peer = {0, 4, 9};
   m.cumulative = Grid(3, 2, 1.5);

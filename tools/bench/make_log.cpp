@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   constexpr int kSlots = 96, kStations = 40;
   pev::gradient_t g{};
   g.slots = kSlots;
+  g.num_active = g.num_spread = kSlots;
   g.z.assign(kSlots, 0.5);
   g.x.assign(kSlots, 1.5);
   g.spread_hi.assign(kSlots, 1.0);
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   g.criterion = "none";
   pev::flux_t fl{};
   fl.slots = kSlots;
+  fl.num_active = kSlots;
   fl.num_edges = 2;
   fl.peer = {1, 2};
   fl.cumulative.assign(2, std::vector<double>(kSlots, 0.25));

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   m.header.fleet_id = 1;
   m.header.sender_id = sender;
   m.slots = slots;
+  m.num_active = m.num_spread = slots;
   m.z.assign(static_cast<size_t>(slots), 0.5);
   m.x.assign(static_cast<size_t>(slots), 1.5);
   m.spread_hi.assign(static_cast<size_t>(slots), 2.5);

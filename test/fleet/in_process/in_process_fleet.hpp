@@ -28,6 +28,7 @@
 #include "fleet/grid_session.hpp"
 #include "fleet/station_session.hpp"
 #include "transport/codec.hpp"
+#include "transport/active_slots.hpp"
 #include "transport/in_process_bus.hpp"
 
 #include "pev/gradient_t.hpp"
@@ -149,7 +150,18 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
     recorder_bus = hub.Connect();
     recorder_bus->Subscribe("^" + fp.channels.gradient + "$", [&](const ReceivedMessage& m) {
       pev::gradient_t g;
-      if (Decode(m, &g)) run.gradients.emplace(std::make_pair(g.header.iteration, g.header.sender_id), g);
+      if (!Decode(m, &g)) return;
+      // Lean on the bus (the sender's active slots only): unpack x and z to full rows, x off
+      // the active slots being x0, as every receiver's inbox does.
+      const FleetHorizon& h = fp.horizon;
+      const int id = g.header.sender_id;
+      if (id < 0 || id > h.stations) return;
+      const std::vector<int> slots = ActiveSlotList(h.problem.ActiveRow(id), h.problem.slots);
+      std::vector<double> x(h.x0.row(id).data(), h.x0.row(id).data() + h.problem.slots), z(h.problem.slots, 0.0);
+      if (!Scatter(g.x, slots, &x) || !Scatter(g.z, slots, &z)) return;
+      g.x = std::move(x);
+      g.z = std::move(z);
+      run.gradients.emplace(std::make_pair(g.header.iteration, id), g);
     });
     helpers.emplace_back([&] {
       while (!stop) recorder_bus->Handle(20);
