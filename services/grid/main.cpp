@@ -26,8 +26,17 @@ int main(int argc, char** argv) {
     FleetProcess fp = LoadService(args);
     const FleetHorizon& h = fp.horizon;
     if (describe) {
+      // Datagrams per iteration as tools/run_horizon.sh runs it: the agents, pev-benchmark and
+      // one recorder (which joins every group).
+      const DeliveryCount d = CountDeliveries(h.graph, 2, 1);
       std::cout << nlohmann::json{{"stations", h.stations}, {"slots", h.problem.slots},
-                                  {"horizon", h.horizon_id}, {"lcm_url", fp.lcm_url}}.dump() << "\n";
+                                  {"horizon", h.horizon_id}, {"lcm_url", fp.lcm_url},
+                                  {"edges", h.graph.edges.size()},
+                                  {"datagrams_per_iteration", {{"minimum", d.minimum},
+                                                               {"with_groups", d.with_groups},
+                                                               {"without_groups", d.without_groups}}}}
+                       .dump()
+                << "\n";
       return ExitWith(ServiceExit::kOk);
     }
     AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, h.stations, fp.channels);
