@@ -292,7 +292,14 @@ TEST(FleetInProcess, ForeignTrafficIsDroppedCountedAndMovesNothing) {
   const FleetRun clean = RunFleet(fp, dir / "clean", dir / "clean_state");
   ExpectAllOk(clean);
 
+  // Each well-formed but for the one thing it is to be caught by: lean, as the sender's own
+  // would be (its active slots; an unknown sender gets every slot).
   auto forged = [&](int64_t fleet, int64_t horizon, int sender, int iteration) {
+    int active = T;
+    if (sender >= 0 && sender <= h.stations) {
+      active = 0;
+      for (int t = 0; t < T; ++t) active += h.problem.IsActive(sender, t) ? 1 : 0;
+    }
     pev::gradient_t g{};
     g.header.fleet_id = fleet;
     g.header.horizon_id = horizon;
@@ -300,11 +307,11 @@ TEST(FleetInProcess, ForeignTrafficIsDroppedCountedAndMovesNothing) {
     g.header.iteration = iteration;
     g.header.seq = 0;
     g.slots = T;
-    g.z.assign(T, 1e3);  // would yank any allocation that accepted it
-    g.x.assign(T, 50.0);
-    g.num_active = g.num_spread = T;
-    g.spread_hi.assign(T, 0.0);
-    g.spread_lo.assign(T, 0.0);
+    g.num_active = g.num_spread = active;
+    g.z.assign(active, 1e3);  // would yank any allocation that accepted it
+    g.x.assign(active, 50.0);
+    g.spread_hi.assign(active, 0.0);
+    g.spread_lo.assign(active, 0.0);
     g.f = 0.0;
     g.finished = 0;
     g.num_echoes = 0;
@@ -334,7 +341,8 @@ TEST(FleetInProcess, ForeignTrafficIsDroppedCountedAndMovesNothing) {
       raw(bus, ch.gradient, forged(h.fleet_id, h.horizon_id, 999, k));    // unknown sender
       if (k >= 10) raw(bus, ch.gradient, forged(h.fleet_id, h.horizon_id, 3, 1));  // stale
       pev::gradient_t nan = forged(h.fleet_id, h.horizon_id, 7, k + 1);
-      nan.z[10] = std::nan("");
+      nan.f = std::nan("");  // in f: carried whatever station 7's active slots
+      for (double& z : nan.z) z = std::nan("");
       raw(bus, ch.gradient, nan);  // non-finite
       std::vector<uint8_t> junk(200 + rng() % 3000);
       for (auto& b : junk) b = static_cast<uint8_t>(rng());
