@@ -59,47 +59,50 @@ DeliveryCount CountDeliveries(const Graph& graph, int processes, int recorders) 
   return c;
 }
 
-AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& graph, int self,
-                      const FleetChannels& channels, const LcmBusOptions& options) {
+namespace {
+
+// The whole fleet on one LCM URL (groups off, or not udpm).
+AgentBus OneBus(const std::string& url, const LcmBusOptions& options) {
   AgentBus out;
-  const std::optional<FleetGroups> groups =
-      agent_groups ? FleetGroups::For(url, graph.nodes) : std::nullopt;
-  if (!groups) {
-    auto bus = std::make_unique<LcmBus>(url, options);
-    out.good = bus->good();
-    out.bus = std::move(bus);
-    return out;
-  }
-  auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
-  bus->Route(channels.gradient, groups->GradientUrl(self));
-  bus->Route(channels.flux, groups->FluxUrl(self));
-  const AgentGroupSet set = GroupsOf(graph, self);
-  for (int a : set.gradient_from) bus->Join(groups->GradientUrl(a));
-  for (int a : set.flux_from) bus->Join(groups->FluxUrl(a));
+  auto bus = std::make_unique<LcmBus>(url, options);
+  out.good = bus->good();
+  out.bus = std::move(bus);
+  return out;
+}
+
+AgentBus Opened(std::unique_ptr<LcmGroupBus> bus) {
+  AgentBus out;
   out.good = bus->good();
   out.groups_joined = bus->groups_joined();
   out.bus = std::move(bus);
   return out;
 }
 
+}  // namespace
+
+AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& graph, int self,
+                      const FleetChannels& channels, const LcmBusOptions& options) {
+  const std::optional<FleetGroups> groups =
+      agent_groups ? FleetGroups::For(url, graph.nodes) : std::nullopt;
+  if (!groups) return OneBus(url, options);
+  auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
+  bus->Route(channels.gradient, groups->GradientUrl(self));
+  bus->Route(channels.flux, groups->FluxUrl(self));
+  const AgentGroupSet set = GroupsOf(graph, self);
+  for (int a : set.gradient_from) bus->Join(groups->GradientUrl(a));
+  for (int a : set.flux_from) bus->Join(groups->FluxUrl(a));
+  return Opened(std::move(bus));
+}
+
 AgentBus OpenRecorderBus(const std::string& url, int agents, const LcmBusOptions& options) {
-  AgentBus out;
   const std::optional<FleetGroups> groups = agents > 0 ? FleetGroups::For(url, agents) : std::nullopt;
-  if (!groups) {
-    auto bus = std::make_unique<LcmBus>(url, options);
-    out.good = bus->good();
-    out.bus = std::move(bus);
-    return out;
-  }
+  if (!groups) return OneBus(url, options);
   auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
   for (int a = 0; a < agents; ++a) {
     bus->Join(groups->GradientUrl(a));
     bus->Join(groups->FluxUrl(a));
   }
-  out.good = bus->good();
-  out.groups_joined = bus->groups_joined();
-  out.bus = std::move(bus);
-  return out;
+  return Opened(std::move(bus));
 }
 
 }  // namespace pevsched
