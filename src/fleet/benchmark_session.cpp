@@ -12,12 +12,10 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
   const FleetHorizon& h = fp.horizon;
   const int n = h.stations, T = h.problem.slots;
   BenchmarkReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, kBenchmarkSender, n + 1, T, &h};
+  const InboxIdentity id = InboxFor(h, kBenchmarkSender);
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
-    report.exit = code;
-    report.drops = inbox.drops();
-    report.received = inbox.received();
+    report.Close(code, inbox);
     return report;
   };
   // Launchers wait for this line: problems published before we subscribed would be missed.

@@ -17,13 +17,7 @@ struct BenchmarkSessionOptions {
   std::string out_dir;  // benchmark.json; empty: not written
 };
 
-struct BenchmarkReport {
-  ServiceExit exit = ServiceExit::kFailure;
-  // The service's fields of OUT/benchmark.json (empty unless it solved); the file adds
-  // messages_received and messages_dropped, which are `received` and `drops`.
-  nlohmann::json stats = nlohmann::json::object();
-  DropCounters drops;
-  int64_t received = 0;
+struct BenchmarkReport : SessionReport {
   bool solved = false;  // Ipopt ran (see stats.status for how it ended)
   double f_star = 0.0;
   AgentMatrix x_star;   // n + 1 rows, T columns

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "fleet/fleet_channels.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/negotiation_options.hpp"
@@ -45,6 +47,26 @@ struct FleetProcess {
 FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::vector<std::string>& overrides, int64_t k,
                               const std::string& state_dir);
+
+// Sender `self`'s inbox identity for horizon h (the benchmark is kBenchmarkSender).
+inline InboxIdentity InboxFor(const FleetHorizon& h, int self) {
+  return InboxIdentity{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots, &h};
+}
+
+// What every session reports: its exit code, the fields of its stats file (which adds
+// messages_received and messages_dropped: `received` and `drops`) and its inbox's counts.
+struct SessionReport {
+  ServiceExit exit = ServiceExit::kFailure;
+  nlohmann::json stats = nlohmann::json::object();
+  DropCounters drops;
+  int64_t received = 0;
+
+  void Close(ServiceExit code, const FleetInbox& inbox) {
+    exit = code;
+    drops = inbox.drops();
+    received = inbox.received();
+  }
+};
 
 pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq);
 

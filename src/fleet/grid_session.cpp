@@ -59,12 +59,10 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   const FleetHorizon& h = fp.horizon;
   const int n = h.stations, self = n, T = h.problem.slots;
   GridReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, self, n + 1, T, &h};
+  const InboxIdentity id = InboxFor(h, self);
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
-    report.exit = code;
-    report.drops = inbox.drops();
-    report.received = inbox.received();
+    report.Close(code, inbox);
     return report;
   };
   int64_t seq_horizon = 0, seq_problem = 0, seq_plan = 0;

@@ -22,13 +22,7 @@ struct GridSessionOptions {
   int benchmark_wait_ms = 30000;    // wait this long for pev-benchmark's optimum
 };
 
-struct GridReport {
-  ServiceExit exit = ServiceExit::kFailure;
-  // The service's fields of OUT/grid.json; the file adds messages_received and
-  // messages_dropped, which are `received` and `drops`.
-  nlohmann::json stats = nlohmann::json::object();
-  DropCounters drops;
-  int64_t received = 0;
+struct GridReport : SessionReport {
   bool negotiated = false;   // false: the horizon never started (exit kNoHorizon)
   NegotiationResult negotiation;  // the grid agent's own result
   PlanResult plan;                // what was published (and committed if plan.committed)

@@ -15,12 +15,10 @@ StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationS
   const FleetHorizon& h = fp.horizon;
   const int self = options.station;
   StationReport report;
-  const InboxIdentity id{h.fleet_id, h.horizon_id, self, h.stations + 1, h.problem.slots, &h};
+  const InboxIdentity id = InboxFor(h, self);
   FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
   auto finish = [&](ServiceExit code) {
-    report.exit = code;
-    report.drops = inbox.drops();
-    report.received = inbox.received();
+    report.Close(code, inbox);
     return report;
   };
   pev::agent_problem_t problem = AgentProblemMessage(h.problem, h.x0, self);

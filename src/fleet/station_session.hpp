@@ -20,13 +20,7 @@ struct StationSessionOptions {
   std::string state_dir = "state";   // station_<i>.json, the MPC state
 };
 
-struct StationReport {
-  ServiceExit exit = ServiceExit::kFailure;
-  // The service's fields of OUT/station_<i>.json (empty unless it negotiated); the file adds
-  // messages_received and messages_dropped, which are `received` and `drops`.
-  nlohmann::json stats = nlohmann::json::object();
-  DropCounters drops;
-  int64_t received = 0;
+struct StationReport : SessionReport {
   bool negotiated = false;        // false: it never took part (kNoHorizon, kBadInput)
   NegotiationResult negotiation;  // its own result, as published in its allocation
 };

@@ -1,5 +1,7 @@
 #include "sim/experiment.hpp"
 
+#include "core/problem/optimality_gap.hpp"
+
 #include <chrono>
 #include <cmath>
 
@@ -17,20 +19,18 @@ RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const Edge
   RunResult run;
   run.spec = config.runs[index];
   const double f_star = ex.optimum.f_star;
-  const double scale = std::max(std::fabs(f_star), 1e-300);
   const bool keep_states = ex.problem.agents() <= config.output.states_max_agents;
   const std::vector<double> levels = ResidualLevels();
 
   auto observe = [&](const IterationView& v) {
     const double cost = TotalCost(ex.problem, v.x);
-    const double gap = std::fabs(cost - f_star);
     for (double level : levels)
-      if (gap <= level * scale && !run.iterations_to_residual.count(level)) {
+      if (WithinRelativeGap(cost, f_star, level) && !run.iterations_to_residual.count(level)) {
         run.iterations_to_residual[level] = v.iteration;
         run.time_to_residual[level] = v.time;
       }
     if (v.iteration % config.output.record_every != 0) return;
-    run.trajectory.push_back({v.iteration, v.time, cost, cost - f_star, (cost - f_star) / scale,
+    run.trajectory.push_back({v.iteration, v.time, cost, cost - f_star, RelativeGap(cost, f_star),
                               BalanceErrorRel(ex.problem, v.x), GradientSpread(ex.problem, v.z)});
     if (keep_states) {
       std::vector<double> s(ex.problem.agents());
@@ -46,7 +46,7 @@ RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const Edge
   const auto start = std::chrono::steady_clock::now();
   run.summary = solver.Solve(x0, observe);
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.final_relative_residual = (run.summary.cost - f_star) / scale;
+  run.final_relative_residual = RelativeGap(run.summary.cost, f_star);
   run.x_gap_inf = (run.summary.x - ex.optimum.x_star).cwiseAbs().maxCoeff();
   return run;
 }

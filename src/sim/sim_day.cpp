@@ -1,5 +1,7 @@
 #include "sim/sim_day.hpp"
 
+#include "core/problem/optimality_gap.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -44,9 +46,8 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
     const CentralisedSolution opt = SolveCentralised(h.problem, IpoptOptions{.tolerance = c.ipopt_tolerance});
     if (opt.ok()) {
       row.f_star = opt.f_star;
-      const double scale = std::max(std::fabs(opt.f_star), 1e-12);
-      row.relative_gap = (row.f_final - opt.f_star) / scale;
-      row.negotiated_relative_gap = (summary.cost - opt.f_star) / scale;
+      row.relative_gap = RelativeGap(row.f_final, opt.f_star);
+      row.negotiated_relative_gap = RelativeGap(summary.cost, opt.f_star);
     }
     for (int i = 0; i < n; ++i) {
       StationState station = LoadStationState(state_dir, i);

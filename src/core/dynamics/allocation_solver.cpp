@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/dynamics/resolved_step.hpp"
+#include "core/problem/optimality_gap.hpp"
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/edge_kernel.hpp"
 #include "core/dynamics/psi.hpp"
@@ -55,7 +56,7 @@ bool AllFinite(const AgentMatrix& x) { return x.allFinite(); }
 }  // namespace
 
 double EpsilonBound(const Problem& problem, const Graph& graph, double dt) {
-  return dt / (2.0 * problem.a.minCoeff()) * graph.MaxWeightedDegree();
+  return EpsilonBound(dt, problem.a.minCoeff(), graph.MaxWeightedDegree());
 }
 
 std::string AllocationSummary::BriefReport() const {
