@@ -28,7 +28,12 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
       if (a->present[i] && !inbox.Problem(i)) return false;
     return inbox.Problem(n) != nullptr;
   };
-  if (!HandleUntil(bus, fp.negotiation.startup_timeout_ms, ready)) {
+  // The benchmark starts first (launchers wait for the line above), so its clock starts when the
+  // grid's first announcement arrives: a large fleet takes longer than the start-up timeout to
+  // launch, and the grid itself waits that long for the stations from its own start.
+  const bool announced = HandleUntil(bus, 3 * fp.negotiation.startup_timeout_ms,
+                                     [&] { return inbox.LatestHorizon().has_value(); });
+  if (!announced || !HandleUntil(bus, 2 * fp.negotiation.startup_timeout_ms, ready)) {
     std::cerr << "pev-benchmark: horizon " << h.horizon_id << " never started\n";
     return finish(ServiceExit::kNoHorizon);
   }

@@ -8,7 +8,7 @@ namespace pevsched {
 
 std::optional<FleetGroups> FleetGroups::For(const std::string& url, int agents) {
   const std::optional<UdpmUrl> base = ParseUdpmUrl(url);
-  if (!base || agents <= 0 || base->port + 2 * agents > 65535) return std::nullopt;
+  if (!base || agents <= 0 || base->port + 1 + 2 * agents > 65535) return std::nullopt;
   FleetGroups g;
   g.base_ = *base;
   g.agents_ = agents;
@@ -18,12 +18,10 @@ std::optional<FleetGroups> FleetGroups::For(const std::string& url, int agents) 
 AgentGroupSet GroupsOf(const Graph& graph, int self) {
   AgentGroupSet set;
   const int grid = graph.nodes - 1;
-  if (self == grid)
-    for (int i = 0; i < grid; ++i) set.gradient_from.push_back(i);
+  if (self == grid) return set;  // the collector group brings it everything
   for (const Edge& e : graph.edges) {
     if (e.i != self && e.j != self) continue;
-    const int peer = e.i == self ? e.j : e.i;
-    if (self != grid) set.gradient_from.push_back(peer);
+    set.gradient_from.push_back(e.i == self ? e.j : e.i);
     if (e.j == self) set.flux_from.push_back(e.i);  // the lower endpoint owns the edge
   }
   for (std::vector<int>* v : {&set.gradient_from, &set.flux_from}) {
@@ -34,7 +32,7 @@ AgentGroupSet GroupsOf(const Graph& graph, int self) {
 }
 
 DeliveryCount CountDeliveries(const Graph& graph, int processes, int recorders) {
-  const int agents = graph.nodes;
+  const int agents = graph.nodes, grid = agents - 1;
   std::vector<int64_t> gradient_joiners(agents, 0), flux_joiners(agents, 0);
   std::vector<char> owns(agents, 0);
   for (int a = 0; a < agents; ++a) {
@@ -47,10 +45,13 @@ DeliveryCount CountDeliveries(const Graph& graph, int processes, int recorders) 
   c.minimum = 2 * static_cast<int64_t>(graph.edges.size());
   int64_t messages = 0;
   for (int a = 0; a < agents; ++a) {
-    c.with_groups += gradient_joiners[a] + recorders;
+    // A station's messages reach its group's joiners and, on the collector, the grid agent and
+    // the recorders; the grid's gradient reaches its group: the stations and the recorders.
+    const int64_t collector = a == grid ? recorders : 1 + recorders;
+    c.with_groups += gradient_joiners[a] + collector;
     ++messages;
     if (owns[a]) {
-      c.with_groups += flux_joiners[a] + recorders;
+      c.with_groups += flux_joiners[a] + collector;
       ++messages;
     }
   }
@@ -86,8 +87,15 @@ AgentBus OpenAgentBus(const std::string& url, bool agent_groups, const Graph& gr
       agent_groups ? FleetGroups::For(url, graph.nodes) : std::nullopt;
   if (!groups) return OneBus(url, options);
   auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
+  const bool grid = self == graph.nodes - 1;
   bus->Route(channels.gradient, groups->GradientUrl(self));
   bus->Route(channels.flux, groups->FluxUrl(self));
+  if (grid) {
+    bus->Join(groups->CollectorUrl());
+  } else {
+    bus->Route(channels.gradient, groups->CollectorUrl());
+    bus->Route(channels.flux, groups->CollectorUrl());
+  }
   const AgentGroupSet set = GroupsOf(graph, self);
   for (int a : set.gradient_from) bus->Join(groups->GradientUrl(a));
   for (int a : set.flux_from) bus->Join(groups->FluxUrl(a));
@@ -98,10 +106,8 @@ AgentBus OpenRecorderBus(const std::string& url, int agents, const LcmBusOptions
   const std::optional<FleetGroups> groups = agents > 0 ? FleetGroups::For(url, agents) : std::nullopt;
   if (!groups) return OneBus(url, options);
   auto bus = std::make_unique<LcmGroupBus>(groups->HomeUrl(), options);
-  for (int a = 0; a < agents; ++a) {
-    bus->Join(groups->GradientUrl(a));
-    bus->Join(groups->FluxUrl(a));
-  }
+  bus->Join(groups->CollectorUrl());
+  bus->Join(groups->GradientUrl(agents - 1));  // the grid agent's, which is not on the collector
   return Opened(std::move(bus));
 }
 

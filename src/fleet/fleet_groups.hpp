@@ -1,10 +1,14 @@
 #pragma once
 // Who hears what (README "Fleet": "One multicast group per agent"). On a udpm fleet URL with
 // port P and A = n + 1 agents, agent a publishes its gradients on port P + 1 + a and its fluxes
-// on port P + 1 + A + a, at the URL's address and options; everything else stays on P. An agent
-// joins the gradient groups of its neighbours (the grid joins every station's) and the flux
-// groups of the owners of its edges, so no process receives a datagram it would discard.
-// Recorders join them all. Any other URL (memq://) carries the whole fleet on one bus.
+// on port P + 1 + A + a, at the URL's address and options; every other channel stays on P. A
+// station joins the gradient groups of its neighbours (the grid agent among them) and the flux
+// groups of the owners of its edges, so no process receives a datagram it would discard. The
+// grid agent and the recorders hear everything, so each station also sends its gradients and
+// fluxes to one collector group on port P + 1 + 2A, which only they join: a process joined to
+// hundreds of groups would exceed LCM's select() limit of 1024 descriptors (FD_SETSIZE).
+// Recorders also join the grid agent's gradient group. Any other URL (memq://) carries the
+// whole fleet on one bus.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -29,6 +33,8 @@ class FleetGroups {
   std::string FluxUrl(int agent) const {
     return base_.WithPort(base_.port + 1 + agents_ + agent).ToString();
   }
+  // Every station's gradients and fluxes, for the grid agent and the recorders.
+  std::string CollectorUrl() const { return base_.WithPort(base_.port + 1 + 2 * agents_).ToString(); }
   int agents() const { return agents_; }
 
  private:
@@ -36,8 +42,9 @@ class FleetGroups {
   int agents_ = 0;
 };
 
-// The groups agent `self` must join: gradients of its neighbours in `graph` (the grid agent,
-// the last node, hears every station), fluxes of the owners (lower endpoints) of its edges.
+// The per-agent groups station `self` must join: gradients of its neighbours in `graph`,
+// fluxes of the owners (lower endpoints) of its edges. The grid agent (the last node) joins
+// none: it hears every station on the collector group.
 struct AgentGroupSet {
   std::vector<int> gradient_from, flux_from;
 };

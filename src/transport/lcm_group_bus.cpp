@@ -31,12 +31,17 @@ void LcmGroupBus::Join(const std::string& url) {
 }
 
 void LcmGroupBus::Route(const std::string& channel, const std::string& url) {
-  routes_[channel] = Open(url);
+  LcmBus* bus = Open(url);
+  std::vector<LcmBus*>& route = routes_[channel];
+  if (std::find(route.begin(), route.end(), bus) == route.end()) route.push_back(bus);
 }
 
 bool LcmGroupBus::Publish(const std::string& channel, const void* data, size_t size) {
   const auto route = routes_.find(channel);
-  return (route == routes_.end() ? home_ : route->second)->Publish(channel, data, size);
+  if (route == routes_.end()) return home_->Publish(channel, data, size);
+  bool ok = true;
+  for (LcmBus* bus : route->second) ok = bus->Publish(channel, data, size) && ok;
+  return ok;
 }
 
 void LcmGroupBus::Subscribe(const std::string& channel_regex, MessageHandler handler) {

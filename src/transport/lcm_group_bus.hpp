@@ -22,7 +22,8 @@ class LcmGroupBus final : public Bus {
   // Receive from `url` too; every subscription, earlier or later, applies to every joined group.
   // Joining the same URL twice is a no-op.
   void Join(const std::string& url);
-  // Publish `channel` (an exact name) on `url`, which need not be joined.
+  // Publish `channel` (an exact name) on `url`, which need not be joined; routing a channel to
+  // several URLs publishes it on each (the first route replaces the home group).
   void Route(const std::string& channel, const std::string& url);
   int groups_joined() const { return static_cast<int>(joined_.size()); }
 
@@ -38,7 +39,7 @@ class LcmGroupBus final : public Bus {
   bool good_ = true;
   std::map<std::string, std::unique_ptr<LcmBus>> buses_;  // by URL
   std::vector<LcmBus*> joined_;
-  std::map<std::string, LcmBus*> routes_;  // channel -> bus
+  std::map<std::string, std::vector<LcmBus*>> routes_;  // channel -> buses
   LcmBus* home_ = nullptr;
   std::vector<std::pair<std::string, MessageHandler>> subscriptions_;
 };

@@ -34,6 +34,9 @@ TEST(FleetGroups, PortsFollowTheLayoutAndMustFit) {
   EXPECT_EQ(g->GradientUrl(4), "udpm://239.255.76.67:7672?ttl=0");
   EXPECT_EQ(g->FluxUrl(0), "udpm://239.255.76.67:7673?ttl=0");
   EXPECT_EQ(g->FluxUrl(4), "udpm://239.255.76.67:7677?ttl=0");
+  EXPECT_EQ(g->CollectorUrl(), "udpm://239.255.76.67:7678?ttl=0");
+  EXPECT_TRUE(FleetGroups::For("udpm://239.255.76.67:65524?ttl=0", 5).has_value());   // 65524 + 11
+  EXPECT_FALSE(FleetGroups::For("udpm://239.255.76.67:65525?ttl=0", 5).has_value());
   EXPECT_FALSE(FleetGroups::For("udpm://239.255.76.67:65500?ttl=0", 100).has_value());
   EXPECT_FALSE(FleetGroups::For("memq://", 5).has_value());
 }
@@ -51,13 +54,15 @@ TEST(FleetGroups, EachAgentJoinsItsNeighboursGradientsAndItsOwnersFluxes) {
   EXPECT_EQ(s1.flux_from, (std::vector<int>{0}));
   EXPECT_EQ(s2.gradient_from, (std::vector<int>{1, 3}));
   EXPECT_EQ(s2.flux_from, (std::vector<int>{1}));
-  EXPECT_EQ(grid.gradient_from, (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(grid.flux_from, (std::vector<int>{0, 1, 2}));
+  // The grid agent joins no per-agent group: the collector brings it every station's messages.
+  EXPECT_TRUE(grid.gradient_from.empty());
+  EXPECT_TRUE(grid.flux_from.empty());
 }
 
-// The same graph: 4 gradients and 3 fluxes (agents 0, 1, 2 own edges) per iteration. Gradients
-// reach 2 + 3 + 2 + 3 = 10 agents (= 2|E|, the minimum, since the hub makes the grid everyone's
-// neighbour), fluxes 2 + 2 + 1; one recorder hears all 7.
+// The same graph: 4 gradients and 3 fluxes (agents 0, 1, 2 own edges) per iteration. On their
+// groups the stations' gradients reach 1 + 2 + 1 stations and the grid's 3; on the collector each
+// station's reaches the grid and the recorder (3 × 2), and the recorder hears the grid's (1):
+// 14. Fluxes: 1 + 1 + 0 stations on the groups, 3 × 2 on the collector: 8.
 TEST(FleetGroups, DeliveriesPerIterationAgainstTheMinimum) {
   Graph g;
   g.nodes = 3;
@@ -65,7 +70,7 @@ TEST(FleetGroups, DeliveriesPerIterationAgainstTheMinimum) {
   AddHub(&g, 1.0);
   const DeliveryCount c = CountDeliveries(g, 2, 1);
   EXPECT_EQ(c.minimum, 10);
-  EXPECT_EQ(c.with_groups, 10 + 5 + 7);
+  EXPECT_EQ(c.with_groups, 14 + 8);
   EXPECT_EQ(c.without_groups, 7 * (4 + 2));
 }
 
@@ -76,6 +81,8 @@ TEST(LcmGroupBus, DeliversOnlyJoinedGroupsAndNeverTheSendersOwnRoute) {
   LcmGroupBus sender(home), hears_a(home), hears_b(home);
   sender.Route("ON_A", a);
   sender.Route("ON_B", b);
+  sender.Route("ON_BOTH", a);
+  sender.Route("ON_BOTH", b);  // a second route adds a group
   hears_a.Join(a);
   hears_b.Join(b);
   ASSERT_TRUE(sender.good() && hears_a.good() && hears_b.good())
@@ -91,15 +98,16 @@ TEST(LcmGroupBus, DeliversOnlyJoinedGroupsAndNeverTheSendersOwnRoute) {
   ASSERT_TRUE(sender.Publish("ON_A", payload, sizeof payload));
   ASSERT_TRUE(sender.Publish("ON_B", payload, sizeof payload));
   ASSERT_TRUE(sender.Publish("HOME", payload, sizeof payload));
+  ASSERT_TRUE(sender.Publish("ON_BOTH", payload, sizeof payload));
   // Loopback delivery is immediate; drain for a while so a late datagram would be seen.
   for (int i = 0; i < 20; ++i) {
     hears_a.Handle(10);
     hears_b.Handle(10);
     sender.Handle(10);
   }
-  EXPECT_EQ(got_a, (std::multiset<std::string>{"ON_A", "HOME"}));
-  EXPECT_EQ(got_b, (std::multiset<std::string>{"ON_B", "HOME"}));
-  EXPECT_EQ(got_sender.count("ON_A") + got_sender.count("ON_B"), 0u);
+  EXPECT_EQ(got_a, (std::multiset<std::string>{"ON_A", "HOME", "ON_BOTH"}));
+  EXPECT_EQ(got_b, (std::multiset<std::string>{"ON_B", "HOME", "ON_BOTH"}));
+  EXPECT_EQ(got_sender.count("ON_A") + got_sender.count("ON_B") + got_sender.count("ON_BOTH"), 0u);
   EXPECT_EQ(got_sender.count("HOME"), 1u);  // the home group is joined, as with LcmBus
 }
 
