@@ -40,10 +40,13 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
   const pev::horizon_t& a = *inbox.LatestHorizon();
   std::vector<pev::agent_problem_t> agents;
   for (int i = 0; i <= n; ++i) {
-    pev::agent_problem_t m = *inbox.Problem(i == n || a.present[i] ? i : n);
-    if (i < n && !a.present[i]) {  // an absent station holds x = 0 everywhere
-      m.family = pev::agent_problem_t::FAMILY_STATION;
+    const bool absent = i < n && !a.present[i];
+    // An absent station holds x = 0 everywhere: its own cost (a valid one: the grid agent's
+    // message, used here before, has gamma = 0) with every slot inactive.
+    pev::agent_problem_t m = absent ? AgentProblemMessage(h.problem, h.x0, i) : *inbox.Problem(i);
+    if (absent) {
       m.active.assign(T, 0);
+      m.x0.assign(T, 0.0);
     }
     agents.push_back(m);
   }
