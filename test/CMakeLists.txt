@@ -107,3 +107,7 @@ endif()
 # Every msgs/*.lcm field name is usable in every language lcm-gen targets.
 add_test(NAME MsgFieldNames.NoKeywordOfAnyLcmLanguage
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/msgs/field_names_test.py ${PROJECT_SOURCE_DIR}/msgs)
+
+# README.md's test-port table names every udpm port a test opens, and no stale row.
+add_test(NAME ReadmeTestPorts.EveryOpenedPortIsInTheTable
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/test_ports_test.py ${PROJECT_SOURCE_DIR})
