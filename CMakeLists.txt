@@ -28,6 +28,9 @@ target_include_directories(ipopt_system SYSTEM INTERFACE /usr/include/coin ${IPO
 target_compile_definitions(ipopt_system INTERFACE HAVE_CSTDDEF)
 target_link_libraries(ipopt_system INTERFACE ${IPOPT_LINK_LIBRARIES})
 
+# libsodium (message authentication, README "Security"): Debian ships only a pkg-config file.
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # Plots need Debian's matplotlib, which lives in the system interpreter, not in a pyenv one.
 find_program(PEV_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -34,11 +34,12 @@ target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
 target_link_libraries(pevsched_sim PUBLIC pevsched_pev)
 
-# Transport: the Bus over LCM (udpm/memq) and over LCM event logs, message codec and checks.
+# Transport: the Bus over LCM (udpm/memq) and over LCM event logs, message codec and checks,
+# and authentication as a Bus layer (AuthBus, the fleet key).
 file(GLOB PEV_TRANSPORT_SOURCES CONFIGURE_DEPENDS transport/*.cpp)
 add_library(pevsched_transport STATIC ${PEV_TRANSPORT_SOURCES})
 target_include_directories(pevsched_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pevsched_transport PUBLIC pev_msgs lcm_system)
+target_link_libraries(pevsched_transport PUBLIC pev_msgs lcm_system PRIVATE PkgConfig::SODIUM)
 
 # The fleet: one agent's side of the negotiation over a Bus, the plan, states, services' common
 # start-up, and each service's whole horizon as a session on a Bus (grid, station, benchmark:

@@ -22,6 +22,10 @@ endforeach()
 add_executable(pev-record pev-record/main.cpp)
 target_link_libraries(pev-record PRIVATE pevsched_fleet pevsched_transport CLI11::CLI11 Threads::Threads)
 
+# pev-keygen: writes the fleet secret for authenticated messages (README "Security").
+add_executable(pev-keygen pev-keygen/main.cpp)
+target_link_libraries(pev-keygen PRIVATE pevsched_transport CLI11::CLI11)
+
 # pev-scenario: samples sessions from config/data into a scenario CSV.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pev-scenario/main.cpp)
   add_executable(pev-scenario pev-scenario/main.cpp)

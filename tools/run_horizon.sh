@@ -33,6 +33,9 @@ done
 mkdir -p "$out"
 state="${state:-$out/state}"
 describe=$("$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
+# The fleet secret (README "Security"): a fresh one for a state directory that has none.
+mkdir -p "$state"
+[ -e "$state/fleet.key" ] || "$bin/pev-keygen" "$state/fleet.key" 2>/dev/null || { echo "run_horizon: cannot create $state/fleet.key" >&2; exit 2; }
 stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
 if [ -n "$kill_station" ] && ! { [ "$kill_station" = grid ] || { [[ "$kill_station" =~ ^[0-9]+$ ]] && [ "$kill_station" -lt "$stations" ]; }; }; then
   echo "run_horizon: --kill-station: expected grid or a station 0..$((stations - 1)), got '$kill_station'" >&2; exit 2

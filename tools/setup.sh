@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java libjchart2d-java default-jdk-headless
   libeigen3-dev coinor-libipopt-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
-  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libsodium-dev
   python3 python3-matplotlib iproute2
 )
 

@@ -17,8 +17,10 @@ int main(int argc, char** argv) {
   AddServiceOptions(app, &args, false);
   return RunService("pev-benchmark", app, argc, argv, [&] {
     FleetProcess fp = LoadService(args);
-    LcmBus bus(fp.lcm_url);
-    if (!bus.good()) return ExitWith(ServiceExit::kFailure);
-    return ExitWith(RunBenchmarkSession(fp, bus, BenchmarkSessionOptions{args.out_dir}).exit);
+    LoadServiceKey(args, &fp);
+    auto lcm = std::make_unique<LcmBus>(fp.lcm_url);
+    if (!lcm->good()) return ExitWith(ServiceExit::kFailure);
+    const std::unique_ptr<Bus> bus = SecureFleetBus(std::move(lcm), fp, kBenchmarkSender);
+    return ExitWith(RunBenchmarkSession(fp, *bus, BenchmarkSessionOptions{args.out_dir}).exit);
   });
 }

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_groups.hpp"
 #include "fleet/fleet_process.hpp"
 #include "fleet/grid_session.hpp"
@@ -39,11 +40,13 @@ int main(int argc, char** argv) {
                 << "\n";
       return ExitWith(ServiceExit::kOk);
     }
+    LoadServiceKey(args, &fp);
     AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, h.stations, fp.channels);
     if (!opened.good) {
       std::cerr << "pev-grid: cannot open LCM at " << fp.lcm_url << "\n";
       return ExitWith(ServiceExit::kFailure);
     }
+    opened.bus = SecureFleetBus(std::move(opened.bus), fp, h.stations);
     options.out_dir = args.out_dir;
     options.state_dir = args.state_dir;
     return ExitWith(RunGridSession(fp, *opened.bus, options).exit);

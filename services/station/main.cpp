@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "config/config_error.hpp"
+#include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_groups.hpp"
 #include "fleet/fleet_process.hpp"
 #include "fleet/service_cli.hpp"
@@ -27,11 +28,13 @@ int main(int argc, char** argv) {
     const FleetHorizon& h = fp.horizon;
     if (station < 0 || station >= h.stations)
       throw ConfigError("--station", 0, "station", fmt::format("expected 0..{}", h.stations - 1));
+    LoadServiceKey(args, &fp);
     AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, station, fp.channels);
     if (!opened.good) {
       std::cerr << "pev-station: cannot open LCM at " << fp.lcm_url << "\n";
       return ExitWith(ServiceExit::kFailure);
     }
+    opened.bus = SecureFleetBus(std::move(opened.bus), fp, station);
     const StationSessionOptions options{station, args.out_dir, args.state_dir};
     return ExitWith(RunStationSession(fp, *opened.bus, options).exit);
   });

@@ -16,7 +16,7 @@ constexpr int kFluxChannel = 2;
 
 FleetInbox::FleetInbox(Bus& bus, const FleetChannels& ch, const InboxIdentity& id,
                        const NegotiationOptions& options)
-    : id_(id), options_(options), last_heard_(id.agents, std::chrono::steady_clock::now()) {
+    : bus_(bus), id_(id), options_(options), last_heard_(id.agents, std::chrono::steady_clock::now()) {
   filter_.fleet_id = benchmark_filter_.fleet_id = id.fleet_id;
   filter_.horizon_id = benchmark_filter_.horizon_id = id.horizon_id;
   filter_.sender_min = 0;

@@ -68,7 +68,12 @@ class FleetInbox {
   // When a gradient or flux from `sender` was last accepted (the inbox's creation if never).
   std::chrono::steady_clock::time_point LastHeard(int sender) const;
 
-  const DropCounters& drops() const { return drops_; }
+  // This inbox's drops and those of the bus under it (AuthBus's bad_mac, replayed, ...).
+  DropCounters drops() const {
+    DropCounters all = drops_;
+    all += bus_.TransportDrops();
+    return all;
+  }
   int64_t received() const { return received_; }
 
  private:
@@ -93,6 +98,7 @@ class FleetInbox {
   void OnPlan(const ReceivedMessage& m);
   void OnBenchmark(const ReceivedMessage& m);
 
+  Bus& bus_;
   InboxIdentity id_;
   NegotiationOptions options_;
   int64_t oldest_ = 0;

@@ -71,6 +71,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   fp.lcm_url = !in.config.lcm.url.empty() ? in.config.lcm.url : env ? env : "";
   fp.agent_groups = in.config.lcm.agent_groups;
   fp.channels = FleetChannels(in.config.lcm.channel_prefix);
+  fp.security = in.config.security;
   return fp;
 }
 

@@ -3,6 +3,7 @@
 // into horizon k, publish LCM types on a Bus, report exit codes and message statistics.
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,9 @@
 #include "fleet/fleet_channels.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/negotiation_options.hpp"
+#include "pev/config/fleet_config.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
+#include "transport/auth_envelope.hpp"
 #include "transport/bus.hpp"
 #include "transport/codec.hpp"  // PublishMessage: the one checked publish path
 
@@ -40,6 +43,8 @@ struct FleetProcess {
   bool agent_groups = true;  // lcm.agent_groups
   FleetChannels channels;
   NegotiationOptions negotiation;
+  SecurityOptions security;
+  std::optional<FleetSecret> secret;  // when security.auth is required (fleet_auth.hpp)
 };
 
 // Reads the fleet config (with key=value overrides), every station state in state_dir, and

@@ -9,12 +9,13 @@
 #include <CLI/CLI.hpp>
 
 #include "config/config_error.hpp"
+#include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_process.hpp"
 
 namespace pevsched {
 
 struct ServiceArgs {
-  std::string config, state_dir = "state", out_dir, lcm_url;
+  std::string config, state_dir = "state", out_dir, lcm_url, key_file;
   std::vector<std::string> overrides;
   int64_t horizon = -1;
   double loss = -1.0;
@@ -22,7 +23,7 @@ struct ServiceArgs {
   int round_timeout_ms = 0;
 };
 
-// --config, --horizon, --state, --out, --set, --lcm-url; and for the negotiating services
+// --config, --horizon, --state, --out, --set, --lcm-url, --key; and for the negotiating services
 // --loss, --loss-seed, --round-timeout-ms.
 inline void AddServiceOptions(CLI::App& app, ServiceArgs* a, bool negotiates) {
   app.add_option("--config", a->config, "fleet config (YAML)")->required()->check(CLI::ExistingFile);
@@ -31,6 +32,7 @@ inline void AddServiceOptions(CLI::App& app, ServiceArgs* a, bool negotiates) {
   app.add_option("--out", a->out_dir, "write statistics (and the grid's plan.json) here");
   app.add_option("--set", a->overrides, "override a config key: key.path=value (repeatable)");
   app.add_option("--lcm-url", a->lcm_url, "LCM URL (default: config, then LCM_DEFAULT_URL)");
+  app.add_option("--key", a->key_file, "fleet key (default: security.key_file, then STATE/fleet.key)");
   if (!negotiates) return;
   app.add_option("--loss", a->loss, "inject seeded receive-path loss with this probability");
   app.add_option("--loss-seed", a->loss_seed, "seed of the injected loss");
@@ -47,6 +49,11 @@ inline FleetProcess LoadService(const ServiceArgs& a) {
   if (std::string error; !fp.negotiation.IsValid(&error))
     throw ConfigError("command line", 0, "--loss/--round-timeout-ms", error);
   return fp;
+}
+
+// The fleet secret, read when the service is about to open its bus (not for --describe).
+inline void LoadServiceKey(const ServiceArgs& a, FleetProcess* fp) {
+  fp->secret = LoadFleetSecret(*fp, a.state_dir, a.key_file);
 }
 
 // Parses, then runs `body`: bad input exits 2, any other exception 1.

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "transport/drop_reason.hpp"
+
 namespace pevsched {
 
 struct ReceivedMessage {
@@ -27,6 +29,9 @@ class Bus {
   // Dispatches pending messages; waits at most timeout_ms for the first. Returns the number of
   // messages handled (0 on timeout). Rethrows a handler's exception.
   virtual int Handle(int timeout_ms) = 0;
+  // Messages this bus itself refused before any handler saw them (AuthBus: bad_mac, replayed,
+  // ...), by reason; a plain transport refuses none.
+  virtual DropCounters TransportDrops() const { return {}; }
 };
 
 }  // namespace pevsched

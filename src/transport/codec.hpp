@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "transport/auth_envelope.hpp"
 #include "transport/bus.hpp"
 #include "transport/message_checks.hpp"
 #include "transport/message_layout.hpp"
@@ -25,11 +26,9 @@ inline bool ReadFingerprint(const void* data, size_t size, int64_t* out) {
   return true;
 }
 
-// False (never an exception) for another type, short, long or corrupt bytes; *out is then
-// unspecified. The fingerprint and the length fields are checked first (LayoutPlausible), so
-// bad bytes cost no allocation beyond the size of the buffer.
+namespace detail {
 template <class T>
-bool Decode(const void* data, size_t size, T* out) {
+bool DecodeExact(const void* data, size_t size, T* out) {
   int64_t fingerprint = 0;
   if (!ReadFingerprint(data, size, &fingerprint) || size > kMaxMessageBytes ||
       fingerprint != T::getHash() || !LayoutPlausible(T::getTypeName(), data, size))
@@ -39,6 +38,20 @@ bool Decode(const void* data, size_t size, T* out) {
   } catch (const std::exception&) {
     return false;
   }
+}
+}  // namespace detail
+
+// False (never an exception) for another type, short, long or corrupt bytes; *out is then
+// unspecified. The fingerprint and the length fields are checked first (LayoutPlausible), so
+// bad bytes cost no allocation beyond the size of the buffer. A message sealed with an auth
+// trailer (auth_envelope.hpp) decodes to its payload: this does not verify the MAC, which is
+// AuthBus's job before any fleet handler sees a byte; offline tools reading a log decode the
+// sealed messages they recorded.
+template <class T>
+bool Decode(const void* data, size_t size, T* out) {
+  if (detail::DecodeExact(data, size, out)) return true;
+  SealedView sealed;
+  return SplitSealed(data, size, &sealed) && detail::DecodeExact(sealed.payload, sealed.payload_size, out);
 }
 
 template <class T>

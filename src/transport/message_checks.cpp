@@ -37,6 +37,11 @@ std::string_view ToString(DropReason reason) {
     case DropReason::kBadShape: return "bad_shape";
     case DropReason::kInjectedLoss: return "injected_loss";
     case DropReason::kOwnMessage: return "own_message";
+    case DropReason::kBadMac: return "bad_mac";
+    case DropReason::kUnauthorisedSender: return "unauthorised_sender";
+    case DropReason::kReplayed: return "replayed";
+    case DropReason::kUnknownRun: return "unknown_run";
+    case DropReason::kOutOfRange: return "out_of_range";
     case DropReason::kCount: break;
   }
   return "unknown";
@@ -131,10 +136,9 @@ std::map<std::string, int64_t> DropCounters::ToMap(bool nonzero_only) const {
   return out;
 }
 
-bool SeqTracker::Accept(const std::string& channel, const pev::header_t& header) {
-  const int64_t seq = header.seq;
+bool SeqTracker::Accept(const std::string& channel, int32_t sender, int64_t seq) {
   if (seq < 0) return false;
-  Window& w = windows_[{channel, header.sender_id}];
+  Window& w = windows_[{channel, sender}];
   if (seq > w.max_seq) {
     const int64_t shift = seq - w.max_seq;
     w.seen = (shift >= 64 ? 0 : w.seen << shift) | 1u;

@@ -19,23 +19,9 @@
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
 
-namespace pevsched {
+#include "transport/drop_reason.hpp"
 
-enum class DropReason {
-  kNone,  // accepted
-  kUndecodable,
-  kForeignFleet,
-  kForeignHorizon,
-  kUnknownSender,
-  kStaleIteration,
-  kNonFinite,
-  kDuplicate,
-  kBadShape,      // decodes, but its sizes disagree with the horizon (slots, stations)
-  kInjectedLoss,  // dropped on purpose by the seeded loss model (--loss)
-  kOwnMessage,    // our own, heard back on a group we joined (not a fault: not in total())
-  kCount,         // the number of reasons above, for tables
-};
-std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
+namespace pevsched {
 
 struct HeaderFilter {
   int64_t fleet_id = 0;
@@ -69,22 +55,17 @@ bool ShapeOk(const pev::allocation_t& m);
 bool ShapeOk(const pev::plan_t& m);
 bool ShapeOk(const pev::benchmark_t& m);
 
-struct DropCounters {
-  std::array<int64_t, static_cast<size_t>(DropReason::kCount)> counts{};
-
-  void Add(DropReason reason);  // kNone is not a drop and is ignored
-  int64_t Get(DropReason reason) const { return counts[static_cast<size_t>(reason)]; }
-  int64_t total() const;  // every reason but kOwnMessage
-  DropCounters& operator+=(const DropCounters& other);
-  // {"undecodable": n, "foreign_fleet": n, ...}: every reason, or only those that occurred.
-  std::map<std::string, int64_t> ToMap(bool nonzero_only = false) const;
-};
-
-// Duplicate detection over header.seq per (channel, sender): a sequence number already seen,
-// or older than the last 64 of that sender, is a duplicate.
+// Duplicate detection over sequence numbers per (channel, sender): a sequence number already
+// seen, or older than the last 64 of that sender on that channel, is a duplicate. Used on
+// header.seq (the logger's gap count) and on the auth trailer's seq (replay rejection); the
+// window tolerates the reordering of datagrams that took different paths.
 class SeqTracker {
  public:
-  bool Accept(const std::string& channel, const pev::header_t& header);  // false: duplicate
+  bool Accept(const std::string& channel, int32_t sender, int64_t seq);  // false: duplicate
+  bool Accept(const std::string& channel, const pev::header_t& header) {
+    return Accept(channel, header.sender_id, header.seq);
+  }
+  void Clear() { windows_.clear(); }
   int64_t missing() const;  // sequence numbers below the highest seen that never arrived
 
  private:

@@ -255,6 +255,17 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
     c.lcm.agent_groups = lcm.Bool("agent_groups", c.lcm.agent_groups);
     lcm.RejectUnknownKeys();
   }
+  if (root.Has("security")) {
+    const ConfigNode sec = root.Child("security");
+    const std::string auth = sec.String("auth", c.security.auth_required ? "required" : "off");
+    if (auth != "required" && auth != "off") sec.Fail("auth", "required or off");
+    c.security.auth_required = auth == "required";
+    c.security.key_file = sec.String("key_file", c.security.key_file);
+    c.security.max_clock_skew_s = sec.Double("max_clock_skew_s", c.security.max_clock_skew_s);
+    if (!(c.security.max_clock_skew_s > 0.0 && c.security.max_clock_skew_s <= 3600.0))
+      sec.Fail("max_clock_skew_s", "a number of seconds in (0, 3600]");
+    sec.RejectUnknownKeys();
+  }
   root.RejectUnknownKeys();
   std::string error;
   if (!c.IsValid(&error)) root.Fail("", error);

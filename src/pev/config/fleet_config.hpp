@@ -32,6 +32,14 @@ struct LcmOptions {
   bool agent_groups = true;
 };
 
+// security: (README "Security"). With auth required, every fleet message carries a MAC under
+// its sender's key, derived from the fleet secret in key_file (src/transport/auth_bus.hpp).
+struct SecurityOptions {
+  bool auth_required = true;  // auth: required | off
+  std::string key_file;       // empty: <state dir>/fleet.key
+  double max_clock_skew_s = 30.0;  // how far a grid's stamp may be from ours when we adopt its run
+};
+
 // What a horizon knows of the sessions (DESIGN.md §3 "What a horizon knows").
 enum class ArrivalInfo {
   kPluggedIn,  // the EVs plugged in at k, with their declared departure and energy
@@ -76,6 +84,7 @@ struct FleetConfig {
   OutputOptions output;
   double ipopt_tolerance = 1e-10;
   LcmOptions lcm;
+  SecurityOptions security;
   // Where it came from.
   std::string config_file;
   uint64_t config_hash = 0;       // FNV-1a 64 of the file's bytes (before --set overrides)

@@ -1,0 +1,96 @@
+#include "transport/auth_envelope.hpp"
+
+#include <cstring>
+
+#include <sodium.h>
+
+namespace pevsched {
+namespace {
+
+constexpr char kMagic[4] = {'P', 'V', 'A', '1'};
+constexpr char kKdfContext[crypto_kdf_CONTEXTBYTES + 1] = "pevfleet";
+static_assert(sizeof(SenderKey) == crypto_auth_hmacsha512256_KEYBYTES);
+static_assert(kMacBytes == crypto_auth_hmacsha512256_BYTES);
+static_assert(kFleetSecretBytes == crypto_kdf_KEYBYTES);
+
+void PutBig(uint8_t* p, uint64_t v, int bytes) {
+  for (int i = bytes - 1; i >= 0; --i, v >>= 8) p[i] = static_cast<uint8_t>(v);
+}
+uint64_t GetBig(const uint8_t* p, int bytes) {
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+// The trailer's fields, everything before the MAC.
+void WriteFields(const TrailerFields& f, uint8_t* p) {
+  std::memcpy(p, f.nonce.data(), kRunNonceBytes);
+  p += kRunNonceBytes;
+  PutBig(p, static_cast<uint64_t>(f.seq), 8);
+  PutBig(p + 8, static_cast<uint64_t>(f.utime), 8);
+  PutBig(p + 16, static_cast<uint32_t>(f.sender), 4);
+  std::memcpy(p + 20, kMagic, 4);
+}
+
+void ComputeMac(const std::string& channel, const uint8_t* payload, size_t size,
+                const uint8_t* fields, const SenderKey& key, uint8_t* mac) {
+  crypto_auth_hmacsha512256_state st;
+  crypto_auth_hmacsha512256_init(&st, key.data(), key.size());
+  uint8_t len[4];
+  PutBig(len, static_cast<uint32_t>(channel.size()), 4);
+  crypto_auth_hmacsha512256_update(&st, len, sizeof len);
+  crypto_auth_hmacsha512256_update(&st, reinterpret_cast<const uint8_t*>(channel.data()), channel.size());
+  crypto_auth_hmacsha512256_update(&st, payload, size);
+  crypto_auth_hmacsha512256_update(&st, fields, kTrailerBytes - kMacBytes);
+  crypto_auth_hmacsha512256_final(&st, mac);
+}
+
+}  // namespace
+
+bool SodiumReady() {
+  static const bool ready = sodium_init() >= 0;
+  return ready;
+}
+
+const SenderKey& SenderKeys::For(int32_t sender) {
+  auto it = keys_.find(sender);
+  if (it != keys_.end()) return it->second;
+  SenderKey key{};
+  crypto_kdf_derive_from_key(key.data(), key.size(), static_cast<uint32_t>(sender), kKdfContext, secret_.data());
+  return keys_.emplace(sender, key).first->second;
+}
+
+std::vector<uint8_t> Seal(const std::string& channel, const void* payload, size_t size,
+                          const TrailerFields& fields, const SenderKey& key) {
+  std::vector<uint8_t> out(size + kTrailerBytes);
+  if (size > 0) std::memcpy(out.data(), payload, size);
+  uint8_t* trailer = out.data() + size;
+  WriteFields(fields, trailer);
+  ComputeMac(channel, out.data(), size, trailer, key, trailer + kTrailerBytes - kMacBytes);
+  return out;
+}
+
+bool SplitSealed(const void* data, size_t size, SealedView* out) {
+  if (data == nullptr || size < kTrailerBytes) return false;
+  const auto* bytes = static_cast<const uint8_t*>(data);
+  const uint8_t* t = bytes + size - kTrailerBytes;
+  const uint8_t* after_nonce = t + kRunNonceBytes;
+  if (std::memcmp(after_nonce + 20, kMagic, 4) != 0) return false;
+  out->payload = bytes;
+  out->payload_size = size - kTrailerBytes;
+  std::memcpy(out->fields.nonce.data(), t, kRunNonceBytes);
+  out->fields.seq = static_cast<int64_t>(GetBig(after_nonce, 8));
+  out->fields.utime = static_cast<int64_t>(GetBig(after_nonce + 8, 8));
+  out->fields.sender = static_cast<int32_t>(static_cast<uint32_t>(GetBig(after_nonce + 16, 4)));
+  out->mac = t + kTrailerBytes - kMacBytes;
+  return true;
+}
+
+bool MacValid(const std::string& channel, const SealedView& view, const SenderKey& key) {
+  uint8_t expected[kMacBytes];
+  const uint8_t* fields = view.payload + view.payload_size;
+  ComputeMac(channel, view.payload, view.payload_size, fields, key, expected);
+  return sodium_memcmp(expected, view.mac, kMacBytes) == 0;
+}
+
+}  // namespace pevsched

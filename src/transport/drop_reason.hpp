@@ -1,0 +1,44 @@
+#pragma once
+// Why a received message was dropped, and the counters every receiver keeps by reason.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+
+namespace pevsched {
+
+enum class DropReason {
+  kNone,  // accepted
+  kUndecodable,
+  kForeignFleet,
+  kForeignHorizon,
+  kUnknownSender,
+  kStaleIteration,
+  kNonFinite,
+  kDuplicate,
+  kBadShape,      // decodes, but its sizes disagree with the horizon (slots, stations)
+  kInjectedLoss,  // dropped on purpose by the seeded loss model (--loss)
+  kOwnMessage,    // our own, heard back on a group we joined (not a fault: not in total())
+  // Authentication (AuthBus, README "Security"): checked before anything is decoded or stored.
+  kBadMac,              // no trailer, or its MAC is not the claimed sender's
+  kUnauthorisedSender,  // the sender may not speak on this channel, or claims another's id
+  kReplayed,            // another run's nonce, or a sequence number already seen or too old
+  kUnknownRun,          // a message before the grid has announced the run
+  kOutOfRange,          // a number outside its physical range, or a string that is not valid
+  kCount,               // the number of reasons above, for tables
+};
+std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
+
+struct DropCounters {
+  std::array<int64_t, static_cast<size_t>(DropReason::kCount)> counts{};
+
+  void Add(DropReason reason);  // kNone is not a drop and is ignored
+  int64_t Get(DropReason reason) const { return counts[static_cast<size_t>(reason)]; }
+  int64_t total() const;  // every reason but kOwnMessage
+  DropCounters& operator+=(const DropCounters& other);
+  // {"undecodable": n, "foreign_fleet": n, ...}: every reason, or only those that occurred.
+  std::map<std::string, int64_t> ToMap(bool nonzero_only = false) const;
+};
+
+}  // namespace pevsched
