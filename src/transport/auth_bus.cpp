@@ -1,6 +1,5 @@
 #include "transport/auth_bus.hpp"
 
-#include <cstdlib>
 #include <stdexcept>
 
 #include <sodium.h>
@@ -26,6 +25,7 @@ bool HeaderSender(const SealedView& v, int32_t* out) {
 AuthBus::AuthBus(Bus& inner, const FleetSecret& secret, AuthPolicy policy)
     : inner_(&inner), policy_(std::move(policy)), keys_(secret) {
   if (!SodiumReady()) throw std::runtime_error("libsodium could not be initialised");
+  start_utime_ = policy_.clock_us();
   if (policy_.self == policy_.authority) {
     RunNonce nonce;
     randombytes_buf(nonce.data(), nonce.size());
@@ -69,9 +69,10 @@ DropReason AuthBus::Verify(const ReceivedMessage& m, SealedView* v) {
   int32_t claimed = 0;
   if (!HeaderSender(*v, &claimed) || claimed != sender) return DropReason::kUnauthorisedSender;
   if (!run_ || v->fields.nonce != *run_) {
+    const int64_t stamp = v->fields.utime, slack = policy_.max_clock_skew_us;
     const bool adoptable = sender == policy_.authority && policy_.self != policy_.authority &&
-                           v->fields.utime > run_utime_ &&
-                           std::abs(v->fields.utime - policy_.clock_us()) <= policy_.max_clock_skew_us;
+                           stamp > run_utime_ && stamp >= start_utime_ - slack &&
+                           stamp <= policy_.clock_us() + slack;
     if (!adoptable) return run_ ? DropReason::kReplayed : DropReason::kUnknownRun;
     run_ = v->fields.nonce;
     run_utime_ = v->fields.utime;

@@ -12,10 +12,12 @@
 // one needs. Handlers get the payload alone: the bytes an unauthenticated bus would deliver.
 //
 // The run: the authority (the grid) draws a random nonce when its AuthBus is made; everyone
-// else adopts the nonce of the newest authenticated message from the authority whose wall-clock
-// stamp is within max_clock_skew of their own clock, and seals with it from then on. Until then
-// they publish nothing (Publish returns false). An old run's messages carry another nonce, and
-// an old announcement replayed now carries an old stamp, so neither is adopted.
+// else adopts the nonce of the newest authenticated message from the authority stamped no
+// earlier than their own start and no later than now (each with max_clock_skew of slack), and
+// seals with it from then on. Until then they publish nothing (Publish returns false). An old
+// run's messages carry another nonce, and a recording of an earlier run replayed now carries
+// stamps from before this process started, so neither is accepted. Clocks must agree within
+// max_clock_skew (NTP does).
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -34,7 +36,7 @@ struct AuthPolicy {
   int32_t authority = 0;  // the sender whose nonce defines the run
   // Whether `sender` may publish on `channel`; empty allows everyone.
   std::function<bool(const std::string& channel, int32_t sender)> may_send;
-  int64_t max_clock_skew_us = 30'000'000;
+  int64_t max_clock_skew_us = 2'000'000;
   // Wall clock in µs since the epoch (tests move it).
   std::function<int64_t()> clock_us = [] {
     return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -65,6 +67,7 @@ class AuthBus final : public Bus {
   Bus* inner_;
   AuthPolicy policy_;
   SenderKeys keys_;
+  int64_t start_utime_ = 0;  // when this bus was made: no run stamped earlier is ours
   std::optional<RunNonce> run_;
   int64_t run_utime_ = 0;  // the stamp of the authority message the nonce was adopted from
   int64_t next_seq_ = 0;

@@ -37,7 +37,7 @@ struct LcmOptions {
 struct SecurityOptions {
   bool auth_required = true;  // auth: required | off
   std::string key_file;       // empty: <state dir>/fleet.key
-  double max_clock_skew_s = 30.0;  // how far a grid's stamp may be from ours when we adopt its run
+  double max_clock_skew_s = 2.0;  // how far clocks may disagree when a station adopts the grid's run
 };
 
 // What a horizon knows of the sessions (DESIGN.md §3 "What a horizon knows").
