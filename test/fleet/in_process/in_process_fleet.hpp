@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -24,6 +25,7 @@
 
 #include "core/dynamics/allocation_solver.hpp"
 #include "fleet/benchmark_session.hpp"
+#include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_process.hpp"
 #include "fleet/grid_session.hpp"
 #include "fleet/station_session.hpp"
@@ -89,6 +91,9 @@ struct RunOptions {
   int crash_agent = -1;
   int64_t crash_at_gradient = 0;
   bool record = false;  // keep every gradient_t on the bus
+  // Every agent talks through an AuthBus with this fleet secret (as the binaries do with
+  // security.auth: required); the recorder and the intruder do not.
+  std::optional<FleetSecret> secret;
   // Runs on its own thread with its own endpoint until `stop` (foreign traffic).
   std::function<void(InProcessHub&, InProcessBus&, const std::atomic<bool>& stop)> intruder;
 };
@@ -127,7 +132,23 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
   }
   if (o.crash_agent >= 0) buses[o.crash_agent]->CrashAtPublish(fp.channels.gradient, o.crash_at_gradient);
   std::vector<FleetProcess> copies(n + 2, fp);
-  for (FleetProcess& c : copies) c.negotiation = o.negotiation;
+  for (FleetProcess& c : copies) {
+    c.negotiation = o.negotiation;
+    c.secret = o.secret;
+  }
+  // What each agent's session talks on: its endpoint, or an AuthBus over it.
+  std::vector<std::unique_ptr<Bus>> secured;
+  std::vector<Bus*> talk;
+  for (int a = 0; a < n + 2; ++a) {
+    const int self = a == n + 1 ? kBenchmarkSender : a;
+    if (o.secret) {
+      secured.push_back(std::make_unique<AuthBus>(*buses[a], *o.secret,
+                                                  FleetAuthPolicy(fp.channels, n, self, fp.security.max_clock_skew_s)));
+      talk.push_back(secured.back().get());
+    } else {
+      talk.push_back(buses[a].get());
+    }
+  }
 
   // Every agent's thread: a crash unwinds it like SIGKILL (nothing after that moment runs).
   auto agent = [&](int a, auto body) {
@@ -176,11 +197,11 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
 
   std::vector<std::thread> threads;
   threads.push_back(agent(n + 1, [&] {
-    run.benchmark = RunBenchmarkSession(copies[n + 1], *buses[n + 1], BenchmarkSessionOptions{out.string()});
+    run.benchmark = RunBenchmarkSession(copies[n + 1], *talk[n + 1], BenchmarkSessionOptions{out.string()});
   }));
   for (int i = 0; i < n; ++i)
     threads.push_back(agent(i, [&, i] {
-      run.stations[i] = RunStationSession(copies[i], *buses[i], StationSessionOptions{i, out.string(), state.string()});
+      run.stations[i] = RunStationSession(copies[i], *talk[i], StationSessionOptions{i, out.string(), state.string()});
     }));
   // As tools/run_horizon.sh waits for pev-benchmark's "ready" line: everyone listens (its
   // inbox has subscribed its 7 channels) before the grid announces. The stations would also
@@ -190,7 +211,7 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
     while (a != n && buses[a]->subscriptions() < 7 && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
   threads.push_back(agent(n, [&] {
-    run.grid = RunGridSession(copies[n], *buses[n],
+    run.grid = RunGridSession(copies[n], *talk[n],
                               GridSessionOptions{out.string(), state.string(), o.benchmark_wait_ms});
   }));
   for (std::thread& t : threads) t.join();
