@@ -1,6 +1,8 @@
-// Property 5: foreign traffic on the fleet's bus (another fleet, another horizon, a stale
-// iteration, an unknown sender, undecodable bytes, NaN payloads) is dropped and counted and
-// moves no allocation: the plan equals a clean run's.
+// Property 5: foreign traffic on the fleet's bus is dropped and counted and moves no
+// allocation: the plan equals a clean run's. Twice: with security.auth: off, the receive screen
+// alone (another fleet, another horizon, a stale iteration, an unknown sender, undecodable
+// bytes, NaN payloads); and with auth on (the default), an intruder without the key who also
+// replays every sealed message it hears and forges the grid's commit: AuthBus drops it all.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,9 +12,11 @@
 
 #include "fleet_harness.hpp"
 #include "fleet/fleet_groups.hpp"
+#include "transport/auth_envelope.hpp"
 #include "transport/lcm_group_bus.hpp"
 
 #include "pev/flux_t.hpp"
+#include "pev/plan_t.hpp"
 
 namespace pevsched::fleet_test {
 namespace {
@@ -45,12 +49,22 @@ void Publish(Bus& bus, const std::string& channel, const pev::gradient_t& g) {
   bus.Publish(channel, buf.data(), buf.size());
 }
 
-TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
-  const fs::path dir = Scratch("foreign");
-  const std::string sets = CommonSets(200) + " --round-timeout-ms 20000";
-  ASSERT_EQ(RunHorizon(dir / "clean", 21700, sets).code, 0);
+pev::plan_t ForgedPlan() {
+  pev::plan_t p{};
+  p.header = Forged(1, 64, 40, 0).header;  // as the grid agent
+  p.slots = 96;
+  p.stations = 40;
+  p.x.assign(40, std::vector<double>(96, 11.0));
+  p.s.assign(96, 0.0);
+  p.balance_error_rel = p.projection_kw = p.projection_total_kw = 0.0;
+  p.committed = pev::plan_t::COMMITTED;
+  p.reason = "forged";
+  return p;
+}
 
-  const int port = 21800;
+// Runs a dirty horizon on `port` beside an intruder; `replay` also sends back, one iteration
+// later, every sealed message it heard (a recording of this run) and forges the commit.
+ShellRun RunWithIntruder(const fs::path& out, int port, const std::string& sets, bool replay) {
   std::atomic<bool> done{false};
   std::atomic<int> newest_iteration{-1};
   std::thread intruder([&] {
@@ -60,10 +74,15 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
     ASSERT_TRUE(groups.has_value());
     LcmGroupBus bus(groups->GradientUrl(40));
     bus.Route("PEV_FLUX", groups->FluxUrl(0));
+    std::vector<std::vector<uint8_t>> heard, to_replay;
     bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
       pev::gradient_t g;
-      if (Decode(m, &g) && g.header.seq != kForgedSeq)
+      if (Decode(m, &g) && g.header.seq != kForgedSeq) {
         newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
+        SealedView v;
+        const auto* p = static_cast<const uint8_t*>(m.data);
+        if (replay && SplitSealed(m.data, m.size, &v)) heard.emplace_back(p, p + m.size);
+      }
     });
     std::mt19937 rng(5);
     int last_burst = -1;
@@ -86,11 +105,26 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
       for (auto& b : junk) b = static_cast<uint8_t>(rng());
       bus.Publish("PEV_GRADIENT", junk.data(), junk.size());   // undecodable bytes
       bus.Publish("PEV_FLUX", junk.data(), junk.size() / 2);
+      if (!replay) continue;
+      // Only authentication stops these: without it, the screen would take them.
+      Publish(bus, "PEV_GRADIENT", Forged(1, 64, 40, k + 1));  // the grid's next decision, early
+      for (const auto& m : to_replay) bus.Publish("PEV_GRADIENT", m.data(), m.size());
+      to_replay.swap(heard);
+      heard.clear();
+      if (k % 20 == 5) PublishMessage(bus, "PEV_PLAN", ForgedPlan());  // on the home group
     }
   });
-  const ShellRun dirty = RunHorizon(dir / "dirty", port, sets);
+  const ShellRun dirty = RunHorizon(out, port, sets);
   done = true;
   intruder.join();
+  return dirty;
+}
+
+TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
+  const fs::path dir = Scratch("foreign");
+  const std::string sets = CommonSets(200) + " --round-timeout-ms 20000 --set security.auth=off";
+  ASSERT_EQ(RunHorizon(dir / "clean", 21700, sets).code, 0);
+  const ShellRun dirty = RunWithIntruder(dir / "dirty", 21800, sets, false);
   ASSERT_EQ(dirty.code, 0) << dirty.output;
 
   const nlohmann::json clean = ReadJson(dir / "clean" / "summary.json");
@@ -102,6 +136,31 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
   EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
   EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
   EXPECT_EQ(s["iterations"], clean["iterations"]);
+}
+
+// The default: authenticated. The clean run is unauthenticated, so this also shows that
+// authentication changes no number.
+TEST(FleetProperty5, IntruderWithoutTheKeyForgingAndReplayingMovesNothing) {
+  const fs::path dir = Scratch("intruder");
+  const std::string sets = CommonSets(200) + " --round-timeout-ms 20000";
+  ASSERT_EQ(RunHorizon(dir / "clean", 24600, sets + " --set security.auth=off").code, 0);
+  const ShellRun dirty = RunWithIntruder(dir / "dirty", 24700, sets, true);
+  ASSERT_EQ(dirty.code, 0) << dirty.output;
+  const nlohmann::json clean = ReadJson(dir / "clean" / "summary.json");
+  const nlohmann::json s = ReadJson(dir / "dirty" / "summary.json");
+  for (const char* reason : {"bad_mac", "replayed"})
+    EXPECT_GT(s["messages_dropped"].value(reason, 0), 0) << reason << " in " << s["messages_dropped"].dump();
+  // The screen never saw the forgeries: AuthBus dropped them first.
+  for (const char* reason : {"foreign_fleet", "foreign_horizon", "non_finite", "undecodable"})
+    EXPECT_EQ(s["messages_dropped"].value(reason, 0), 0) << reason << " in " << s["messages_dropped"].dump();
+  EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
+  EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
+  EXPECT_EQ(s["iterations"], clean["iterations"]);
+  // The stations applied the grid's plan, not the forged 11 kW everywhere.
+  for (int i = 0; i < 40; ++i) {
+    const nlohmann::json st = ReadJson(dir / "dirty" / ("station_" + std::to_string(i) + ".json"));
+    EXPECT_EQ(st["planned_kw"], ReadJson(dir / "dirty" / "plan.json")["x_kw"][i][0]) << i;
+  }
 }
 
 }  // namespace
