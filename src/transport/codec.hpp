@@ -77,12 +77,14 @@ bool PublishMessage(Bus& bus, const std::string& channel, const T& msg) {
   return !buf.empty() && bus.Publish(channel, buf.data(), buf.size());
 }
 
-// Decode, then the header, then finiteness: kNone means *out may be used.
+// Decode, then the header, then finiteness, then ranges, enums and text: kNone means *out may
+// be used.
 template <class T>
 DropReason Screen(const ReceivedMessage& msg, const HeaderFilter& filter, T* out) {
   if (!Decode(msg, out)) return DropReason::kUndecodable;
   if (const DropReason r = CheckHeader(out->header, filter); r != DropReason::kNone) return r;
   if (!AllFinite(*out)) return DropReason::kNonFinite;
+  if (!ValuesOk(*out)) return DropReason::kOutOfRange;
   return DropReason::kNone;
 }
 

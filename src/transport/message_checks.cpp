@@ -22,7 +22,71 @@ bool Sized(const std::vector<V>& v, int32_t rows, int32_t cols) {
   return Sized(v, rows) && std::all_of(v.begin(), v.end(), [&](const V& r) { return Sized(r, cols); });
 }
 
+bool Power(double v) { return std::fabs(v) <= kMaxPowerKw; }
+bool Power(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return Power(x); });
+}
+bool Power(const std::vector<std::vector<double>>& v) {
+  return std::all_of(v.begin(), v.end(), [](const auto& row) { return Power(row); });
+}
+bool Text(const std::string& s) { return s.size() <= kMaxTextBytes && Utf8Valid(s); }
+template <class V>
+bool AllIn(const V& v, int lo, int hi) {
+  return std::all_of(v.begin(), v.end(), [&](auto x) { return x >= lo && x <= hi; });
+}
+
 }  // namespace
+
+bool Utf8Valid(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    size_t extra = 0;
+    uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + extra >= s.size()) return false;  // truncated sequence
+    for (size_t k = 1; k <= extra; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8.
+    static constexpr uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[extra] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += extra + 1;
+  }
+  return true;
+}
+
+bool ValuesOk(const pev::header_t&) { return true; }
+bool ValuesOk(const pev::horizon_t& m) {
+  return Power(m.available_kw) && (m.start == 0 || m.start == 1) && AllIn(m.present, 0, 1);
+}
+bool ValuesOk(const pev::agent_problem_t& m) { return Power(m.x0) && AllIn(m.active, 0, 1); }
+bool ValuesOk(const pev::gradient_t& m) {
+  return Power(m.x) && Power(m.echo_applied) && m.finished >= pev::gradient_t::GOING_ON &&
+         m.finished <= pev::gradient_t::FINISH_PREVIOUS && Text(m.criterion);
+}
+bool ValuesOk(const pev::flux_t& m) { return Power(m.cumulative) && Power(m.last); }
+bool ValuesOk(const pev::allocation_t& m) {
+  return Power(m.x) && Power(m.applied) && m.iterations >= 0 && AllIn(m.owner, 0, 1) && Text(m.termination);
+}
+bool ValuesOk(const pev::plan_t& m) {
+  return Power(m.x) && Power(m.s) && m.committed >= pev::plan_t::PENDING &&
+         m.committed <= pev::plan_t::COMMITTED && Text(m.reason);
+}
+bool ValuesOk(const pev::benchmark_t& m) { return Power(m.x_star) && Text(m.status); }
 
 std::string_view ToString(DropReason reason) {
   switch (reason) {

@@ -44,6 +44,21 @@ bool AllFinite(const pev::allocation_t& m);
 bool AllFinite(const pev::plan_t& m);
 bool AllFinite(const pev::benchmark_t& m);
 
+// Physical ranges, enums and text, none of which depends on the horizon: every power (kW) within
+// ±kMaxPowerKw, every int8 flag one of its constants, every string valid UTF-8 of at most
+// kMaxTextBytes. A message failing them is dropped as out_of_range.
+inline constexpr double kMaxPowerKw = 1e6;  // 1 GW: above any feeder a fleet could sit on
+inline constexpr size_t kMaxTextBytes = 256;
+bool Utf8Valid(std::string_view text);
+bool ValuesOk(const pev::header_t& m);
+bool ValuesOk(const pev::horizon_t& m);
+bool ValuesOk(const pev::agent_problem_t& m);
+bool ValuesOk(const pev::gradient_t& m);
+bool ValuesOk(const pev::flux_t& m);
+bool ValuesOk(const pev::allocation_t& m);
+bool ValuesOk(const pev::plan_t& m);
+bool ValuesOk(const pev::benchmark_t& m);
+
 // Array sizes agree with their length fields (which are >= 0). lcm-gen's encoder trusts the
 // length fields and would read past a short vector, so PublishMessage refuses such a message.
 bool ShapeOk(const pev::header_t& m);

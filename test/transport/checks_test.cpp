@@ -189,5 +189,71 @@ TEST(Checks, SeqTrackerAcceptsReorderingAndRejectsRepeats) {
   EXPECT_EQ(t.missing(), (100 + 1 - 5) + 1 + 1);  // A/1: 96 gaps; A/2 and B/1: seq 0
 }
 
+// An independent reference: Python's codec would do, but the rules are short enough to list.
+TEST(Checks, Utf8ValidAcceptsUtf8AndRejectsEverythingElse) {
+  for (const std::string ok : {"", "iteration_budget", "gr\xC3\xBCn", "\xE2\x82\xAC 0.25/kWh",
+                               "\xF0\x9F\x94\x8B", "\xF4\x8F\xBF\xBF"})
+    EXPECT_TRUE(Utf8Valid(ok)) << ok;
+  for (const std::string bad : {"\xFF", "\xC3", "ab\xE2\x82", "\xC0\xAF" /* overlong '/' */,
+                                "\xE0\x80\xAF", "\xED\xA0\x80" /* surrogate */, "\xF4\x90\x80\x80" /* > U+10FFFF */,
+                                "\x80", "ok\xC3\x28"})
+    EXPECT_FALSE(Utf8Valid(bad)) << ::testing::PrintToString(bad);
+}
+
+// Each of issue 11's crash inputs is dropped by the screen as out_of_range.
+TEST(Checks, ScreenDropsBadTextEnumsAndPowersAsOutOfRange) {
+  const HeaderFilter f = Filter();
+  auto screen = [&](const auto& msg) {
+    std::vector<uint8_t> buf = Encode(msg);
+    EXPECT_FALSE(buf.empty());
+    ReceivedMessage m{"X", 0, buf.data(), buf.size()};
+    std::decay_t<decltype(msg)> out;
+    return Screen(m, f, &out);
+  };
+  pev::gradient_t g = MakeGradient(1, 9, 17);
+  EXPECT_EQ(screen(g), DropReason::kNone);
+  g.criterion = "\xFF\xFEnot text";
+  EXPECT_EQ(screen(g), DropReason::kOutOfRange);
+  g = MakeGradient(1, 9, 17);
+  g.criterion = std::string(kMaxTextBytes + 1, 'a');
+  EXPECT_EQ(screen(g), DropReason::kOutOfRange);
+  g = MakeGradient(1, 9, 17);
+  g.finished = 7;
+  EXPECT_EQ(screen(g), DropReason::kOutOfRange);
+  g = MakeGradient(1, 9, 17);
+  g.x[0] = 2 * kMaxPowerKw;
+  EXPECT_EQ(screen(g), DropReason::kOutOfRange);
+
+  pev::plan_t p = MakePlan();
+  p.header = Header(5, 0, 0);
+  EXPECT_EQ(screen(p), DropReason::kNone);
+  p.reason = "\xC0\xAF";
+  EXPECT_EQ(screen(p), DropReason::kOutOfRange);
+  p = MakePlan();
+  p.header = Header(5, 0, 0);
+  p.committed = 11;
+  EXPECT_EQ(screen(p), DropReason::kOutOfRange);
+  p = MakePlan();
+  p.header = Header(5, 0, 0);
+  p.x[0][0] = -1e308;
+  EXPECT_EQ(screen(p), DropReason::kOutOfRange);
+
+  pev::benchmark_t b = MakeBenchmark();
+  b.header = Header(-2, 0, 0);
+  EXPECT_EQ(screen(b), DropReason::kNone);
+  b.status = "\xE0\x80";
+  EXPECT_EQ(screen(b), DropReason::kOutOfRange);
+  pev::allocation_t a = MakeAllocation();
+  a.header = Header(1, 0, 0);
+  EXPECT_EQ(screen(a), DropReason::kNone);
+  a.termination = "\x80";
+  EXPECT_EQ(screen(a), DropReason::kOutOfRange);
+  pev::horizon_t h = MakeHorizon();
+  h.header = Header(5, 0, 0);
+  EXPECT_EQ(screen(h), DropReason::kNone);
+  h.start = 2;
+  EXPECT_EQ(screen(h), DropReason::kOutOfRange);
+}
+
 }  // namespace
 }  // namespace pevsched
