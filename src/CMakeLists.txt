@@ -12,7 +12,7 @@ target_link_libraries(pevsched_centralised PUBLIC pevsched_core PRIVATE ipopt_sy
 # Config: YAML to options structs, with file/line/key errors.
 file(GLOB_RECURSE PEV_CONFIG_SOURCES CONFIGURE_DEPENDS config/*.cpp)
 add_library(pevsched_config STATIC ${PEV_CONFIG_SOURCES})
-target_link_libraries(pevsched_config PUBLIC pevsched_core yaml-cpp fmt::fmt)
+target_link_libraries(pevsched_config PUBLIC pevsched_core yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
 # Files written atomically (temp file, fsync, rename) and staged output directories.
 add_library(pevsched_io STATIC io/output_dir.cpp)

@@ -9,9 +9,10 @@
 namespace pevsched {
 namespace {
 
-std::string Message(const std::string& file, int line, const std::string& key,
+std::string Message(const std::string& file, int line, int column, const std::string& key,
                     const std::string& expected) {
-  const std::string where = line > 0 ? fmt::format("{}:{}", file, line) : file;
+  const std::string where = line <= 0 ? file : column > 0 ? fmt::format("{}:{}:{}", file, line, column)
+                                                          : fmt::format("{}:{}", file, line);
   return key.empty() ? fmt::format("{}: {}", where, expected)
                      : fmt::format("{}: key '{}': {}", where, key, expected);
 }
@@ -39,10 +40,11 @@ void SetPath(YAML::Node root, const std::vector<std::string>& parts, const YAML:
 
 }  // namespace
 
-ConfigError::ConfigError(std::string file, int line, std::string key, std::string expected)
-    : std::runtime_error(Message(file, line, key, expected)),
+ConfigError::ConfigError(std::string file, int line, std::string key, std::string expected, int column)
+    : std::runtime_error(Message(file, line, column, key, expected)),
       file_(std::move(file)),
       line_(line),
+      column_(column),
       key_(std::move(key)) {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const ConfigSource> source,
@@ -101,6 +103,12 @@ void ConfigNode::Fail(const std::string& key, const std::string& expected) const
   if (at.IsDefined() && at.Mark().line >= 0) line = at.Mark().line + 1;
   else if (node_.Mark().line >= 0) line = node_.Mark().line + 1;
   throw ConfigError(source_->file, line, full, expected);
+}
+
+void ConfigNode::RequireAtMost(const std::string& key, double value, double max, const std::string& unit) const {
+  if (!(value <= max))
+    Fail(key, fmt::format("expected at most {}{} (the documented limit, README \"Input limits and bad input\"), got {}",
+                          max, unit.empty() ? "" : " " + unit, value));
 }
 
 YAML::Node ConfigNode::Get(const std::string& key) const {

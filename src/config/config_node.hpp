@@ -46,6 +46,10 @@ class ConfigNode {
   // Throws naming the first key of this mapping that no reader asked for.
   void RejectUnknownKeys() const;
 
+  // Fails naming `key` unless value <= max, one of the documented maxima (config/limits.hpp);
+  // `unit` goes into the message.
+  void RequireAtMost(const std::string& key, double value, double max, const std::string& unit) const;
+
   // An error about `key` of this mapping (or the mapping itself when key is empty).
   [[noreturn]] void Fail(const std::string& key, const std::string& expected) const;
 
