@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "config/limits.hpp"
 #include "config/seeds.hpp"
 
 namespace pevsched {
@@ -86,6 +87,12 @@ NoiseOptions ReadNoise(const ConfigNode& node, uint64_t seed) {
   o.outlier_std = node.Double("outlier_std", 0.0);
   o.seed = static_cast<uint64_t>(node.Int("seed", static_cast<int64_t>(DefaultSeed(seed, SeedStream::kNoise))));
   node.RejectUnknownKeys();
+  const double most = limits::kMaxNoiseScale;
+  if (node.Has("variance")) node.RequireAtMost("variance", node.Double("variance"), most * most, "");
+  else node.RequireAtMost("std", o.std, most, "");
+  node.RequireAtMost("scale", o.laplace_scale, most, "");
+  node.RequireAtMost("half_width", o.uniform_half_width, most, "");
+  node.RequireAtMost("outlier_std", o.outlier_std, most, "");
   Check(o, node);
   const bool scaled = (o.kind == NoiseKind::kGaussian && o.std > 0) ||
                       (o.kind == NoiseKind::kLaplace && o.laplace_scale > 0) ||
@@ -130,6 +137,9 @@ DynamicsOptions ReadDynamics(const ConfigNode& node, const DynamicsOptions& defa
   o.step_max = node.Double("step_max", o.step_max);
   o.multiplier_every = static_cast<int>(node.Int("multiplier_every", o.multiplier_every));
   o.multiplier_weight = node.Double("multiplier_weight", o.multiplier_weight);
+  node.RequireAtMost("dt", o.dt, limits::kMaxStep, "");
+  node.RequireAtMost("step_min", o.step_min, limits::kMaxStep, "");
+  node.RequireAtMost("step_max", o.step_max, limits::kMaxStep, "");
   if (o.multiplier_every < 0) node.Fail("multiplier_every", "expected an integer >= 0 (0: no multipliers)");
   if (!(o.multiplier_weight > 0.0) || !std::isfinite(o.multiplier_weight))
     node.Fail("multiplier_weight", "expected a finite weight > 0 (per kWh^2)");

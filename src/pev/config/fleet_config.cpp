@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "config/limits.hpp"
 #include "config/seeds.hpp"
 
 namespace pevsched {
@@ -49,12 +50,18 @@ std::vector<double> Numbers(const ConfigNode& node, const std::string& key, doub
 
 void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c) {
   c->fleet_id = n.Int("id", c->fleet_id);
-  c->stations = static_cast<int>(n.Int("stations", c->stations));
-  if (c->stations < 1) n.Fail("stations", "expected an integer >= 1");
+  // Range-checked as int64 before the narrowing cast, so 2^32 + 8 is refused, not read as 8.
+  const int64_t stations = n.Int("stations", c->stations);
+  if (stations < 1) n.Fail("stations", "expected an integer >= 1");
+  n.RequireAtMost("stations", static_cast<double>(stations), limits::kMaxStations, "stations");
+  c->stations = static_cast<int>(stations);
   c->horizon = n.Int("horizon", c->horizon);
   if (c->horizon < 0) n.Fail("horizon", "expected a slot >= 0");
-  c->slots = static_cast<int>(n.Int("slots", c->slots));
-  if (c->slots < 1) n.Fail("slots", "expected an integer >= 1");
+  n.RequireAtMost("horizon", static_cast<double>(c->horizon), static_cast<double>(limits::kMaxAbsoluteSlot - 1), "(absolute slot)");
+  const int64_t slots = n.Int("slots", c->slots);
+  if (slots < 1) n.Fail("slots", "expected an integer >= 1");
+  n.RequireAtMost("slots", static_cast<double>(slots), limits::kMaxHorizonSlots, "slots");
+  c->slots = static_cast<int>(slots);
   LocalTime start;
   std::string error;
   if (!ParseLocalTime(n.String("start", "2023-06-05"), &start, &error)) n.Fail("start", error);
@@ -110,6 +117,7 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   const auto priority = Numbers(n, "departure_priority", defaults.departure_priority);
   const auto tariffs = n.Has("tariff") ? Names(n, "tariff") : std::vector<std::string>{kDayAheadTariff};
   for (double v : p_max) if (!(v > 0)) n.Fail("p_max_kw", "expected powers > 0 (kW)");
+  for (double v : p_max) n.RequireAtMost("p_max_kw", v, limits::kMaxChargerKw, "kW");
   for (double v : eta) if (!(v > 0 && v <= 1)) n.Fail("eta", "expected efficiencies in (0, 1]");
   for (double v : gamma) if (!(v > 0)) n.Fail("gamma", "expected weights > 0 (strict convexity)");
   for (double v : weight)
@@ -148,7 +156,11 @@ void ReadGridSection(const ConfigNode& n, FleetConfig* c) {
   if (c->grid.mode == GridMode::kTracking && n.Has("sigma_g") && c->grid.sigma_g != 0)
     n.Fail("sigma_g", "tracking mode has no sigma_g (it is capacity mode's penalty on s < 0)");
   c->supply.transformer_kw = n.Double("transformer_kw", c->supply.transformer_kw);
-  c->supply.households = static_cast<int>(n.Int("households", c->supply.households));
+  n.RequireAtMost("transformer_kw", c->supply.transformer_kw, limits::kMaxTransformerKw, "kW");
+  const int64_t households = n.Int("households", c->supply.households);
+  if (households < 0) n.Fail("households", "expected an integer >= 0");
+  n.RequireAtMost("households", static_cast<double>(households), limits::kMaxHouseholds, "");
+  c->supply.households = static_cast<int>(households);
   n.RejectUnknownKeys();
   std::string error;
   if (!c->supply.IsValid(&error)) n.Fail("", error);
@@ -156,9 +168,14 @@ void ReadGridSection(const ConfigNode& n, FleetConfig* c) {
 
 void ReadSessionsSection(const ConfigNode& n, FleetConfig* c) {
   SessionSamplingOptions& s = c->sampling;
-  s.days = static_cast<int>(n.Int("days", s.days));
+  const int64_t days = n.Int("days", s.days), arrivals = n.Int("arrivals_per_day", s.arrivals_per_day);
+  if (days < 1) n.Fail("days", "expected an integer >= 1");
+  if (arrivals < 1) n.Fail("arrivals_per_day", "expected an integer >= 1");
+  n.RequireAtMost("days", static_cast<double>(days), limits::kMaxSamplingDays, "days");
+  n.RequireAtMost("arrivals_per_day", static_cast<double>(arrivals), limits::kMaxArrivalsPerDay, "");
+  s.days = static_cast<int>(days);
   s.charger_kind = n.String("charger_kind", s.charger_kind);
-  s.arrivals_per_day = static_cast<int>(n.Int("arrivals_per_day", s.arrivals_per_day));
+  s.arrivals_per_day = static_cast<int>(arrivals);
   if (!ParseStayModel(n.String("stay_model", ToString(s.stay_model)), &s.stay_model))
     n.Fail("stay_model", "expected time_of_stay_given_arrival_hour or connection_time");
   s.seed = static_cast<uint64_t>(n.Int("seed", static_cast<int64_t>(s.seed)));
