@@ -31,7 +31,7 @@ TEST(SessionFile, RoundTripIsExact) {
   const std::vector<Session> sessions = {
       {0, 3, 10, 12.345, 57.5, 11, "Tesla Model 3"},
       {0, 10, 11, 0.1 + 0.2, 39, 3.6, "Nissan Leaf"},  // 0.30000000000000004
-      {2, -4, 7, 1.0 / 3.0, 64.8, 11, "Kia Niro"},
+      {2, 4, 7, 1.0 / 3.0, 64.8, 11, "Kia Niro"},
   };
   const std::string text = SessionsCsv(sessions, {"a comment", "seed 5"});
   ExpectEqual(ParseSessionsCsv(text, "mem.csv", 3), sessions);
@@ -74,8 +74,8 @@ TEST(SessionFile, BadLinesNameTheFileLineAndColumn) {
   ExpectBadLine(ok + "1,9,9,3,50,11,B\n", 4, "departure_slot", "after the arrival");
   ExpectBadLine(ok + "4,1,5,3,50,11,B\n", 4, "station", "[0, 4)");
   ExpectBadLine(ok + "1,1,5,three,50,11,B\n", 4, "energy_kwh", "'three'");
-  ExpectBadLine(ok + "1,1,5,3,0,11,B\n", 4, "battery_kwh", "> 0");
-  ExpectBadLine(ok + "1,1,5,-1,50,11,B\n", 4, "energy_kwh", ">= 0");
+  ExpectBadLine(ok + "1,1,5,3,0,11,B\n", 4, "battery_kwh", "in (0, 1000] kWh");
+  ExpectBadLine(ok + "1,1,5,-1,50,11,B\n", 4, "energy_kwh", "in [0, battery_kwh = 50] kWh");
   ExpectBadLine(ok + "1,1,5,3,50,B\n", 4, "", "7 comma-separated fields");
   ExpectBadLine(ok + "1,1.5,5,3,50,11,B\n", 4, "arrival_slot", "integer");
   ExpectBadLine(ok + "1,0,9,3,50,11,B\n0,4,8,3,50,11,C\n", 5, "arrival_slot", "line 3");

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "config/limits.hpp"
 #include "pev/data/csv_reader.hpp"
 
 namespace pevsched {
@@ -25,14 +26,11 @@ std::vector<Session> FromCsv(const CsvFile& csv, int stations) {
     s.station = static_cast<int>(station);
     s.arrival_slot = csv.Integer(row, 1);
     s.departure_slot = csv.Integer(row, 2);
-    if (s.departure_slot <= s.arrival_slot)
-      csv.Fail(row.line, "departure_slot", "expected a departure after the arrival slot");
     s.energy_kwh = csv.Number(row, 3);
-    if (s.energy_kwh < 0.0) csv.Fail(row.line, "energy_kwh", "expected an energy >= 0");
     s.battery_kwh = csv.Number(row, 4);
-    if (!(s.battery_kwh > 0.0)) csv.Fail(row.line, "battery_kwh", "expected a capacity > 0");
     s.max_power_kw = csv.Number(row, 5);
-    if (!(s.max_power_kw > 0.0)) csv.Fail(row.line, "max_power_kw", "expected a power > 0");
+    std::string key, expected;
+    if (!CheckSession(s, &key, &expected)) csv.Fail(row.line, key, expected);
     s.ev_model = row.fields[6];
     sessions.push_back(s);
     lines.push_back(row.line);
@@ -56,6 +54,26 @@ std::vector<Session> FromCsv(const CsvFile& csv, int stations) {
 }
 
 }  // namespace
+
+bool CheckSession(const Session& s, std::string* key, std::string* expected) {
+  auto fail = [&](const char* k, std::string why) {
+    *key = k;
+    *expected = std::move(why);
+    return false;
+  };
+  if (s.arrival_slot < 0 || s.arrival_slot >= limits::kMaxAbsoluteSlot)
+    return fail("arrival_slot", fmt::format("expected a slot in [0, {}), got {}", limits::kMaxAbsoluteSlot, s.arrival_slot));
+  if (s.departure_slot <= s.arrival_slot || s.departure_slot > limits::kMaxAbsoluteSlot)
+    return fail("departure_slot", fmt::format("expected a departure after the arrival slot {} and <= {}, got {}",
+                                              s.arrival_slot, limits::kMaxAbsoluteSlot, s.departure_slot));
+  if (!(s.battery_kwh > 0.0 && s.battery_kwh <= limits::kMaxBatteryKwh))
+    return fail("battery_kwh", fmt::format("expected a capacity in (0, {}] kWh, got {}", limits::kMaxBatteryKwh, s.battery_kwh));
+  if (!(s.energy_kwh >= 0.0 && s.energy_kwh <= s.battery_kwh))
+    return fail("energy_kwh", fmt::format("expected an energy in [0, battery_kwh = {}] kWh, got {}", s.battery_kwh, s.energy_kwh));
+  if (!(s.max_power_kw > 0.0 && s.max_power_kw <= limits::kMaxChargerKw))
+    return fail("max_power_kw", fmt::format("expected a power in (0, {}] kW, got {}", limits::kMaxChargerKw, s.max_power_kw));
+  return true;
+}
 
 std::string SessionsCsv(const std::vector<Session>& sessions, const std::vector<std::string>& comments) {
   std::string out;

@@ -14,9 +14,15 @@ namespace pevsched {
 // the same doubles.
 std::string SessionsCsv(const std::vector<Session>& sessions, const std::vector<std::string>& comments);
 
-// Throws ConfigError naming the file and line for a malformed field, a station outside
-// [0, stations) (when stations > 0), departure <= arrival, a negative energy, a battery or
-// power <= 0, or two sessions of one station that overlap. Sessions keep the file's order (the
+// A session's physical bounds (README "Input limits and bad input"): arrival in
+// [0, limits::kMaxAbsoluteSlot), departure in (arrival, kMaxAbsoluteSlot], battery in
+// (0, kMaxBatteryKwh], energy in [0, battery], max_power_kw in (0, kMaxChargerKw]. False sets
+// the offending column and what was expected.
+bool CheckSession(const Session& session, std::string* key, std::string* expected);
+
+// Throws ConfigError naming the file, the line and the column for a malformed field, a station
+// outside [0, stations) (when stations > 0), a row CheckSession refuses, or two sessions of one
+// station that overlap. Sessions keep the file's order (the
 // index of a session is what FleetState.delivered_kwh refers to).
 std::vector<Session> ReadSessionsFile(const std::string& path, int stations);
 std::vector<Session> ParseSessionsCsv(const std::string& text, const std::string& name, int stations);
