@@ -13,7 +13,7 @@ FleetDay LoadFleetDay(const std::string& state_dir, const FleetInputs& in, int64
   FleetDay day;
   day.schedule = DaySchedule(k0, static_cast<int>(k1 - k0 + 1), n);
   for (int i = 0; i < n; ++i) {
-    const StationState state = LoadStationState(state_dir, i);
+    const StationState state = LoadStationState(state_dir, i, in.sessions, in.config.station_specs[i]);
     for (int64_t k = k0; k <= k1; ++k) {
       const auto it = state.committed.find(k);
       if (it == state.committed.end()) {
@@ -22,11 +22,7 @@ FleetDay LoadFleetDay(const std::string& state_dir, const FleetInputs& in, int64
       }
       const CommittedSlot& c = it->second;
       (c.source == "fallback" ? day.slots_from_fallback : day.slots_from_plan) += 1;
-      if (c.session < 0) continue;
-      if (c.session != SessionPluggedAt(in.sessions, i, k))
-        throw ConfigError(StationStatePath(state_dir, i), 0, fmt::format("committed.{}.session", k),
-                          fmt::format("the session plugged in at station {} in slot {} (the scenario says {}, the file {})",
-                                      i, k, SessionPluggedAt(in.sessions, i, k), c.session));
+      if (c.session < 0) continue;  // LoadStationState checked it is the session plugged in at k
       const int t = static_cast<int>(k - k0);
       day.schedule.session(i, t) = c.session;
       day.schedule.power_kw(i, t) = c.power_kw;

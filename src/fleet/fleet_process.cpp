@@ -55,7 +55,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::string& state_dir) {
   FleetInputs in = LoadFleetInputs(LoadFleetConfig(config_path, overrides));
   if (k < 0) k = in.config.horizon;  // the config's default horizon
-  FleetState state = LoadFleetState(state_dir, in.config.stations, in.sessions.size(), k);
+  FleetState state = LoadFleetState(state_dir, in.sessions, in.config.station_specs, k);
   FleetProcess fp;
   std::string error;
   if (!BuildFleetHorizon(in.config, in.data, in.sessions, state, k, &fp.horizon, &error))

@@ -85,7 +85,7 @@ StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationS
   else if (!got_plan || inbox.Plan()->committed != pev::plan_t::COMMITTED) code = ServiceExit::kNotCommitted;
   // Apply slot k: the committed plan's power, or, when the horizon committed nothing, the plan
   // in force (an earlier horizon's). Keyed by k: a rerun replaces, never adds.
-  StationState state = LoadStationState(options.state_dir, self);
+  StationState state = LoadStationState(options.state_dir, self, fp.sessions, fp.station_specs[self]);
   const bool committed = code == ServiceExit::kOk;
   const int64_t k = h.horizon_id;
   const double planned = committed ? inbox.Plan()->x[self][0] : state.PlanBefore(k).PowerAt(k);

@@ -16,7 +16,7 @@ SimConfig ReadFleetSimConfig(const ConfigNode& root, const std::string& file, co
   // Without a state directory nothing has been delivered before slot k and nothing was planned.
   const FleetState state = state_dir.empty()
                                ? FleetState{}
-                               : LoadFleetState(state_dir, fleet.stations, inputs.sessions.size(), fleet.horizon);
+                               : LoadFleetState(state_dir, inputs.sessions, fleet.station_specs, fleet.horizon);
   if (!BuildFleetHorizon(fleet, inputs.data, inputs.sessions, state, fleet.horizon, &horizon, &error))
     throw ConfigError(file, 0, "fleet", "a horizon that can be built: " + error);
 

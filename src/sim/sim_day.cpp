@@ -23,7 +23,7 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
   std::vector<SimDayHorizon> out;
   for (int64_t k = k0; k <= k1; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    const FleetState state = LoadFleetState(state_dir, n, in.sessions.size(), k);
+    const FleetState state = LoadFleetState(state_dir, in.sessions, c.station_specs, k);
     FleetHorizon h;
     std::string error;
     if (!BuildFleetHorizon(c, in.data, in.sessions, state, k, &h, &error))
@@ -50,7 +50,7 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
       row.negotiated_relative_gap = RelativeGap(summary.cost, opt.f_star);
     }
     for (int i = 0; i < n; ++i) {
-      StationState station = LoadStationState(state_dir, i);
+      StationState station = LoadStationState(state_dir, i, in.sessions, c.station_specs[i]);
       std::vector<double> committed_row;
       if (committed) committed_row.assign(plan.row(i).data(), plan.row(i).data() + h.problem.slots);
       const int session = h.session_of_station[i];

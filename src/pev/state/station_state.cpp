@@ -1,13 +1,15 @@
 #include "pev/state/station_state.hpp"
 
+#include <charconv>
 #include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "config/config_error.hpp"
+#include "config/json_file.hpp"
+#include "config/limits.hpp"
 #include "io/output_dir.hpp"
+#include "pev/scenario/scenario_clock.hpp"
 #include "pev/state/charging.hpp"
 
 namespace pevsched {
@@ -30,26 +32,58 @@ std::string StationStatePath(const std::string& dir, int station) {
   return (std::filesystem::path(dir) / fmt::format("station_{}.json", station)).string();
 }
 
-StationState LoadStationState(const std::string& dir, int station) {
+StationState LoadStationState(const std::string& dir, int station, const std::vector<Session>& sessions,
+                              const StationSpec& spec) {
   StationState state;
   state.station = station;
   const std::string path = StationStatePath(dir, station);
-  std::ifstream in(path);
-  if (!in) return state;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.at("station").get<int>() != station)
-      throw ConfigError(path, 0, "station", fmt::format("expected station {}", station));
-    for (const auto& [k, c] : j.at("committed").items())
-      state.committed[std::stoll(k)] = {c.at("session").get<int>(), c.at("power_kw").get<double>(),
-                                        c.at("energy_kwh").get<double>(), c.value("source", "plan")};
-    if (j.contains("plans"))
-      for (const auto& [k, x] : j["plans"].items()) state.plans[std::stoll(k)] = x.get<std::vector<double>>();
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, 0, "", std::string("corrupt station state: ") + e.what());
-  } catch (const std::logic_error& e) {  // std::stoll on a horizon key that is not a number
-    throw ConfigError(path, 0, "committed", std::string("horizon keys must be integers: ") + e.what());
+  if (!std::filesystem::exists(path)) return state;
+  const JsonFile f = JsonFile::Read(path);
+  f.Object({}, {"station", "committed", "plans"});
+  if (f.Integer({"station"}, 0, limits::kMaxStations - 1) != station)
+    f.Fail({"station"}, fmt::format("expected {}, the station this file is named after", station));
+  auto slot_key = [&](const std::string& section, const std::string& key) {
+    int64_t k = -1;
+    const auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), k);
+    if (key.empty() || ec != std::errc() || end != key.data() + key.size() || k < 0 || k > limits::kMaxAbsoluteSlot)
+      f.Fail({section, key}, fmt::format("expected a slot key, an integer in [0, {}]", limits::kMaxAbsoluteSlot));
+    return k;
+  };
+  std::map<int, double> delivered;  // by session, over every committed slot
+  for (const auto& [key, value] : f.Object({"committed"}, {}).items()) {
+    const int64_t k = slot_key("committed", key);
+    f.Object({"committed", key}, {"session", "power_kw", "energy_kwh", "source"});
+    const int plugged = SessionPluggedAt(sessions, station, k);
+    const int session = static_cast<int>(f.Integer({"committed", key, "session"}, -1, static_cast<int64_t>(sessions.size()) - 1));
+    if (session != plugged)
+      f.Fail({"committed", key, "session"},
+             fmt::format("expected {}, the session the scenario has plugged in at station {} in slot {} (-1: none)",
+                         plugged, station, k));
+    const double limit = session >= 0 ? SessionPowerLimitKw(sessions[session], spec) : 0.0;
+    const double power = f.Number({"committed", key, "power_kw"}, 0.0, limit,
+                                  "kW (min(charger, EV AC limit); 0 while nothing is plugged in)");
+    // ApplyCharge stores exactly eta * slot_h * power; the 1e-9 slack admits a file whose
+    // energies were rounded (hand-written, or a tool that printed fewer digits).
+    const double energy = f.Number({"committed", key, "energy_kwh"}, 0.0, spec.eta * kSlotHours * power * (1 + 1e-9),
+                                   "kWh (eta * slot hours * power_kw)");
+    const std::string source = value.contains("source") ? f.String({"committed", key, "source"}) : "plan";
+    if (source != "plan" && source != "fallback") f.Fail({"committed", key, "source"}, "expected plan or fallback");
+    if (session >= 0 && (delivered[session] += energy) > sessions[session].energy_kwh + 1e-9)
+      f.Fail({"committed", key, "energy_kwh"},
+             fmt::format("expected session {} to receive at most the {} kWh it asked for (battery {} kWh), got {} kWh "
+                         "by slot {}", session, sessions[session].energy_kwh, sessions[session].battery_kwh,
+                         delivered[session], k));
+    state.committed[k] = {session, power, energy, source};
   }
+  if (f.root().contains("plans"))
+    for (const auto& [key, row] : f.Object({"plans"}, {}).items()) {
+      const int64_t k = slot_key("plans", key);
+      if (!row.is_array() || row.empty() || row.size() > static_cast<size_t>(limits::kMaxHorizonSlots))
+        f.Fail({"plans", key}, fmt::format("expected a list of 1 to {} powers (kW)", limits::kMaxHorizonSlots));
+      std::vector<double>& x = state.plans[k];
+      for (size_t t = 0; t < row.size(); ++t)
+        x.push_back(f.Number({"plans", key, std::to_string(t)}, 0.0, spec.p_max_kw, "kW (station.p_max_kw)"));
+    }
   return state;
 }
 
@@ -66,15 +100,16 @@ CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const Stati
   return slot;
 }
 
-FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions, int64_t k) {
+FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& sessions,
+                          const std::vector<StationSpec>& specs, int64_t k) {
   FleetState state;
   state.next_slot = k;
-  state.delivered_kwh.assign(sessions, 0.0);
-  for (int i = 0; i < stations; ++i) {
-    const StationState s = LoadStationState(dir, i);
+  state.delivered_kwh.assign(sessions.size(), 0.0);
+  for (size_t i = 0; i < specs.size(); ++i) {
+    const StationState s = LoadStationState(dir, static_cast<int>(i), sessions, specs[i]);
     state.plan_before.push_back(s.PlanBefore(k));
     for (const auto& [slot, c] : s.committed)
-      if (slot < k && c.session >= 0 && static_cast<size_t>(c.session) < sessions) state.delivered_kwh[c.session] += c.energy_kwh;
+      if (slot < k && c.session >= 0) state.delivered_kwh[c.session] += c.energy_kwh;
   }
   return state;
 }

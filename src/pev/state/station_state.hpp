@@ -45,14 +45,22 @@ CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const Stati
                                int session, const std::vector<double>* committed_row,
                                double delivered_kwh, StationState* state);
 
-// The fleet's state before horizon k from every station's file in DIR: the energy each
-// session received in slots before k, and each station's newest plan before k. Throws
-// ConfigError on a corrupt file.
-FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions, int64_t k);
+// The fleet's state before horizon k from every station's file in DIR (one per spec): the
+// energy each session received in slots before k, and each station's newest plan before k.
+// Throws ConfigError on a corrupt or out-of-range file (LoadStationState).
+FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& sessions,
+                          const std::vector<StationSpec>& specs, int64_t k);
 
-// Loads DIR/station_<i>.json; a missing file is an empty state. Throws ConfigError (exit 2) on
-// a corrupt file, naming it.
-StationState LoadStationState(const std::string& dir, int station);
+// Loads DIR/station_<i>.json; a missing file is an empty state. The file is checked against
+// the physics it claims to record (README "Input limits and bad input"): slot keys in
+// [0, limits::kMaxAbsoluteSlot]; each committed slot's session is the one the scenario has
+// plugged in at that station and slot (-1: none); power_kw in [0, min(charger, EV AC limit)]
+// (0 while unplugged); energy_kwh in [0, eta * slot_h * power_kw]; no session received more
+// than it asked for (<= its battery); source plan or fallback; plan rows of 1 to
+// limits::kMaxHorizonSlots finite powers in [0, spec.p_max_kw]; no unknown key. Anything else
+// throws ConfigError (exit 2) naming the file, line, column and key.
+StationState LoadStationState(const std::string& dir, int station, const std::vector<Session>& sessions,
+                              const StationSpec& spec);
 void SaveStationState(const std::string& dir, const StationState& state);
 std::string StationStatePath(const std::string& dir, int station);
 

@@ -130,7 +130,7 @@ TEST(FleetInProcess, NoLossTrajectoryAndResultEqualTheSimulatorBitForBit) {
     EXPECT_EQ(plan_json["x_kw"][i][0].get<double>(), plan.x(i, 0));
     EXPECT_EQ(r.stations[i].stats["planned_kw"].get<double>(), plan.x(i, 0)) << i;
     EXPECT_EQ(r.stations[i].stats["applied"], "plan");
-    const StationState st = LoadStationState((dir / "state").string(), i);
+    const StationState st = LoadStationState((dir / "state").string(), i, fp.sessions, fp.station_specs[i]);
     ASSERT_EQ(st.committed.count(h.horizon_id), 1u) << i;
     EXPECT_EQ(st.committed.at(h.horizon_id).source, "plan");
     EXPECT_EQ(st.plans.at(h.horizon_id).front(), plan.x(i, 0));
@@ -270,7 +270,7 @@ TEST(FleetInProcess, CrashedGridLeavesThePlanInForceAndStationsFallBackToIt) {
     EXPECT_EQ(s.stats["applied"], "fallback") << i;
     // The plan in force: horizon 64's row, at slot 65.
     EXPECT_EQ(s.stats["planned_kw"].get<double>(), in_force["x_kw"][i][1].get<double>()) << i;
-    const StationState st = LoadStationState(state.string(), i);
+    const StationState st = LoadStationState(state.string(), i, fp.sessions, fp.station_specs[i]);
     ASSERT_EQ(st.committed.count(k), 1u) << i;
     EXPECT_EQ(st.committed.at(k).source, "fallback");
     EXPECT_EQ(st.plans.count(k), 0u) << "nothing was committed for " << k;
