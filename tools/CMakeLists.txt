@@ -56,3 +56,7 @@ add_executable(pev-day pev-day/main.cpp)
 target_link_libraries(pev-day PRIVATE pevsched_day CLI11::CLI11)
 target_compile_definitions(pev-day PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
                            PEV_DAY_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_day.py")
+
+# pev-day-progress: run_day.sh's day.json, read and written in C++ (src/day/day_progress.hpp).
+add_executable(pev-day-progress pev-day-progress/main.cpp)
+target_link_libraries(pev-day-progress PRIVATE pevsched_day CLI11::CLI11)

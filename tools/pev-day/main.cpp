@@ -20,6 +20,7 @@
 #include "day/baselines.hpp"
 #include "day/day_deliverable.hpp"
 #include "day/day_kpis.hpp"
+#include "day/day_progress.hpp"
 #include "day/day_report.hpp"
 #include "day/fleet_day.hpp"
 #include "io/output_dir.hpp"
@@ -37,17 +38,6 @@ struct Args {
   bool baselines = true, plots = true;
   double ipopt_tol = 1e-8;
 };
-
-// tools/run_day.sh's record of the horizons (STATE/day.json), if there is one.
-nlohmann::json ReadProgress(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nlohmann::json::object();
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, 0, "", std::string("corrupt day progress file: ") + e.what());
-  }
-}
 
 int Report(const Args& a) {
   const auto start = std::chrono::steady_clock::now();
@@ -82,20 +72,16 @@ int Report(const Args& a) {
                                {"servable_ipopt_status", ToString(most.servable_lp.status)},
                                {"servable_ipopt_solve_s", most.servable_lp.solve_s}};
   const std::string progress_path = a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress;
-  const nlohmann::json progress = ReadProgress(progress_path);
+  // tools/run_day.sh's record of the horizons, if there is one (checked: day_progress.hpp).
   double horizons_wall = 0.0;
   int committed = 0, horizons = 0;
-  try {
-    if (progress.contains("horizons"))
-      for (const auto& [k, h] : progress.at("horizons").items()) {
-        const int64_t slot = std::stoll(k);
-        if (slot < a.k0 || slot > a.k1) continue;
-        ++horizons;
-        committed += h.value("committed", false) ? 1 : 0;
-        horizons_wall += h.value("wall_s", 0.0);
-      }
-  } catch (const std::exception& e) {  // a key that is no slot, a field of the wrong type
-    throw ConfigError(progress_path, 0, "horizons", std::string("slot keys with {committed, wall_s}: ") + e.what());
+  const nlohmann::json recorded = fs::exists(progress_path) ? LoadDayProgress(progress_path).horizons : nlohmann::json::object();
+  for (const auto& [k, h] : recorded.items()) {
+    const int64_t slot = std::stoll(k);
+    if (slot < a.k0 || slot > a.k1) continue;
+    ++horizons;
+    committed += h.at("committed").get<bool>() ? 1 : 0;
+    horizons_wall += h.at("wall_s").get<double>();
   }
   summary["from_slot"] = a.k0;
   summary["to_slot"] = a.k1;
