@@ -48,7 +48,7 @@ endif()
 file(GLOB PEV_PEV_TESTS CONFIGURE_DEPENDS pev/*_test.cpp)
 if(PEV_PEV_TESTS)
   pev_test(pev_tests SOURCES ${PEV_PEV_TESTS} LIBS pevsched_pev pevsched_centralised nlohmann_json::nlohmann_json
-           DEPENDS pev-sim pev-scenario)
+           DEPENDS pev-sim pev-scenario pev-station pev-grid)
 endif()
 
 # The fleet's properties: real processes on the real udpm bus, started by tools/run_horizon.sh.
@@ -101,7 +101,7 @@ endif()
 # Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
   pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
-           DEPENDS pev-day pev-station pev-grid pev-benchmark pev-record pev-scenario)
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario)
 endif()
 
 # Every msgs/*.lcm field name is usable in every language lcm-gen targets.

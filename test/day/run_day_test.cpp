@@ -276,6 +276,40 @@ TEST(RunDay, RefusesAStateDirectoryOfAnotherDay) {
   EXPECT_NE(r.output.find("belongs to another day"), std::string::npos) << r.output;
 }
 
+// day.json is data, never shell (issue 11 §4): a next_slot of "BASH_VERSINFO[$(id > F)]+66" once
+// ran `id` as bash arithmetic. Now pev-day-progress reads it, and a next_slot that is not an
+// integer of the day (injected, missing, negative) exits 2 naming the file and key, runs no
+// horizon and leaves day.json as it was.
+TEST(RunDay, ANextSlotThatIsNoSlotOfTheDayExits2AndRunsNothing) {
+  const fs::path dir = Scratch("day_bad_next");
+  const fs::path witness = dir / "pwned";
+  std::vector<std::string> sets;  // the day's --set overrides, as DayCommand passes them
+  for (const std::string& s : {std::string("fleet.stations=8"), std::string("fleet.slots=16"),
+                               "fleet.sessions_file=" + Scenario().string(),
+                               "termination.max_iterations=" + std::to_string(kIterations), std::string("dynamics.dt=0.01")})
+    sets.push_back(s);
+  const nlohmann::json injected = "BASH_VERSINFO[$(id > " + witness.string() + ")]+66";
+  for (const nlohmann::json& next : {injected, nlohmann::json(), nlohmann::json(-5)}) {
+    fs::remove_all(dir / "state");
+    fs::remove_all(dir / "horizons");
+    fs::create_directories(dir / "state");
+    nlohmann::json day = {{"config", fs::path(SourceDir() + "/config/fleet.yaml").lexically_normal().string()},
+                          {"sets", sets}, {"from_slot", kFrom}, {"to_slot", kTo}, {"horizons", nlohmann::json::object()}};
+    if (!next.is_null()) day["next_slot"] = next;
+    const std::string text = day.dump(1);
+    std::ofstream(dir / "state" / "day.json") << text;
+    const ShellRun r = Shell(DayCommand(dir, 28300));
+    EXPECT_EQ(r.code, 2) << next << ": " << r.output;
+    EXPECT_NE(r.output.find((dir / "state" / "day.json").string() + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("key 'next_slot'"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(witness)) << "day.json's contents ran as shell";
+    EXPECT_FALSE(fs::exists(dir / "horizons" / std::to_string(kFrom))) << "a horizon ran";
+    EXPECT_FALSE(fs::exists(dir / "summary.json"));
+    std::ifstream in(dir / "state" / "day.json");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text) << "day.json was rewritten";
+  }
+}
+
 TEST(PevDay, ACorruptStationStateIsBadInputNamingTheFile) {
   const fs::path dir = Scratch("day_corrupt");
   fs::create_directories(dir / "state");
