@@ -12,7 +12,10 @@ namespace pevsched::limits {
 // n = 200 (README "Benchmarks"), and the in-process graph of Erdős–Rényi p = 0.2 grows as n²
 // (100000 stations reached 13 GB before this limit).
 inline constexpr int kMaxStations = 1000;
-// fleet.slots, T: one week of 15-min slots.
+// problem.agents of pev-sim's paper instances: the largest n kernel_bench runs (README
+// "Benchmarks"); its dense problem and graph are allocated up front.
+inline constexpr int kMaxAgents = 100000;
+// fleet.slots and problem.slots, T: one week of 15-min slots.
 inline constexpr int kMaxHorizonSlots = 7 * 96;
 // Absolute slots (fleet.horizon, scenario arrival/departure, state-file keys): ten years of
 // 15-min slots from fleet.start.

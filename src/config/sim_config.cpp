@@ -32,8 +32,11 @@ QuadraticBoxInstanceOptions ReadInstance(const ConfigNode& node, uint64_t seed) 
   QuadraticBoxInstanceOptions o;
   const std::string family = node.String("family", "quadratic_box");
   if (family != "quadratic_box") node.Fail("family", "expected 'quadratic_box'");
-  o.agents = static_cast<int>(node.Int("agents", o.agents));
-  o.slots = static_cast<int>(node.Int("slots", o.slots));
+  const int64_t agents = node.Int("agents", o.agents), slots = node.Int("slots", o.slots);
+  node.RequireAtMost("agents", static_cast<double>(agents), limits::kMaxAgents, "agents");  // before the narrowing cast
+  node.RequireAtMost("slots", static_cast<double>(slots), limits::kMaxHorizonSlots, "slots");
+  o.agents = static_cast<int>(agents);
+  o.slots = static_cast<int>(slots);
   if (node.Has("b")) o.b = node.Doubles("b");
   o.a = ReadRange(node, "a", o.a);
   o.g = ReadRange(node, "g", o.g);

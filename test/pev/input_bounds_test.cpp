@@ -11,6 +11,7 @@
 
 #include "config/config_error.hpp"
 #include "config/json_file.hpp"
+#include "config/sim_config.hpp"
 #include "pev/config/fleet_config.hpp"
 #include "pev/scenario/session_file.hpp"
 #include "pev/state/station_state.hpp"
@@ -195,6 +196,15 @@ TEST(ConfigBounds, ValuesBeyondTheDocumentedLimitsAreRefused) {
   ExpectConfigRefused("stations: 40", "stations: 4294967304", "fleet.stations", "expected at most 1000");  // 2^32 + 8
   ExpectConfigRefused("slots: 96", "slots: 100000", "fleet.slots", "expected at most 672 slots");
   ExpectConfigRefused("p_max_kw: 11", "p_max_kw: 1.0e9", "station.p_max_kw", "expected at most 1000 kW");
+  // pev-sim's paper instance: n and T have their limits too.
+  const std::string sim = "problem:\n  agents: 100000000\nruns:\n  - {dynamics: sign}\n";
+  try {
+    ReadSimConfig(ConfigNode::Parse(sim, "sim.yaml", {}));
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.yaml:2: key 'problem.agents': expected at most 100000 agents"),
+              std::string::npos) << e.what();
+  }
   // On the command line the error names --set and the key.
   try {
     LoadFleetConfig(testing::FleetYaml(), {"dynamics.dt=1e308"});
