@@ -19,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result RunTool(const std::string& tool, const std::string& args) {
-  const std::string cmd = testing::BinDir() + "/" + tool + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using testing::Result;
+using testing::RunTool;
 
 nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(testing::ReadText(p)); }
 

@@ -1,8 +1,10 @@
 #pragma once
-// Shared helpers of the PEV tests: where the sources are, and a deliberately naive CSV reader
-// so expectations are computed without the code under test.
+// Shared helpers of the PEV tests: where the sources and binaries are, running a binary, and a
+// deliberately naive CSV reader so expectations are computed without the code under test.
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +30,22 @@ inline std::filesystem::path TempDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// A binary of PEV_BIN_DIR run as a user runs it, stdout and stderr together.
+struct Result {
+  int code;
+  std::string output;
+};
+
+inline Result RunTool(const std::string& tool, const std::string& args) {
+  const std::string cmd = BinDir() + "/" + tool + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 inline void WriteText(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
