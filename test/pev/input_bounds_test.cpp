@@ -77,6 +77,12 @@ TEST(StateBounds, NegativeEnergyIsRefused) {
                      "committed.5.energy_kwh", "expected a finite number in [0, ");
 }
 
+TEST(StateBounds, MoreEnergyThanThePowerStoresIsRefused) {
+  // 4 kW over a 15-min slot at eta 0.95 stores 0.95 kWh, not 2.
+  ExpectStateRefused("stored", R"(  "5": {"session": 1, "power_kw": 4, "energy_kwh": 2})", "", "2}",
+                     "committed.5.energy_kwh", "expected at most eta * slot hours * power_kw = ");
+}
+
 TEST(StateBounds, PowerAboveTheEvLimitIsRefused) {
   // min(charger 11, EV 7.4) = 7.4 kW.
   ExpectStateRefused("power", R"(  "6": {"session": 1, "power_kw": 11893, "energy_kwh": 1})", "", "11893",

@@ -64,8 +64,11 @@ StationState LoadStationState(const std::string& dir, int station, const std::ve
                                   "kW (min(charger, EV AC limit); 0 while nothing is plugged in)");
     // ApplyCharge stores exactly eta * slot_h * power; the 1e-9 slack admits a file whose
     // energies were rounded (hand-written, or a tool that printed fewer digits).
-    const double energy = f.Number({"committed", key, "energy_kwh"}, 0.0, spec.eta * kSlotHours * power * (1 + 1e-9),
-                                   "kWh (eta * slot hours * power_kw)");
+    const double stored = spec.eta * kSlotHours * power;
+    const double energy = f.Number({"committed", key, "energy_kwh"}, 0.0, limits::kMaxBatteryKwh, "kWh");
+    if (energy > stored * (1 + 1e-9))
+      f.Fail({"committed", key, "energy_kwh"},
+             fmt::format("expected at most eta * slot hours * power_kw = {} kWh, got {}", stored, energy));
     const std::string source = value.contains("source") ? f.String({"committed", key, "source"}) : "plan";
     if (source != "plan" && source != "fallback") f.Fail({"committed", key, "source"}, "expected plan or fallback");
     if (session >= 0 && (delivered[session] += energy) > sessions[session].energy_kwh + 1e-9)

@@ -55,7 +55,7 @@ FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& se
 // the physics it claims to record (README "Input limits and bad input"): slot keys in
 // [0, limits::kMaxAbsoluteSlot]; each committed slot's session is the one the scenario has
 // plugged in at that station and slot (-1: none); power_kw in [0, min(charger, EV AC limit)]
-// (0 while unplugged); energy_kwh in [0, eta * slot_h * power_kw]; no session received more
+// (0 while unplugged); energy_kwh in [0, eta * slot_h * power_kw] (to 1e-9); no session received more
 // than it asked for (<= its battery); source plan or fallback; plan rows of 1 to
 // limits::kMaxHorizonSlots finite powers in [0, spec.p_max_kw]; no unknown key. Anything else
 // throws ConfigError (exit 2) naming the file, line, column and key.
