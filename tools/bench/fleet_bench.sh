@@ -5,6 +5,8 @@
 # the bytes published per iteration (the recorder's log over the iterations), pev-sim's time on
 # the identical instance and Ipopt's solve time, as ratios from one run.
 #   tools/bench/fleet_bench.sh [ITERATIONS] [N...]      (n = 200 runs at most 200 iterations)
+# PEV_BENCH_SETS adds --set flags to every run, e.g. PEV_BENCH_SETS="security.auth=off" for the
+# cost of authentication (run it with and without, back to back).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
@@ -18,6 +20,7 @@ for n in "${sizes[@]}"; do
   sets=(--set fleet.stations=$n --set termination.max_iterations=$its)
   # 40 stations use the shipped sessions; other sizes sample theirs from the same seeds.
   [ "$n" = 40 ] || sets+=(--set 'fleet.sessions_file=""')
+  for s in ${PEV_BENCH_SETS:-}; do sets+=(--set "$s"); done
   "$bin/pev-grid" --config "$here/config/fleet.yaml" --state "$work/none" "${sets[@]}" --describe > "$work/describe_$n.json"
   "$here/tools/run_horizon.sh" --out "$work/fleet_$n" --port $port --timeout-s 1800 --no-plots "${sets[@]}" > /dev/null 2>&1
   port=$((port + 2 * n + 10))
