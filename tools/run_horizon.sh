@@ -6,11 +6,15 @@
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
 #                        [--kill-station I|grid --kill-after-s T] [--no-plots] [--set key=value]...
+#                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...]
+# --netns-*: run the recorder, benchmark and grid in network namespace NS and station i in
+# NS(i mod m), with `ip netns exec` (tools/netns_fleet.sh builds the namespaces).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
 timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=(); plots=1
+ttl=0; netns_grid=""; netns_stations=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="$2"; shift 2 ;;
@@ -26,6 +30,9 @@ while [ $# -gt 0 ]; do
     --kill-after-s) kill_after="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
     --no-plots) plots=0; shift ;;
+    --ttl) ttl="$2"; shift 2 ;;
+    --netns-grid) netns_grid="$2"; shift 2 ;;
+    --netns-stations) IFS=, read -r -a netns_stations <<< "$2"; shift 2 ;;
     *) echo "run_horizon: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -41,7 +48,10 @@ if [ -n "$kill_station" ] && ! { [ "$kill_station" = grid ] || { [[ "$kill_stati
   echo "run_horizon: --kill-station: expected grid or a station 0..$((stations - 1)), got '$kill_station'" >&2; exit 2
 fi
 [ -n "$horizon" ] || horizon=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["horizon"])')
-url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
+url="udpm://239.255.76.67:${port}?ttl=${ttl}&recv_buf_size=4194304"
+# Where each process runs: here, or in a network namespace of its own host.
+on_grid=(); [ -n "$netns_grid" ] && on_grid=(ip netns exec "$netns_grid")
+on_station() { if [ ${#netns_stations[@]} -gt 0 ]; then on=(ip netns exec "${netns_stations[$(($1 % ${#netns_stations[@]}))]}"); else on=(); fi; }
 common=(--config "$config" --horizon "$horizon" --state "$state" --out "$out" --lcm-url "$url" "${sets[@]}")
 extra=()
 [ -n "$loss" ] && extra+=(--loss "$loss")
@@ -50,17 +60,18 @@ extra=()
 
 start_ns=$(date +%s%N)
 log="$out/horizon_${horizon}.lcmlog"
-"$bin/pev-record" --url "$url" --fleet-agents $((stations + 1)) --out "$log" > "$out/record.txt" 2> "$out/record.err" &
+"${on_grid[@]}" "$bin/pev-record" --url "$url" --fleet-agents $((stations + 1)) --out "$log" > "$out/record.txt" 2> "$out/record.err" &
 rec=$!
 for _ in $(seq 100); do grep -q recording "$out/record.err" 2>/dev/null && break; sleep 0.05; done
 
 declare -A pids
-"$bin/pev-benchmark" "${common[@]}" > "$out/benchmark.log" 2>&1 & pids[benchmark]=$!
+"${on_grid[@]}" "$bin/pev-benchmark" "${common[@]}" > "$out/benchmark.log" 2>&1 & pids[benchmark]=$!
 # The benchmark must be subscribed before the stations publish their problems.
 for _ in $(seq 600); do grep -q "ready" "$out/benchmark.log" 2>/dev/null && break; sleep 0.05; done
-"$bin/pev-grid" "${common[@]}" "${extra[@]}" > "$out/grid.log" 2>&1 & pids[grid]=$!
+"${on_grid[@]}" "$bin/pev-grid" "${common[@]}" "${extra[@]}" > "$out/grid.log" 2>&1 & pids[grid]=$!
 for i in $(seq 0 $((stations - 1))); do
-  "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
+  on_station "$i"
+  "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
   pids[station_$i]=$!
 done
 if [ -n "$kill_station" ]; then
