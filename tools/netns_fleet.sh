@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# One horizon of the fleet spread over several "hosts": network namespaces of its own, joined by
+# veth pairs to a Linux bridge, as on one LAN segment (README "Deployment over a LAN").
+#
+#   tools/netns_fleet.sh [--hosts H] [--netem "SPEC"] [run_horizon.sh arguments...]
+#
+# Builds H station hosts (default 4) and one grid host, each with lo up, 10.77.0.x/24 on eth0
+# and the multicast route 224.0.0.0/4 via eth0, every eth0 a veth to a bridge in a namespace of
+# its own (nothing is routed out). With --netem, `tc qdisc add dev ... root netem SPEC` on both
+# ends of every station host's link (e.g. "delay 2ms 1ms loss 5% duplicate 1% reorder 25% 50%").
+# Then runs tools/run_horizon.sh with ttl=1: the recorder, pev-benchmark and pev-grid on the grid
+# host, station i on station host i mod H. After it, writes OUT/netem.json (tc's counters of each
+# netem qdisc) and OUT/hosts.json, and removes every namespace it made (also on failure or a
+# signal). Needs root, iproute2 and, for --netem, the kernel's sch_netem; without them it exits 2
+# and says which. Its exit code is run_horizon.sh's (the grid's).
+set -uo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+hosts=4; netem=""; out="out/netns"; args=(); out_given=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --hosts) hosts="$2"; shift 2 ;;
+    --netem) netem="$2"; shift 2 ;;
+    --out) out="$2"; out_given=1; args+=(--out "$2"); shift 2 ;;
+    --ttl|--netns-grid|--netns-stations) echo "netns_fleet: $1 is set here" >&2; exit 2 ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+[ "$out_given" = 1 ] || args+=(--out "$out")
+fail() { echo "netns_fleet: $*" >&2; exit 2; }
+[ "$(id -u)" -eq 0 ] || fail "must run as root (creates network namespaces); uid is $(id -u)"
+command -v ip >/dev/null || fail "'ip' not found: install iproute2"
+[[ "$hosts" =~ ^[1-9][0-9]?$ ]] || fail "--hosts: expected 1..99, got '$hosts'"
+if [ -n "$netem" ]; then
+  command -v tc >/dev/null || fail "'tc' not found: install iproute2"
+  modprobe sch_netem 2>/dev/null || true
+fi
+
+# Names unique to this run; everything lives inside these namespaces, so deleting them removes
+# the veths, the bridge and the qdiscs too.
+tag="pevnf$$"
+br_ns="${tag}br"; grid_ns="${tag}g"; station_ns=()
+for h in $(seq 0 $((hosts - 1))); do station_ns+=("${tag}s$h"); done
+made=(); impaired=()
+cleanup() {
+  trap - EXIT INT TERM
+  for ns in "${made[@]}"; do
+    # Whatever still runs in a namespace of ours was started by this run.
+    for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
+  done
+  for ns in "${made[@]}"; do ip netns del "$ns" 2>/dev/null; done
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+step() { "$@" 2>"$out/.netns_err" || fail "'$*' failed: $(cat "$out/.netns_err")"; }
+mkdir -p "$out"
+step ip netns add "$br_ns"; made+=("$br_ns")
+step ip -n "$br_ns" link set lo up
+step ip -n "$br_ns" link add br0 type bridge mcast_snooping 0
+step ip -n "$br_ns" link set br0 up
+hosts_json="{\"bridge\": \"$br_ns\", \"hosts\": ["
+addr=1
+for ns in "$grid_ns" "${station_ns[@]}"; do
+  step ip netns add "$ns"; made+=("$ns")
+  port_if="p$addr"
+  step ip -n "$br_ns" link add "$port_if" type veth peer name eth0 netns "$ns"
+  step ip -n "$br_ns" link set "$port_if" master br0 up
+  step ip -n "$ns" link set lo up
+  step ip -n "$ns" addr add "10.77.0.$addr/24" dev eth0
+  step ip -n "$ns" link set eth0 up
+  step ip -n "$ns" route add 224.0.0.0/4 dev eth0
+  if [ -n "$netem" ] && [ "$ns" != "$grid_ns" ]; then
+    # Both directions of the station host's link: what it sends and what it hears.
+    for end in "$ns/eth0" "$br_ns/$port_if"; do
+      # shellcheck disable=SC2086
+      tc -n "${end%/*}" qdisc add dev "${end#*/}" root netem $netem 2>"$out/.netns_err" ||
+        fail "cannot add 'netem $netem' on ${end#*/} in ${end%/*} (is the kernel's sch_netem, CONFIG_NET_SCH_NETEM, available?): $(cat "$out/.netns_err")"
+      impaired+=("$end")
+    done
+  fi
+  hosts_json+="{\"netns\": \"$ns\", \"address\": \"10.77.0.$addr\"},"
+  addr=$((addr + 1))
+done
+rm -f "$out/.netns_err"
+printf '%s], "netem": "%s"}\n' "${hosts_json%,}" "$netem" > "$out/hosts.json"
+
+stations_csv=$(IFS=,; echo "${station_ns[*]}")
+"$here/tools/run_horizon.sh" "${args[@]}" --ttl 1 --netns-grid "$grid_ns" --netns-stations "$stations_csv"
+code=$?
+
+# What netem did to the traffic, per impaired device: the packets it passed on (duplicates
+# included) and those it dropped, as tc counts them.
+{
+  printf '['
+  sep=""
+  for end in "${impaired[@]}"; do
+    line=$(tc -n "${end%/*}" -s qdisc show dev "${end#*/}" 2>/dev/null | grep -m1 -o 'Sent [0-9]* bytes [0-9]* pkt (dropped [0-9]*')
+    [ -n "$line" ] || continue
+    printf '%s\n{"netns": "%s", "dev": "%s", "sent_pkt": %s, "dropped_pkt": %s}' "$sep" "${end%/*}" "${end#*/}" \
+      "$(echo "$line" | awk '{print $4}')" "${line##* }"
+    sep=","
+  done
+  printf '\n]\n'
+} > "$out/netem.json"
+exit "$code"
