@@ -41,8 +41,10 @@ tag="pevnf$$"
 br_ns="${tag}br"; grid_ns="${tag}g"; station_ns=()
 for h in $(seq 0 $((hosts - 1))); do station_ns+=("${tag}s$h"); done
 made=(); impaired=()
+launcher=""
 cleanup() {
   trap - EXIT INT TERM
+  [ -z "$launcher" ] || kill -TERM "$launcher" 2>/dev/null
   for ns in "${made[@]}"; do
     # Whatever still runs in a namespace of ours was started by this run.
     for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
@@ -86,8 +88,13 @@ rm -f "$out/.netns_err"
 printf '%s], "netem": "%s"}\n' "${hosts_json%,}" "$netem" > "$out/hosts.json"
 
 stations_csv=$(IFS=,; echo "${station_ns[*]}")
-"$here/tools/run_horizon.sh" "${args[@]}" --ttl 1 --netns-grid "$grid_ns" --netns-stations "$stations_csv"
+# In the background, so that a signal is handled at once (bash runs a trap only after the
+# foreground command ends).
+"$here/tools/run_horizon.sh" "${args[@]}" --ttl 1 --netns-grid "$grid_ns" --netns-stations "$stations_csv" &
+launcher=$!
+wait "$launcher"
 code=$?
+launcher=""
 
 # What netem did to the traffic, per impaired device: the packets it passed on (duplicates
 # included) and those it dropped, as tc counts them.
