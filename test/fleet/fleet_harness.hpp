@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -77,12 +78,28 @@ inline nlohmann::json ReadJson(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+// The balance Σ x_i + s = P of a plan.json, recomputed from its rows (relative to the largest |P|).
+inline double PlanBalanceError(const nlohmann::json& plan) {
+  const auto& P = plan["available_kw"];
+  double worst = 0.0, scale = 1.0;
+  for (size_t t = 0; t < P.size(); ++t) {
+    double sum = plan["s_kw"][t].get<double>();
+    for (const auto& row : plan["x_kw"]) sum += row[t].get<double>();
+    worst = std::max(worst, std::fabs(sum - P[t].get<double>()));
+    scale = std::max(scale, std::fabs(P[t].get<double>()));
+  }
+  return worst / scale;
+}
+
 // Every gradient_t in the log, by (iteration, sender), with x and z unpacked to full rows (on
 // the bus they are lean, the sender's active slots only): the slots and x0 come from each
-// sender's agent_problem_t, which the log holds before any gradient.
+// sender's agent_problem_t. The problems are read first, from the whole log: a recorder joined
+// to several groups writes events in the order it serves its sockets, so a gradient that
+// arrived after its sender's problem can stand before it in the log.
 inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::path& log) {
   std::map<std::pair<int, int>, pev::gradient_t> out;
   std::map<int, pev::agent_problem_t> problems;
+  std::vector<LogRecord> gradients;
   LogReader reader(log.string());
   EXPECT_TRUE(reader.good()) << reader.error();
   LogRecord rec;
@@ -90,13 +107,15 @@ inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::p
     if (rec.channel == "PEV_PROBLEM") {
       pev::agent_problem_t p;
       if (Decode(rec.data.data(), rec.data.size(), &p)) problems[p.header.sender_id] = p;
-      continue;
+    } else if (rec.channel == "PEV_GRADIENT") {
+      gradients.push_back(rec);
     }
-    if (rec.channel != "PEV_GRADIENT") continue;
+  }
+  for (const LogRecord& r : gradients) {
     pev::gradient_t g;
-    if (!Decode(rec.data.data(), rec.data.size(), &g)) continue;
+    if (!Decode(r.data.data(), r.data.size(), &g)) continue;
     const auto p = problems.find(g.header.sender_id);
-    EXPECT_NE(p, problems.end()) << "gradient of sender " << g.header.sender_id << " before its problem";
+    EXPECT_NE(p, problems.end()) << "gradient of sender " << g.header.sender_id << " and no problem of it";
     if (p == problems.end()) continue;
     const std::vector<int> slots = ActiveSlotList(p->second.active.data(), p->second.slots);
     std::vector<double> x = p->second.x0, z(x.size(), 0.0);
