@@ -37,7 +37,7 @@ void ExpectSpreadOverHosts(const fs::path& dir, const nlohmann::json& summary) {
 
 void Report(const std::string& what, const nlohmann::json& s) {
   std::cout << what << ": iterations " << s["iterations"] << ", relative gap " << s["relative_gap"]
-            << ", balance " << s["balance_error_max"] << ", wall " << s["wall_s"] << " s, received "
+            << " (negotiated " << s["negotiated_relative_gap"] << "), balance " << s["balance_error_max"] << ", wall " << s["wall_s"] << " s, received "
             << s["messages_received"] << ", dropped " << s["messages_dropped"].dump() << "\n";
 }
 
@@ -99,6 +99,9 @@ void ExpectBalancedAndNearTheBenchmark(const fs::path& dir) {
   const double gap = (s["f_final"].get<double>() - f_star) / std::fabs(f_star);
   EXPECT_NEAR(s["relative_gap"].get<double>(), gap, 1e-12);
   EXPECT_LT(std::fabs(gap), 1e-2);
+  // The committed plan's gap is mostly the projection onto the hard limits (1.07e-3 with and
+  // without loss on this fleet); the negotiated plan's shows what the loss did (4.6e-5 without).
+  EXPECT_LT(std::fabs(s["negotiated_relative_gap"].get<double>()), 1e-2);
 }
 
 // netem on every station host's link: delayed, lost, duplicated and reordered datagrams. The
