@@ -2,12 +2,15 @@
 # One horizon of the fleet spread over several "hosts": network namespaces of its own, joined by
 # veth pairs to a Linux bridge, as on one LAN segment (README "Deployment over a LAN").
 #
-#   tools/netns_fleet.sh [--hosts H] [--netem "SPEC"] [run_horizon.sh arguments...]
+#   tools/netns_fleet.sh [--hosts H] [--netem "SPEC" | --hub "SPEC"] [run_horizon.sh arguments...]
 #
 # Builds H station hosts (default 4) and one grid host, each with lo up, 10.77.0.x/24 on eth0
 # and the multicast route 224.0.0.0/4 via eth0, every eth0 a veth to a bridge in a namespace of
 # its own (nothing is routed out). With --netem, `tc qdisc add dev ... root netem SPEC` on both
 # ends of every station host's link (e.g. "delay 2ms 1ms loss 5% duplicate 1% reorder 25% 50%").
+# With --hub, a hub in user space (tools/netns_hub.py) takes the bridge's place and applies the
+# same SPEC's delay, loss, duplicates and reordering to the same links, where the kernel has no
+# sch_netem; it writes OUT/hub.json.
 # Then runs tools/run_horizon.sh with ttl=1: the recorder, pev-benchmark and pev-grid on the grid
 # host, station i on station host i mod H. After it, writes OUT/netem.json (tc's counters of each
 # netem qdisc) and OUT/hosts.json, and removes every namespace it made (also on failure or a
@@ -15,11 +18,12 @@
 # and says which. Its exit code is run_horizon.sh's (the grid's).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-hosts=4; netem=""; out="out/netns"; args=(); out_given=0
+hosts=4; netem=""; hub=""; out="out/netns"; args=(); out_given=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --hosts) hosts="$2"; shift 2 ;;
     --netem) netem="$2"; shift 2 ;;
+    --hub) hub="$2"; shift 2 ;;
     --out) out="$2"; out_given=1; args+=(--out "$2"); shift 2 ;;
     --ttl|--netns-grid|--netns-stations) echo "netns_fleet: $1 is set here" >&2; exit 2 ;;
     *) args+=("$1"); shift ;;
@@ -30,6 +34,7 @@ fail() { echo "netns_fleet: $*" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || fail "must run as root (creates network namespaces); uid is $(id -u)"
 command -v ip >/dev/null || fail "'ip' not found: install iproute2"
 [[ "$hosts" =~ ^[1-9][0-9]?$ ]] || fail "--hosts: expected 1..99, got '$hosts'"
+[ -z "$netem" ] || [ -z "$hub" ] || fail "--netem and --hub exclude each other"
 if [ -n "$netem" ]; then
   command -v tc >/dev/null || fail "'tc' not found: install iproute2"
   modprobe sch_netem 2>/dev/null || true
@@ -59,15 +64,22 @@ step() { "$@" 2>"$out/.netns_err" || fail "'$*' failed: $(cat "$out/.netns_err")
 mkdir -p "$out"
 step ip netns add "$br_ns"; made+=("$br_ns")
 step ip -n "$br_ns" link set lo up
-step ip -n "$br_ns" link add br0 type bridge mcast_snooping 0
-step ip -n "$br_ns" link set br0 up
+if [ -z "$hub" ]; then
+  step ip -n "$br_ns" link add br0 type bridge mcast_snooping 0
+  step ip -n "$br_ns" link set br0 up
+fi
+hub_ports=(); hub_impaired=()
 hosts_json="{\"bridge\": \"$br_ns\", \"hosts\": ["
 addr=1
 for ns in "$grid_ns" "${station_ns[@]}"; do
   step ip netns add "$ns"; made+=("$ns")
   port_if="p$addr"
   step ip -n "$br_ns" link add "$port_if" type veth peer name eth0 netns "$ns"
-  step ip -n "$br_ns" link set "$port_if" master br0 up
+  if [ -z "$hub" ]; then step ip -n "$br_ns" link set "$port_if" master br0 up
+  else
+    step ip -n "$br_ns" link set "$port_if" up
+    hub_ports+=("$port_if"); [ "$ns" = "$grid_ns" ] || hub_impaired+=("$port_if")
+  fi
   step ip -n "$ns" link set lo up
   step ip -n "$ns" addr add "10.77.0.$addr/24" dev eth0
   step ip -n "$ns" link set eth0 up
@@ -85,7 +97,15 @@ for ns in "$grid_ns" "${station_ns[@]}"; do
   addr=$((addr + 1))
 done
 rm -f "$out/.netns_err"
-printf '%s], "netem": "%s"}\n' "${hosts_json%,}" "$netem" > "$out/hosts.json"
+printf '%s], "netem": "%s", "hub": "%s"}\n' "${hosts_json%,}" "$netem" "$hub" > "$out/hosts.json"
+if [ -n "$hub" ]; then
+  rm -f "$out/hub.json" "$out/hub.json.ready"
+  ip netns exec "$br_ns" python3 "$here/tools/netns_hub.py" --ports "$(IFS=,; echo "${hub_ports[*]}")" \
+    --impair "$(IFS=,; echo "${hub_impaired[*]}")" --spec "$hub" --stats "$out/hub.json" 2>"$out/hub.err" &
+  hub_pid=$!
+  for _ in $(seq 100); do [ -e "$out/hub.json.ready" ] && break; kill -0 "$hub_pid" 2>/dev/null || break; sleep 0.05; done
+  [ -e "$out/hub.json.ready" ] || fail "the hub did not start: $(cat "$out/hub.err")"
+fi
 
 stations_csv=$(IFS=,; echo "${station_ns[*]}")
 # In the background, so that a signal is handled at once (bash runs a trap only after the
@@ -95,6 +115,7 @@ launcher=$!
 wait "$launcher"
 code=$?
 launcher=""
+if [ -n "$hub" ]; then kill -TERM "$hub_pid" 2>/dev/null; wait "$hub_pid" 2>/dev/null; rm -f "$out/hub.json.ready"; fi
 
 # What netem did to the traffic, per impaired device: the packets it passed on (duplicates
 # included) and those it dropped, as tc counts them.
