@@ -126,6 +126,23 @@ TEST(FleetAcrossHosts, UnderNetemTheCommittedPlanIsBalancedAndNearTheBenchmark) 
   EXPECT_GT(dropped, 0);
 }
 
+// The same impairments from a hub in user space (tools/netns_hub.py) in the bridge's place, on a
+// kernel with or without sch_netem: each frame crossing a station host's link is lost (5 %),
+// duplicated (1 %), sent at once (25 %) or delayed 2 ± 1 ms, once per impaired link it crosses.
+TEST(FleetAcrossHosts, UnderAUserSpaceNetemHubTheCommittedPlanIsBalancedAndNearTheBenchmark) {
+  const fs::path dir = Scratch("netns_hub");
+  const ShellRun lan = NetnsFleet(dir, 24500, kSmallFleet + " --round-timeout-ms 100 --hub '" + kNetem + "'");
+  ASSERT_EQ(lan.code, 0) << lan.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  Report("five hosts through the user-space hub", s);
+  ExpectBalancedAndNearTheBenchmark(dir);
+  const nlohmann::json hub = ReadJson(dir / "hub.json");
+  std::cout << "hub: " << hub.dump() << "\n";
+  EXPECT_GT(hub["lost"].get<int64_t>(), 0);
+  EXPECT_GT(hub["duplicated"].get<int64_t>(), 0);
+  EXPECT_GT(hub["sent_at_once"].get<int64_t>(), 0);
+}
+
 // The same loss as netem's, injected by the services themselves (--loss 0.05 on every receive
 // path), across the hosts: loss handling on a real LAN segment where no netem is to be had.
 TEST(FleetAcrossHosts, UnderInjectedLossTheCommittedPlanIsBalancedAndNearTheBenchmark) {
