@@ -142,15 +142,7 @@ TEST(RunDay, EveryCommittedPlanBalances) {
   for (int k = kFrom; k <= kTo; ++k) {
     const nlohmann::json plan = ReadJson(Uninterrupted() / "horizons" / std::to_string(k) / "plan.json");
     EXPECT_TRUE(plan["committed"].get<bool>()) << "horizon " << k;
-    const auto& P = plan["available_kw"];
-    double worst = 0.0, scale = 1.0;
-    for (size_t t = 0; t < P.size(); ++t) {
-      double sum = plan["s_kw"][t].get<double>();
-      for (const auto& row : plan["x_kw"]) sum += row[t].get<double>();
-      worst = std::max(worst, std::fabs(sum - P[t].get<double>()));
-      scale = std::max(scale, std::fabs(P[t].get<double>()));
-    }
-    EXPECT_LE(worst / scale, 1e-9) << "horizon " << k;
+    EXPECT_LE(PlanBalanceError(plan), 1e-9) << "horizon " << k;
   }
 }
 

@@ -86,8 +86,12 @@ TEST(FleetAcrossHosts, WithoutImpairmentThePlanEqualsTheSingleHostRunBitForBit) 
     EXPECT_EQ(reason, "unknown_run") << count << " dropped: " << s2["messages_dropped"].dump();
 }
 
-void ExpectBalancedAndNearTheBenchmark(const fs::path& dir) {
-  const nlohmann::json s = ReadJson(dir / "summary.json");
+// The impaired runs' common checks on the run `lan` that wrote `dir`; `*summary` is its summary.
+void ExpectBalancedAndNearTheBenchmark(const fs::path& dir, const ShellRun& lan, const std::string& what,
+                                       nlohmann::json* summary) {
+  ASSERT_EQ(lan.code, 0) << lan.output;
+  const nlohmann::json s = *summary = ReadJson(dir / "summary.json");
+  Report(what, s);
   ExpectSpreadOverHosts(dir, s);
   ASSERT_TRUE(s["committed"].get<bool>()) << s["reason"];
   EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
@@ -109,11 +113,10 @@ void ExpectBalancedAndNearTheBenchmark(const fs::path& dir) {
 // LAN").
 TEST(FleetAcrossHosts, UnderNetemTheCommittedPlanIsBalancedAndNearTheBenchmark) {
   const fs::path dir = Scratch("netns_netem");
-  const ShellRun lan = NetnsFleet(dir, 24300, kSmallFleet + " --round-timeout-ms 100 --netem '" + kNetem + "'");
-  ASSERT_EQ(lan.code, 0) << lan.output;
-  const nlohmann::json s = ReadJson(dir / "summary.json");
-  Report("five hosts under netem", s);
-  ExpectBalancedAndNearTheBenchmark(dir);
+  nlohmann::json s;
+  ASSERT_NO_FATAL_FAILURE(ExpectBalancedAndNearTheBenchmark(
+      dir, NetnsFleet(dir, 24300, kSmallFleet + " --round-timeout-ms 100 --netem '" + kNetem + "'"),
+      "five hosts under netem", &s));
   // netem was there and lost datagrams (tc's counters, both ends of the 4 station links).
   const nlohmann::json netem = ReadJson(dir / "netem.json");
   ASSERT_EQ(netem.size(), 8u) << netem.dump();
@@ -131,11 +134,10 @@ TEST(FleetAcrossHosts, UnderNetemTheCommittedPlanIsBalancedAndNearTheBenchmark) 
 // duplicated (1 %), sent at once (25 %) or delayed 2 ± 1 ms, once per impaired link it crosses.
 TEST(FleetAcrossHosts, UnderAUserSpaceNetemHubTheCommittedPlanIsBalancedAndNearTheBenchmark) {
   const fs::path dir = Scratch("netns_hub");
-  const ShellRun lan = NetnsFleet(dir, 24500, kSmallFleet + " --round-timeout-ms 100 --hub '" + kNetem + "'");
-  ASSERT_EQ(lan.code, 0) << lan.output;
-  const nlohmann::json s = ReadJson(dir / "summary.json");
-  Report("five hosts through the user-space hub", s);
-  ExpectBalancedAndNearTheBenchmark(dir);
+  nlohmann::json s;
+  ASSERT_NO_FATAL_FAILURE(ExpectBalancedAndNearTheBenchmark(
+      dir, NetnsFleet(dir, 24500, kSmallFleet + " --round-timeout-ms 100 --hub '" + kNetem + "'"),
+      "five hosts through the user-space hub", &s));
   const nlohmann::json hub = ReadJson(dir / "hub.json");
   std::cout << "hub: " << hub.dump() << "\n";
   EXPECT_GT(hub["lost"].get<int64_t>(), 0);
@@ -147,11 +149,10 @@ TEST(FleetAcrossHosts, UnderAUserSpaceNetemHubTheCommittedPlanIsBalancedAndNearT
 // path), across the hosts: loss handling on a real LAN segment where no netem is to be had.
 TEST(FleetAcrossHosts, UnderInjectedLossTheCommittedPlanIsBalancedAndNearTheBenchmark) {
   const fs::path dir = Scratch("netns_loss");
-  const ShellRun lan = NetnsFleet(dir, 24400, kSmallFleet + " --round-timeout-ms 100 --loss 0.05 --loss-seed 7");
-  ASSERT_EQ(lan.code, 0) << lan.output;
-  const nlohmann::json s = ReadJson(dir / "summary.json");
-  Report("five hosts, 5 % injected loss", s);
-  ExpectBalancedAndNearTheBenchmark(dir);
+  nlohmann::json s;
+  ASSERT_NO_FATAL_FAILURE(ExpectBalancedAndNearTheBenchmark(
+      dir, NetnsFleet(dir, 24400, kSmallFleet + " --round-timeout-ms 100 --loss 0.05 --loss-seed 7"),
+      "five hosts, 5 % injected loss", &s));
   EXPECT_GT(s["messages_dropped"]["injected_loss"].get<int64_t>(), 0);
 }
 
