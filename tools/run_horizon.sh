@@ -105,7 +105,8 @@ for name in ["grid", "benchmark"] + [f"station_{i}" for i in range(stations)]:
     if not s: continue
     received += s.get("messages_received", 0)
     for reason, n in s.get("messages_dropped", {}).items():
-        if reason != "own_message": dropped[reason] = dropped.get(reason, 0) + n
+        # Not faults (DropReason's IsFault): our own heard back, a genuine message before the run was known.
+        if reason not in ("own_message", "unknown_run"): dropped[reason] = dropped.get(reason, 0) + n
 summary = {
     "stations": stations, "exit_codes": codes, "warm_started": grid.get("warm_started"),
     "iterations": grid.get("iterations"), "termination": grid.get("termination"),

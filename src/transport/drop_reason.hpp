@@ -24,18 +24,24 @@ enum class DropReason {
   kBadMac,              // no trailer, or its MAC is not the claimed sender's
   kUnauthorisedSender,  // the sender may not speak on this channel, or claims another's id
   kReplayed,            // another run's nonce, or a sequence number already seen or too old
-  kUnknownRun,          // a message before the grid has announced the run
+  kUnknownRun,          // a genuine message heard before the grid's (start-up; not in total())
   kOutOfRange,          // a number outside its physical range, or a string that is not valid
   kCount,               // the number of reasons above, for tables
 };
 std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
+// Whether a drop says something is wrong: not our own message heard back, nor a genuine one
+// that arrived before this process knew the run (a start-up race, answered by the retries).
+inline bool IsFault(DropReason r) {
+  return r != DropReason::kNone && r != DropReason::kOwnMessage && r != DropReason::kUnknownRun &&
+         r != DropReason::kCount;
+}
 
 struct DropCounters {
   std::array<int64_t, static_cast<size_t>(DropReason::kCount)> counts{};
 
   void Add(DropReason reason);  // kNone is not a drop and is ignored
   int64_t Get(DropReason reason) const { return counts[static_cast<size_t>(reason)]; }
-  int64_t total() const;  // every reason but kOwnMessage
+  int64_t total() const;  // the faults (IsFault)
   DropCounters& operator+=(const DropCounters& other);
   // {"undecodable": n, "foreign_fleet": n, ...}: every reason, or only those that occurred.
   std::map<std::string, int64_t> ToMap(bool nonzero_only = false) const;

@@ -184,7 +184,7 @@ void DropCounters::Add(DropReason reason) {
 int64_t DropCounters::total() const {
   int64_t n = 0;
   for (size_t r = 1; r < counts.size(); ++r)
-    if (static_cast<DropReason>(r) != DropReason::kOwnMessage) n += counts[r];
+    if (IsFault(static_cast<DropReason>(r))) n += counts[r];
   return n;
 }
 
