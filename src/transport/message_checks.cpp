@@ -37,6 +37,7 @@ std::string_view ToString(DropReason reason) {
     case DropReason::kBadShape: return "bad_shape";
     case DropReason::kInjectedLoss: return "injected_loss";
     case DropReason::kOwnMessage: return "own_message";
+    case DropReason::kRepeat: return "repeat";
     case DropReason::kCount: break;
   }
   return "unknown";
@@ -115,7 +116,8 @@ void DropCounters::Add(DropReason reason) {
 int64_t DropCounters::total() const {
   int64_t n = 0;
   for (size_t r = 1; r < counts.size(); ++r)
-    if (static_cast<DropReason>(r) != DropReason::kOwnMessage) n += counts[r];
+    if (static_cast<DropReason>(r) != DropReason::kOwnMessage && static_cast<DropReason>(r) != DropReason::kRepeat)
+      n += counts[r];
   return n;
 }
 

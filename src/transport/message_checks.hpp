@@ -33,6 +33,7 @@ enum class DropReason {
   kBadShape,      // decodes, but its sizes disagree with the horizon (slots, stations)
   kInjectedLoss,  // dropped on purpose by the seeded loss model (--loss)
   kOwnMessage,    // our own, heard back on a group we joined (not a fault: not in total())
+  kRepeat,        // a message already held, sent again (new seq) by a waiting sender (not a fault)
   kCount,         // the number of reasons above, for tables
 };
 std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
@@ -74,7 +75,7 @@ struct DropCounters {
 
   void Add(DropReason reason);  // kNone is not a drop and is ignored
   int64_t Get(DropReason reason) const { return counts[static_cast<size_t>(reason)]; }
-  int64_t total() const;  // every reason but kOwnMessage
+  int64_t total() const;  // every reason but kOwnMessage and kRepeat
   DropCounters& operator+=(const DropCounters& other);
   // {"undecodable": n, "foreign_fleet": n, ...}: every reason, or only those that occurred.
   std::map<std::string, int64_t> ToMap(bool nonzero_only = false) const;
