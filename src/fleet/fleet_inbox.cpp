@@ -58,6 +58,7 @@ void FleetInbox::AdvanceTo(int64_t k) {
   oldest_ = k - 1;
   gradients_.erase(gradients_.begin(), gradients_.lower_bound({oldest_, -1000}));
   fluxes_.erase(fluxes_.begin(), fluxes_.lower_bound({oldest_, -1000}));
+  deliveries_.erase(deliveries_.begin(), deliveries_.lower_bound({oldest_, -1000, -1000}));
 }
 
 template <class T>
@@ -111,12 +112,24 @@ bool FleetInbox::Unpack(pev::flux_t* f) const {
   return true;
 }
 
-bool FleetInbox::InjectedLoss(int sender, int64_t iteration, int channel) const {
+bool FleetInbox::InjectedLoss(int sender, int64_t iteration, int channel) {
   if (options_.loss_probability <= 0.0) return false;
+  const uint64_t copy = deliveries_[{iteration, sender, channel}]++;
   const uint64_t h = HashCounter(options_.loss_seed, static_cast<uint64_t>(id_.self),
                                  static_cast<uint64_t>(sender), static_cast<uint64_t>(iteration),
-                                 static_cast<uint64_t>(channel), 0x1055);
+                                 static_cast<uint64_t>(channel) | copy << 8, 0x1055);
   return ToOpenUnit(h) < options_.loss_probability;
+}
+
+void FleetInbox::TrackSeq(int sender, int channel, int64_t seq) {
+  constexpr double kWeight = 1.0 / 256;
+  const auto [it, first] = last_seq_.try_emplace({sender, channel}, seq);
+  if (first) return;
+  if (seq <= it->second) return;  // reordered or duplicated: no news about loss
+  for (int64_t gap = seq - it->second - 1; gap > 0 && loss_estimate_ < 0.999; --gap)
+    loss_estimate_ += kWeight * (1.0 - loss_estimate_);
+  loss_estimate_ -= kWeight * loss_estimate_;
+  it->second = seq;
 }
 
 void FleetInbox::OnHorizon(const ReceivedMessage& m) {
@@ -134,21 +147,24 @@ void FleetInbox::OnProblem(const ReceivedMessage& m) {
   problems_[msg.header.sender_id] = msg;
 }
 
+// A copy of a message already held is dropped before it is unpacked: repeats must be cheap.
 void FleetInbox::OnGradient(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::gradient_t msg;
   if (!Accept(m, &msg)) return;
+  const int sender = msg.header.sender_id;
+  if (InjectedLoss(sender, msg.header.iteration, kGradientChannel)) return (void)Drop(DropReason::kInjectedLoss);
+  TrackSeq(sender, kGradientChannel, msg.header.seq);
+  last_heard_[sender] = std::chrono::steady_clock::now();
   if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
+  const std::pair<int64_t, int> key{msg.header.iteration, sender};
+  if (const auto held = gradients_.find(key); held != gradients_.end())
+    return (void)Drop(Copy(held->second.header, msg.header));
   if (!Unpack(&msg)) return (void)Drop(DropReason::kBadShape);
-  const std::pair<int64_t, int> key{msg.header.iteration, msg.header.sender_id};
-  if (gradients_.count(key)) return (void)Drop(DropReason::kDuplicate);
-  if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kGradientChannel))
-    return (void)Drop(DropReason::kInjectedLoss);
-  last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
   // (LCM's generated structs leave their numbers uninitialised: never compare a fresh one.)
-  const auto last = last_gradient_.find(msg.header.sender_id);
+  const auto last = last_gradient_.find(sender);
   if (last == last_gradient_.end() || msg.header.iteration >= last->second.header.iteration)
-    last_gradient_[msg.header.sender_id] = msg;
+    last_gradient_[sender] = msg;
   gradients_.emplace(key, std::move(msg));
 }
 
@@ -156,16 +172,19 @@ void FleetInbox::OnFlux(const ReceivedMessage& m) {
   if (Irrelevant(m)) return;
   pev::flux_t msg;
   if (!Accept(m, &msg)) return;
+  const int sender = msg.header.sender_id;
+  if (InjectedLoss(sender, msg.header.iteration, kFluxChannel)) return (void)Drop(DropReason::kInjectedLoss);
+  TrackSeq(sender, kFluxChannel, msg.header.seq);
+  last_heard_[sender] = std::chrono::steady_clock::now();
+  const std::pair<int64_t, int> key{msg.header.iteration, sender};
+  if (const auto held = fluxes_.find(key); held != fluxes_.end())
+    return (void)Drop(Copy(held->second.header, msg.header));
   if (!Unpack(&msg)) return (void)Drop(DropReason::kBadShape);
-  if (InjectedLoss(msg.header.sender_id, msg.header.iteration, kFluxChannel))
-    return (void)Drop(DropReason::kInjectedLoss);
-  auto latest = latest_flux_.find(msg.header.sender_id);
+  // A late flux still carries useful cumulative counters.
+  auto latest = latest_flux_.find(sender);
   if (latest == latest_flux_.end() || msg.header.iteration > latest->second.header.iteration)
-    latest_flux_[msg.header.sender_id] = msg;
+    latest_flux_[sender] = msg;
   if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
-  const std::pair<int64_t, int> key{msg.header.iteration, msg.header.sender_id};
-  if (fluxes_.count(key)) return (void)Drop(DropReason::kDuplicate);
-  last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
   fluxes_.emplace(key, std::move(msg));
 }
 
@@ -174,6 +193,7 @@ void FleetInbox::OnAllocation(const ReceivedMessage& m) {
   if (!Accept(m, &msg)) return;
   if (msg.slots != id_.slots) return (void)Drop(DropReason::kBadShape);
   allocations_[msg.header.sender_id] = msg;
+  ++allocations_heard_;
 }
 
 void FleetInbox::OnPlan(const ReceivedMessage& m) {
@@ -181,6 +201,7 @@ void FleetInbox::OnPlan(const ReceivedMessage& m) {
   if (!Accept(m, &msg)) return;
   if (msg.header.sender_id != id_.agents - 1) return (void)Drop(DropReason::kUnknownSender);
   if (msg.slots != id_.slots || msg.stations != id_.agents - 1) return (void)Drop(DropReason::kBadShape);
+  last_heard_[msg.header.sender_id] = std::chrono::steady_clock::now();
   plan_ = msg;
 }
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "core/dynamics/allocation_instance.hpp"
@@ -65,8 +66,15 @@ class FleetInbox {
   // The newest gradient heard from a sender, whatever its iteration (for a crashed station).
   const pev::gradient_t* LastGradient(int sender) const;
 
-  // When a gradient or flux from `sender` was last accepted (the inbox's creation if never).
+  // When a gradient, flux or plan from `sender` last arrived, repeats included (the inbox's
+  // creation if never): proof that the sender is alive, whether or not the message was new.
   std::chrono::steady_clock::time_point LastHeard(int sender) const;
+  // The share of gradient and flux datagrams that never reached this receiver lately, from
+  // the gaps in each sender's sequence numbers (an exponential average over about the last
+  // 256 datagrams). Lost is lost, whether the network or the seeded --loss model dropped it.
+  double LossEstimate() const { return loss_estimate_; }
+  // Allocations accepted so far (the grid answers late ones with the plan again).
+  int64_t allocations_heard() const { return allocations_heard_; }
 
   const DropCounters& drops() const { return drops_; }
   int64_t received() const { return received_; }
@@ -79,7 +87,14 @@ class FleetInbox {
     drops_.Add(reason);
     return false;
   }
-  bool InjectedLoss(int sender, int64_t iteration, int channel) const;
+  // The seeded loss draw for this delivery: the n-th copy of (sender, iteration, channel) that
+  // reaches this receiver draws its own number, so a repeat can get through where the first
+  // copy was lost, as with real i.i.d. datagram loss.
+  bool InjectedLoss(int sender, int64_t iteration, int channel);
+  // kRepeat if `held` is the same message sent again (a new seq), else kDuplicate.
+  static DropReason Copy(const pev::header_t& held, const pev::header_t& arrived) {
+    return held.seq == arrived.seq ? DropReason::kDuplicate : DropReason::kRepeat;
+  }
   // Unpacks a lean message to full rows of T slots; false if its sizes are not the sender's.
   bool Unpack(pev::gradient_t* g) const;
   bool Unpack(pev::flux_t* f) const;
@@ -112,6 +127,12 @@ class FleetInbox {
   std::vector<char> relevant_;  // by sender id; empty = all
   std::vector<std::vector<int>> active_;  // by sender id: its active slots
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
+  std::map<std::tuple<int64_t, int, int>, uint64_t> deliveries_;  // (iteration, sender, channel)
+  int64_t allocations_heard_ = 0;
+  // Counts what arrived from `sender` on `channel` against the gaps in its sequence numbers.
+  void TrackSeq(int sender, int channel, int64_t seq);
+  std::map<std::pair<int, int>, int64_t> last_seq_;  // (sender, channel)
+  double loss_estimate_ = 0.0;
 };
 
 }  // namespace pevsched
