@@ -17,6 +17,27 @@ namespace pevsched {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// Keeps the last two messages published: neighbours lag each other by at most one iteration.
+template <class M>
+void Remember(std::deque<M>* sent, const M& m) {
+  sent->push_back(m);
+  if (sent->size() > 2) sent->pop_front();
+}
+
+// Publishes `copies` copies of m, each with a sequence number of its own.
+template <class M>
+void SendCopies(Bus& bus, const std::string& channel, M m, int64_t* seq, int copies) {
+  for (int c = 0; c < copies; ++c) {
+    m.header.seq = (*seq)++;
+    PublishMessage(bus, channel, m);
+  }
+}
+
+RepeatDelay MakeRepeatDelay(const NegotiationOptions& o) {
+  return RepeatDelay(milliseconds(o.repeat_floor_ms), milliseconds(o.round_timeout_ms / 4));
+}
 
 }  // namespace
 
@@ -32,7 +53,9 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
       T_(horizon.problem.slots),
       a_(horizon.problem.a[self]),
       inv_a_(1.0 / horizon.problem.a[self]),
-      psi_(horizon.dynamics) {
+      psi_(horizon.dynamics),
+      gradient_delay_(MakeRepeatDelay(options)),
+      flux_delay_(MakeRepeatDelay(options)) {
   const Problem& p = h_.problem;
   active_ = ActiveSlotList(p.ActiveRow(self_), T_);
   mask_.resize(T_);
@@ -61,13 +84,13 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
   if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
 }
 
-pev::header_t NegotiationAgent::Header(int64_t k, int64_t* seq) const {
+pev::header_t NegotiationAgent::Header(int64_t k) const {
   pev::header_t hd;
   hd.fleet_id = h_.fleet_id;
   hd.horizon_id = h_.horizon_id;
   hd.sender_id = self_;
   hd.iteration = static_cast<int32_t>(k);
-  hd.seq = (*seq)++;
+  hd.seq = 0;  // SendCopies numbers every copy
   return hd;
 }
 
@@ -85,7 +108,7 @@ void NegotiationAgent::ComputeGradient(int64_t k) {
 
 void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
   pev::gradient_t g{};
-  g.header = Header(k, &seq_gradient_);
+  g.header = Header(k);
   g.slots = T_;
   g.num_active = static_cast<int32_t>(active_.size());
   g.z = Gather(z_.data(), active_);
@@ -106,14 +129,101 @@ void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::st
     g.echo_applied.push_back(Gather(counters_[e].data(), active_));
   }
   g.num_echoes = static_cast<int32_t>(g.echo_owner.size());
-  PublishMessage(bus_, channels_.gradient, g);
+  SendCopies(bus_, channels_.gradient, g, &seq_gradient_, Copies());
+  Remember(&sent_gradients_, g);
+}
+
+// Enough copies that all of them are lost with probability <= 1 % at the loss this agent sees
+// on its own incoming links (a stand-in for its outgoing ones), at most 4; one without loss.
+// Waiting for a repeat costs a response time per lost message, and a round waits for its
+// unluckiest message: at 10 % loss nearly every round of 40 stations would.
+int NegotiationAgent::Copies() const {
+  const double p = inbox_.LossEstimate();
+  int copies = 1;
+  for (double all_lost = p; all_lost > 0.01 && copies < 4; all_lost *= p) ++copies;
+  return copies;
+}
+
+// Only what a neighbour may still wait for: an agent that published gradient(m + 1) has
+// finished iteration m, and the grid's gradient(m) says it has every station's gradient(m).
+void NegotiationAgent::RepeatOwn() {
+  const int grid = h_.stations;
+  auto wanted = [&](int64_t m, bool flux) {
+    for (const IncidentEdge& e : edges_) {
+      if (flux && !e.owner) continue;
+      if (present_[e.peer] && Newest(e.peer, false) < (e.peer == grid ? m : m + 1)) return true;
+    }
+    return false;
+  };
+  const int copies = Copies();
+  for (const pev::gradient_t& g : sent_gradients_)
+    if (g.header.iteration >= current_k_ - 1 && wanted(g.header.iteration, false))
+      SendCopies(bus_, channels_.gradient, g, &seq_gradient_, copies);
+  for (const pev::flux_t& f : sent_fluxes_)
+    if (f.header.iteration >= current_k_ - 1 && wanted(f.header.iteration, true))
+      SendCopies(bus_, channels_.flux, f, &seq_flux_, copies);
+  ++repeats_;
+}
+
+void NegotiationAgent::Poll(Clock::duration wait) {
+  const auto asked = std::max<int64_t>(std::chrono::ceil<milliseconds>(wait).count(), 1);
+  const auto stall = milliseconds(options_.stall_ms);
+  const auto before = Clock::now();
+  bus_.Handle(static_cast<int>(asked));
+  const auto after = Clock::now();
+  if (after - before > milliseconds(asked) + stall || before - last_poll_ > stall) {
+    listening_since_ = after;
+    ++stalls_;
+    while (bus_.Handle(0) > 0) {
+    }
+  }
+  last_poll_ = Clock::now();
+}
+
+// Every wait starts right after the agent's own publish, so its response time is measured
+// from the start of the wait, or from its latest repeat.
+template <class NextDeadline>
+void NegotiationAgent::Listen(RepeatDelay& delay, NextDeadline next_deadline) {
+  int repeats = 0;
+  auto since = Clock::now();
+  bool done = false;
+  while (const std::optional<Clock::time_point> deadline = next_deadline(&done)) {
+    const auto due = since + delay.Delay(repeats);
+    const auto now = Clock::now();
+    if (now >= due) {
+      RepeatOwn();
+      ++repeats;
+      since = Clock::now();
+      continue;
+    }
+    Poll(std::min(*deadline, due) - now);
+  }
+  if (done) delay.Observe(Clock::now() - since);
+}
+
+int64_t NegotiationAgent::Newest(int sender, bool flux) const {
+  if (flux) {
+    const pev::flux_t* f = inbox_.LatestFlux(sender);
+    return f ? f->header.iteration : -1;
+  }
+  const pev::gradient_t* g = inbox_.LastGradient(sender);
+  return g ? g->header.iteration : -1;
+}
+
+// Its repeats carry its last two iterations; a sender publishing gradient(G) has published
+// fluxes up to G - 1 at most.
+bool NegotiationAgent::MovedPast(int sender, int64_t k, bool flux) const {
+  if (flux) return Newest(sender, true) >= k + 2 || Newest(sender, false) >= k + 3;
+  return Newest(sender, false) >= k + 2;
 }
 
 // Silent for longer than dead_after_ms, or than three rounds if rounds are longer than that
-// (a station may wait up to three round timeouts for the grid before it speaks again).
+// (a station may wait up to three round timeouts for the grid before it speaks again), while
+// this process was listening.
 bool NegotiationAgent::Alive(int agent) const {
   const int limit_ms = std::max(options_.dead_after_ms, 3 * options_.round_timeout_ms);
-  return present_[agent] && Clock::now() - inbox_.LastHeard(agent) < std::chrono::milliseconds(limit_ms);
+  const auto since = std::max(inbox_.LastHeard(agent), listening_since_);
+  return present_[agent] && Clock::now() - since < milliseconds(limit_ms);
 }
 
 void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
@@ -125,40 +235,38 @@ void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
   // loss, it would always give up just before the grid's decision arrives.
   const int grid = h_.stations;
   const auto start = Clock::now();
-  const auto station_deadline = start + std::chrono::milliseconds(options_.round_timeout_ms);
-  const auto grid_deadline = start + std::chrono::milliseconds(3 * options_.round_timeout_ms);
-  auto next_deadline = [&]() -> std::optional<Clock::time_point> {
-    if (!IsGrid() && inbox_.Plan()) return std::nullopt;  // the grid has finished
+  const auto station_deadline = start + milliseconds(options_.round_timeout_ms);
+  const auto grid_deadline = start + milliseconds(3 * options_.round_timeout_ms);
+  auto next_deadline = [&](bool* complete) -> std::optional<Clock::time_point> {
+    if (!IsGrid() && (inbox_.Plan() || Newest(grid, false) > k)) return std::nullopt;  // decided
     const auto now = Clock::now();
     std::optional<Clock::time_point> wait;
+    bool missing = false;
     for (int s : expected) {
-      if (inbox_.Gradient(k, s)) continue;
+      if (inbox_.Gradient(k, s) || MovedPast(s, k, false)) continue;
+      missing = true;
       const auto deadline = s == grid ? grid_deadline : station_deadline;
       if (now < deadline && (!wait || deadline > *wait)) wait = deadline;
     }
+    *complete = !missing;
     return wait;
   };
-  while (const auto deadline = next_deadline()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*deadline - Clock::now());
-    bus_.Handle(static_cast<int>(std::max<int64_t>(left.count(), 1)));
-  }
+  Listen(gradient_delay_, next_deadline);
 }
 
 void NegotiationAgent::AwaitFluxes(int64_t k) {
   std::vector<int> owners;
   for (const IncidentEdge& e : edges_)
     if (!e.owner && Alive(e.peer)) owners.push_back(e.peer);
-  const auto deadline = Clock::now() + std::chrono::milliseconds(options_.round_timeout_ms);
-  auto missing = [&] {
+  const auto deadline = Clock::now() + milliseconds(options_.round_timeout_ms);
+  auto next_deadline = [&](bool* complete) -> std::optional<Clock::time_point> {
+    *complete = !owners.empty();
     for (int s : owners)
-      if (!inbox_.Flux(k, s)) return true;
-    return false;
+      if (!inbox_.Flux(k, s) && !MovedPast(s, k, true)) *complete = false;
+    if (*complete || owners.empty() || Clock::now() >= deadline) return std::nullopt;
+    return deadline;
   };
-  while (missing()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-    if (left.count() <= 0) break;
-    bus_.Handle(static_cast<int>(left.count()));
-  }
+  Listen(flux_delay_, next_deadline);
 }
 
 int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, double* heard_cost) {
@@ -270,11 +378,14 @@ void NegotiationAgent::Step(int64_t k) {
     }
   }
   if (edge_mode) {
-    flux.header = Header(k, &seq_flux_);
+    flux.header = Header(k);
     flux.slots = T_;
     flux.num_active = static_cast<int32_t>(active_.size());
     flux.num_edges = static_cast<int32_t>(flux.peer.size());
-    if (flux.num_edges > 0) PublishMessage(bus_, channels_.flux, flux);
+    if (flux.num_edges > 0) {
+      SendCopies(bus_, channels_.flux, flux, &seq_flux_, Copies());
+      Remember(&sent_fluxes_, flux);
+    }
     AwaitFluxes(k);
     for (size_t n = 0; n < edges_.size(); ++n) {
       const IncidentEdge& e = edges_[n];
@@ -322,7 +433,17 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
   for (const IncidentEdge& e : edges_) neighbours.push_back(e.peer);
   const int grid = h_.stations;
   const auto run_start = Clock::now();
+  listening_since_ = last_poll_ = run_start;
   for (int64_t k = 0;; ++k) {
+    // The grid decided k without us (we were stopped or starved): join it where it is, or
+    // at its last decision if that was to finish.
+    if (const pev::gradient_t* newest = IsGrid() ? nullptr : inbox_.LastGradient(grid);
+        newest && newest->header.iteration >= k) {
+      const int64_t to = newest->header.iteration + (newest->finished ? 0 : 1);
+      result.skipped += to - k;
+      k = to;
+    }
+    current_k_ = k;
     inbox_.AdvanceTo(k);
     ComputeGradient(k);
     int8_t finished = pev::gradient_t::GOING_ON;
@@ -338,11 +459,12 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
       PublishGradient(k, finished, criterion);
       AwaitGradients(k, neighbours);
       const pev::gradient_t* g = inbox_.Gradient(k, grid);
+      const pev::gradient_t* newest = inbox_.LastGradient(grid);
       if (g) {
         finished = g->finished;
         criterion = g->criterion;
-        last_grid_iteration_ = k;
-      } else if (inbox_.Plan()) {  // we missed its decision, but the grid is done
+      } else if (inbox_.Plan() || (newest && newest->header.iteration > k && newest->finished)) {
+        // We missed its decision, but the grid is done.
         finished = pev::gradient_t::FINISH_HERE;
         criterion = "grid_finished";
       } else if (k >= h_.termination.max_iterations) {
@@ -364,6 +486,8 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
     UpdateConsensus(k);
     Step(k);
   }
+  result.stalls = stalls_;
+  result.repeats = repeats_;
   result.x = x_;
   result.f = CostValue(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_);
   result.edges = edges_;

@@ -5,13 +5,24 @@
 // accounting: each edge's owner publishes its cumulative flux and the peer applies what it has
 // not applied yet. Contributions are applied in global edge order, exactly as the simulator's
 // kernel does, so without loss the fleet reproduces pev-sim bit for bit.
+//
+// Loss and liveness (README "Fleet"): while it waits, an agent repeats its messages of the
+// last two iterations (RepeatDelay decides when); receivers keep the first copy, so repeats
+// change nothing without loss, and a round still only goes on without a message after the full
+// round timeout. An agent is silent only after this process has listened for the whole limit:
+// a poll that returns far too late (SIGSTOP, starvation) restarts the clocks. A station that
+// finds the grid ahead of it jumps to the grid's iteration: skipped iterations are iterations
+// in which its edges were inactive, and the cumulative edge counters keep the balance exact.
+#include <chrono>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/link_nonlinearity.hpp"
 #include "fleet/fleet_inbox.hpp"
+#include "fleet/repeat_delay.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
 
@@ -31,6 +42,9 @@ struct NegotiationResult {
   int64_t result_iteration = 0;
   std::string criterion;
   bool grid_heard = true;  // false if the grid agent fell silent (the station gave up)
+  int64_t skipped = 0;     // iterations a lagging station jumped over to rejoin the grid
+  int stalls = 0;          // polls that returned far too late (this process was stopped)
+  int64_t repeats = 0;     // times it repeated its latest messages while waiting
   // Per incident edge: owner: cumulative flux sent; peer: cumulative flux applied.
   std::vector<IncidentEdge> edges;
   std::vector<std::vector<double>> counters;
@@ -45,10 +59,14 @@ class NegotiationAgent {
 
   // `present[i]` says which agents take part (from the start announcement).
   NegotiationResult Run(const std::vector<int8_t>& present);
+  // Publishes again (new seq) the messages of the last two iterations: the grid calls it after
+  // Run() so stations that missed its final decision hear it.
+  void RepeatOwn();
 
  private:
+  using Clock = std::chrono::steady_clock;
   bool IsGrid() const { return self_ == h_.stations; }
-  pev::header_t Header(int64_t k, int64_t* seq) const;
+  pev::header_t Header(int64_t k) const;
   // z(k) from x(k), moving the energy multipliers first when iteration k is due (as the
   // simulator does).
   void ComputeGradient(int64_t k);
@@ -56,6 +74,18 @@ class NegotiationAgent {
   // Waits until gradient(k) from every live agent in `from` is in, or the round times out.
   void AwaitGradients(int64_t k, const std::vector<int>& from);
   void AwaitFluxes(int64_t k);
+  // Handles the bus until `next_deadline(&complete)` returns nothing, repeating own messages
+  // when due; a wait that ends complete (nothing missing) is a response time for `delay`.
+  template <class NextDeadline>
+  void Listen(RepeatDelay& delay, NextDeadline next_deadline);
+  // Handles the bus for up to `wait`; a stall (see NegotiationOptions::stall_ms) restarts the
+  // silence clocks, then drains what queued up meanwhile.
+  void Poll(Clock::duration wait);
+  int Copies() const;
+  // The newest iteration heard from `sender` on gradients (flux = false) or fluxes, -1 if none.
+  int64_t Newest(int sender, bool flux) const;
+  // `sender` is so far past iteration k that its repeats no longer carry k's message.
+  bool MovedPast(int sender, int64_t k, bool flux) const;
   // The grid agent's termination decision at the start of iteration k (as AllocationSolver).
   int8_t DecideTermination(int64_t k, std::string* criterion, double* heard_cost);
   void UpdateConsensus(int64_t k);
@@ -87,7 +117,16 @@ class NegotiationAgent {
   std::vector<double> x_, x_prev_, x_before_, z_, hi_, lo_;
   std::vector<double> multipliers_;  // one per energy target of the own cost
   int64_t seq_gradient_ = 0, seq_flux_ = 0;
-  int64_t last_grid_iteration_ = -1;
+  int64_t current_k_ = 0;  // the iteration Run() is in
+
+  // What repeats need: the last two gradients and fluxes published (lean, as sent).
+  std::deque<pev::gradient_t> sent_gradients_;
+  std::deque<pev::flux_t> sent_fluxes_;
+  RepeatDelay gradient_delay_, flux_delay_;
+  Clock::time_point listening_since_{};  // silence before this does not count
+  Clock::time_point last_poll_{};
+  int stalls_ = 0;
+  int64_t repeats_ = 0;
 };
 
 }  // namespace pevsched

@@ -12,8 +12,15 @@ struct NegotiationOptions {
   // in a row, and treating it as dead would let the others race ahead without it.
   int dead_after_ms = 3000;
   int startup_timeout_ms = 20000;
-  // Receive-path loss: a gradient or flux message from `sender` at iteration k is dropped at
-  // `receiver` iff hash(loss_seed, receiver, sender, k, channel) < loss_probability.
+  // While it waits, an agent repeats its latest messages after a delay learnt from recent
+  // round times (RepeatDelay), never sooner than this, never later than a quarter round timeout.
+  int repeat_floor_ms = 5;
+  // A poll that returns this much later than asked means this process was stopped or starved:
+  // it was not listening, so its silence clocks restart (nobody is judged silent for it).
+  int stall_ms = 250;
+  // Receive-path loss: the c-th copy of a gradient or flux message from `sender` at iteration
+  // k to reach `receiver` is dropped iff hash(loss_seed, receiver, sender, k, channel, c) <
+  // loss_probability: every delivery draws anew, so a repeat can beat it.
   double loss_probability = 0.0;
   uint64_t loss_seed = 0;
 
