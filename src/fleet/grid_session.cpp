@@ -109,21 +109,22 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   const NegotiationResult& r = report.negotiation;
   const double negotiate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Tell stations that missed the grid's last gradient that negotiation is over.
-  {
-    pev::plan_t pending{};
-    pending.slots = T;
-    pending.stations = n;
-    pending.x.assign(n, std::vector<double>(T, 0.0));
-    pending.s.assign(T, 0.0);
-    pending.committed = pev::plan_t::PENDING;
-    pending.reason = "collecting allocations";
-    for (int rep = 0; rep < 3; ++rep) {
+  // Tell stations that missed the grid's last gradient that negotiation is over, and keep
+  // telling them (its final decision and a pending plan) while the allocations come in.
+  pev::plan_t pending{};
+  pending.slots = T;
+  pending.stations = n;
+  pending.x.assign(n, std::vector<double>(T, 0.0));
+  pending.s.assign(T, 0.0);
+  pending.committed = pev::plan_t::PENDING;
+  pending.reason = "collecting allocations";
+  RetryTimer pending_retry(50);
+  auto allocations_in = [&] {
+    if (pending_retry.Due()) {
       pending.header = MakeHeader(h, self, r.iterations, &seq_plan);
       PublishMessage(bus, fp.channels.plan, pending);
+      agent.RepeatOwn();
     }
-  }
-  auto allocations_in = [&] {
     for (int i = 0; i < n; ++i)
       if (present[i] && !inbox.Allocation(i)) return false;
     return true;
@@ -142,7 +143,8 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   msg.projection_total_kw = plan.projection_total_kw;
   msg.committed = plan.committed ? 1 : 0;
   msg.reason = plan.reason;
-  // Stations resend their allocation until they hear the plan; keep answering for a while.
+  // Stations resend their allocation until they hear the plan: answer every late one (at most
+  // every 100 ms) while waiting for the benchmark, and then until they are quiet.
   auto publish_plan = [&] {
     msg.header = MakeHeader(h, self, r.iterations, &seq_plan);
     PublishMessage(bus, fp.channels.plan, msg);
@@ -151,10 +153,28 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
     publish_plan();
     HandleUntil(bus, 40, [] { return false; });
   }
-
+  int64_t answered = inbox.allocations_heard();
+  RetryTimer plan_retry(100);
+  auto answer_late = [&] {
+    if (inbox.allocations_heard() != answered && plan_retry.Due()) {
+      answered = inbox.allocations_heard();
+      publish_plan();
+    }
+  };
   // The benchmark's optimum, for the summary (it may still be solving).
-  HandleUntil(bus, options.benchmark_wait_ms, [&] { return inbox.Benchmark().has_value(); });
+  HandleUntil(bus, options.benchmark_wait_ms, [&] {
+    answer_late();
+    return inbox.Benchmark().has_value();
+  });
   publish_plan();
+  // Quiet for longer than a station's retry period (100 ms), or 3 s at most.
+  for (int64_t before = -1, round = 0; before != inbox.allocations_heard() && round < 20; ++round) {
+    before = inbox.allocations_heard();
+    HandleUntil(bus, 150, [&] {
+      answer_late();
+      return false;
+    });
+  }
 
   const double f_final = TotalCost(h.problem, plan.x);
   nlohmann::json& summary = report.stats;
@@ -165,7 +185,8 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
       {"committed", plan.committed}, {"reason", plan.reason},
       {"balance_error_max", plan.balance_error_rel}, {"reconciliation_max_kw", plan.reconciliation_max},
       {"projection_kw", plan.projection_kw}, {"projection_total_kw", plan.projection_total_kw},
-      {"missing_stations", plan.missing}, {"f_final", f_final}, {"negotiate_s", negotiate_s}};
+      {"missing_stations", plan.missing}, {"f_final", f_final}, {"negotiate_s", negotiate_s},
+      {"repeats", r.repeats}, {"stalls", r.stalls}};
   if (const auto& b = inbox.Benchmark()) AddBenchmarkFigures(h, r, plan, f_final, *b, &summary);
   if (!r.seconds_by_iteration.empty() && r.seconds_by_iteration.back() > 0)
     summary["iterations_per_s"] = static_cast<double>(r.iterations) / r.seconds_by_iteration.back();
