@@ -54,10 +54,22 @@ bool FleetInbox::Irrelevant(const ReceivedMessage& m) {
   return true;
 }
 
+namespace {
+
+template <class M>
+void Retire(std::map<std::pair<int64_t, int>, M>* held, std::set<std::pair<int64_t, int>>* retired, int64_t oldest) {
+  const auto end = held->lower_bound({oldest, -1000});
+  for (auto it = held->begin(); it != end; ++it) retired->insert(it->first);
+  held->erase(held->begin(), end);
+  retired->erase(retired->begin(), retired->lower_bound({oldest - 3, -1000}));
+}
+
+}  // namespace
+
 void FleetInbox::AdvanceTo(int64_t k) {
   oldest_ = k - 1;
-  gradients_.erase(gradients_.begin(), gradients_.lower_bound({oldest_, -1000}));
-  fluxes_.erase(fluxes_.begin(), fluxes_.lower_bound({oldest_, -1000}));
+  Retire(&gradients_, &retired_gradients_, oldest_);
+  Retire(&fluxes_, &retired_fluxes_, oldest_);
   deliveries_.erase(deliveries_.begin(), deliveries_.lower_bound({oldest_, -1000, -1000}));
 }
 
@@ -156,8 +168,9 @@ void FleetInbox::OnGradient(const ReceivedMessage& m) {
   if (InjectedLoss(sender, msg.header.iteration, kGradientChannel)) return (void)Drop(DropReason::kInjectedLoss);
   TrackSeq(sender, kGradientChannel, msg.header.seq);
   last_heard_[sender] = std::chrono::steady_clock::now();
-  if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
   const std::pair<int64_t, int> key{msg.header.iteration, sender};
+  if (msg.header.iteration < oldest_)
+    return (void)Drop(retired_gradients_.count(key) ? DropReason::kRepeat : DropReason::kStaleIteration);
   if (const auto held = gradients_.find(key); held != gradients_.end())
     return (void)Drop(Copy(held->second.header, msg.header));
   if (!Unpack(&msg)) return (void)Drop(DropReason::kBadShape);
@@ -184,7 +197,8 @@ void FleetInbox::OnFlux(const ReceivedMessage& m) {
   auto latest = latest_flux_.find(sender);
   if (latest == latest_flux_.end() || msg.header.iteration > latest->second.header.iteration)
     latest_flux_[sender] = msg;
-  if (msg.header.iteration < oldest_) return (void)Drop(DropReason::kStaleIteration);
+  if (msg.header.iteration < oldest_)
+    return (void)Drop(retired_fluxes_.count(key) ? DropReason::kRepeat : DropReason::kStaleIteration);
   fluxes_.emplace(key, std::move(msg));
 }
 

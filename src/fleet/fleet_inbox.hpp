@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -113,6 +114,9 @@ class FleetInbox {
   int64_t oldest_ = 0;
   std::map<std::pair<int64_t, int>, pev::gradient_t> gradients_;
   std::map<std::pair<int64_t, int>, pev::flux_t> fluxes_;
+  // Keys freed by AdvanceTo in the last few iterations: a stale copy of one of them is a
+  // repeat of what was held, not a message that came too late.
+  std::set<std::pair<int64_t, int>> retired_gradients_, retired_fluxes_;
   std::map<int, pev::gradient_t> last_gradient_;
   std::map<int, pev::flux_t> latest_flux_;
   std::map<int, pev::agent_problem_t> problems_;

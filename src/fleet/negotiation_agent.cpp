@@ -145,13 +145,14 @@ int NegotiationAgent::Copies() const {
 }
 
 // Only what a neighbour may still wait for: an agent that published gradient(m + 1) has
-// finished iteration m, and the grid's gradient(m) says it has every station's gradient(m).
+// finished iteration m, and the grid's gradient(m) says it has every station's gradient(m)
+// (not their flux(m): the grid applies fluxes after its gradient).
 void NegotiationAgent::RepeatOwn() {
   const int grid = h_.stations;
   auto wanted = [&](int64_t m, bool flux) {
     for (const IncidentEdge& e : edges_) {
       if (flux && !e.owner) continue;
-      if (present_[e.peer] && Newest(e.peer, false) < (e.peer == grid ? m : m + 1)) return true;
+      if (present_[e.peer] && Newest(e.peer, false) < (e.peer == grid && !flux ? m : m + 1)) return true;
     }
     return false;
   };
@@ -180,8 +181,8 @@ void NegotiationAgent::Poll(Clock::duration wait) {
   last_poll_ = Clock::now();
 }
 
-// Every wait starts right after the agent's own publish, so its response time is measured
-// from the start of the wait, or from its latest repeat.
+// Every wait starts right after the agent's own publish: a wait that completes before any
+// repeat is a response time.
 template <class NextDeadline>
 void NegotiationAgent::Listen(RepeatDelay& delay, NextDeadline next_deadline) {
   int repeats = 0;
@@ -198,7 +199,7 @@ void NegotiationAgent::Listen(RepeatDelay& delay, NextDeadline next_deadline) {
     }
     Poll(std::min(*deadline, due) - now);
   }
-  if (done) delay.Observe(Clock::now() - since);
+  if (done && repeats == 0) delay.Observe(Clock::now() - since);
 }
 
 int64_t NegotiationAgent::Newest(int sender, bool flux) const {

@@ -1,11 +1,12 @@
 #pragma once
 // How long an agent waits before it repeats its own latest messages (README "Fleet", loss).
 // Like TCP's retransmission timer: twice the median of recent response times, within
-// [floor, cap], growing by half after each repeat within one wait. A response time is measured
-// from the agent's last transmission (its message or its latest repeat) to the moment the wait
-// completed. Measuring from the last transmission, not from the start of the wait, keeps the
-// estimate what a loss-free round takes even when most rounds need a repeat: measured from the
-// start, the delay would feed on itself under loss and grow to the cap.
+// [floor, cap], growing by half after each repeat within one wait. A response time runs from
+// the start of a wait (right after the agent's own publish) to the moment it completed, and
+// only waits that completed before any repeat count (as Karn's rule leaves out retransmitted
+// segments): under loss most rounds wait for somebody's repeat, so counting them would measure
+// the repeat delay itself and feed on it (one run: the delay grew to 100-250 ms and the fleet
+// ran 2.4 it/s at 10 % loss).
 #include <algorithm>
 #include <array>
 #include <chrono>
