@@ -5,12 +5,14 @@
 #
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
-#                        [--kill-station I|grid --kill-after-s T] [--no-plots] [--set key=value]...
+#                        [--kill-station I|grid --kill-after-s T]
+#                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
 timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=(); plots=1
+pause_station=""; pause_after=""; pause_for=
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="$2"; shift 2 ;;
@@ -24,6 +26,9 @@ while [ $# -gt 0 ]; do
     --round-timeout-ms) round_ms="$2"; shift 2 ;;
     --kill-station) kill_station="$2"; shift 2 ;;
     --kill-after-s) kill_after="$2"; shift 2 ;;
+    --pause-station) pause_station="$2"; shift 2 ;;
+    --pause-after-s) pause_after="$2"; shift 2 ;;
+    --pause-for-s) pause_for="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
     --no-plots) plots=0; shift ;;
     *) echo "run_horizon: unknown argument '$1'" >&2; exit 2 ;;
@@ -34,9 +39,12 @@ mkdir -p "$out"
 state="${state:-$out/state}"
 describe=$("$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
 stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
-if [ -n "$kill_station" ] && ! { [ "$kill_station" = grid ] || { [[ "$kill_station" =~ ^[0-9]+$ ]] && [ "$kill_station" -lt "$stations" ]; }; }; then
-  echo "run_horizon: --kill-station: expected grid or a station 0..$((stations - 1)), got '$kill_station'" >&2; exit 2
-fi
+for flag in kill pause; do
+  who="${flag}_station"; who="${!who}"
+  if [ -n "$who" ] && ! { [ "$who" = grid ] || { [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -lt "$stations" ]; }; }; then
+    echo "run_horizon: --$flag-station: expected grid or a station 0..$((stations - 1)), got '$who'" >&2; exit 2
+  fi
+done
 [ -n "$horizon" ] || horizon=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["horizon"])')
 url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
 common=(--config "$config" --horizon "$horizon" --state "$state" --out "$out" --lcm-url "$url" "${sets[@]}")
@@ -63,6 +71,12 @@ done
 if [ -n "$kill_station" ]; then
   victim=${pids[station_$kill_station]:-${pids[grid]}}
   ( sleep "${kill_after:-1}"; kill -KILL "$victim" 2>/dev/null ) &
+  killer=$!
+fi
+if [ -n "$pause_station" ]; then  # SIGSTOP, then SIGCONT: a process frozen, not dead
+  paused=${pids[station_$pause_station]:-${pids[grid]}}
+  ( sleep "${pause_after:-1}"; kill -STOP "$paused" 2>/dev/null; sleep "${pause_for:-10}"; kill -CONT "$paused" 2>/dev/null ) &
+  pauser=$!
 fi
 
 declare -A codes
@@ -74,6 +88,8 @@ for name in "${!pids[@]}"; do
   else wait "$pid"; codes[$name]=$?; fi
 done
 kill -INT "$rec" 2>/dev/null; wait "$rec" 2>/dev/null
+# A killer or pauser still asleep must not signal a pid that may be reused once we are gone.
+for helper in ${killer:-} ${pauser:-}; do kill "$helper" 2>/dev/null; done
 wall_s=$(python3 -c "print(($(date +%s%N) - $start_ns) / 1e9)")
 
 codes_json=$(for n in "${!codes[@]}"; do printf '"%s": %s,' "$n" "${codes[$n]}"; done)
@@ -85,13 +101,16 @@ def load(name):
         with open(os.path.join(out, name + ".json")) as f: return json.load(f)
     except (OSError, ValueError): return None
 grid = load("grid") or {}
-received, dropped = 0, {}
+received, repeated, repeats, dropped = 0, 0, 0, {}
 for name in ["grid", "benchmark"] + [f"station_{i}" for i in range(stations)]:
     s = load(name)
     if not s: continue
     received += s.get("messages_received", 0)
+    repeats += s.get("repeats", 0)
     for reason, n in s.get("messages_dropped", {}).items():
-        if reason != "own_message": dropped[reason] = dropped.get(reason, 0) + n
+        # Neither is a fault: our own messages heard back, and copies of what was already held.
+        if reason == "repeat": repeated += n
+        elif reason != "own_message": dropped[reason] = dropped.get(reason, 0) + n
 summary = {
     "stations": stations, "exit_codes": codes, "warm_started": grid.get("warm_started"),
     "iterations": grid.get("iterations"), "termination": grid.get("termination"),
@@ -107,7 +126,7 @@ summary = {
     "iterations_per_s": grid.get("iterations_per_s"),
     "seconds_to_relative_gap": grid.get("seconds_to_relative_gap"),
     "iterations_to_relative_gap": grid.get("iterations_to_relative_gap"),
-    "messages_received": received, "messages_dropped": dropped,
+    "messages_received": received, "repeats_sent": repeats, "messages_repeated": repeated, "messages_dropped": dropped,
     "log": log, "plan": os.path.join(out, "plan.json"),
 }
 tmp = os.path.join(out, "summary.json.tmp")
