@@ -2,9 +2,11 @@
 // processes started from the shell, one port per test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "fleet_harness.hpp"
 
@@ -71,16 +73,9 @@ TEST(FleetProperty1, AdaptiveSignFleetEqualsSimulator) {
                              " --set dynamics.step_max=1 --set dynamics.step_grow=1.5");
 }
 
-TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging) {
-  const fs::path dir = Scratch("loss");
-  const ShellRun fleet = RunHorizon(dir, 21200, CommonSets(300) + " --loss 0.3 --loss-seed 11 --round-timeout-ms 20");
-  ASSERT_EQ(fleet.code, 0) << fleet.output;
-  const nlohmann::json s = ReadJson(dir / "summary.json");
-  EXPECT_TRUE(s["committed"].get<bool>());
-  EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
-  EXPECT_GT(s["messages_dropped"]["injected_loss"].get<int64_t>(), 1000);
-  // Recompute the balance of the committed plan from plan.json, independently of the grid.
-  const nlohmann::json plan = ReadJson(dir / "plan.json");
+// The committed plan's Σ x_i + s against P, relative to max(max |P|, 1), recomputed from
+// plan.json, independently of the grid.
+double PlanBalance(const nlohmann::json& plan) {
   const auto& x = plan["x_kw"];
   const auto& P = plan["available_kw"];
   const auto& sv = plan["s_kw"];
@@ -91,22 +86,60 @@ TEST(FleetProperty2, HeavyLossKeepsTheCommittedPlanExactlyBalancedAndConverging)
     worst = std::max(worst, std::fabs(sum - P[t].get<double>()));
     scale = std::max(scale, std::fabs(P[t].get<double>()));
   }
-  EXPECT_LE(worst / scale, 1e-9);
-  // The hard limits hold in every slot of the committed plan under noise and loss: the feeder
-  // cap (s >= 0 in capacity mode) and every station's box.
-  for (size_t t = 0; t < P.size(); ++t) {
-    double load = 0.0;
-    for (const auto& row : x) {
-      EXPECT_GE(row[t].get<double>(), 0.0);
-      EXPECT_LE(row[t].get<double>(), 11.0);
-      load += row[t].get<double>();
-    }
-    EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
+  return worst / scale;
+}
+
+// Nobody gave up on the grid: no exit 5, no station whose negotiation ended "grid_silent".
+void ExpectNobodyCalledTheGridSilent(const fs::path& dir, const nlohmann::json& s) {
+  for (const auto& [name, code] : s["exit_codes"].items()) EXPECT_NE(code.get<int>(), 5) << name;
+  for (int i = 0; i < s["stations"].get<int>(); ++i) {
+    const nlohmann::json st = ReadJson(dir / ("station_" + std::to_string(i) + ".json"));
+    EXPECT_NE(st["termination"].get<std::string>(), "grid_silent") << "station " << i;
+    EXPECT_TRUE(st["grid_heard"].get<bool>()) << "station " << i;
   }
-  // Converging: with the fill start the horizon begins near F* already, so "the gap shrank"
-  // shows nothing; the committed plan must end within 1e-2 of F* (one run: 1.0e-3) despite
-  // losing 30 % of the messages.
-  EXPECT_LT(std::fabs(s["relative_gap"].get<double>()), 1e-2);
+}
+
+// Property 2 at the default round timeout, as users run it: 10 % and 30 % of the gradients and
+// fluxes lost at every receiver, each copy drawn anew. Repeats deliver what was lost, so the
+// horizon runs its whole budget, nobody thinks the grid dead, and the committed plan is exactly
+// balanced, within the hard limits and near the loss-free gap of the same budget (one run at
+// 3000 iterations: the same gap as loss-free at both levels).
+TEST(FleetProperty2, LossAtTheDefaultRoundTimeoutRunsTheBudgetBalancedNearTheLossFreeGap) {
+  const fs::path dir = Scratch("loss");
+  const int budget = 150;
+  const ShellRun clean = RunHorizon(dir / "clean", 23100, CommonSets(budget));
+  ASSERT_EQ(clean.code, 0) << clean.output;
+  const double clean_gap = std::fabs(ReadJson(dir / "clean" / "summary.json")["relative_gap"].get<double>());
+  for (const auto& [loss, port, factor] : {std::tuple{"0.1", 23200, 2.0}, std::tuple{"0.3", 21200, 5.0}}) {
+    SCOPED_TRACE(std::string("loss ") + loss);
+    const fs::path out = dir / loss;
+    const ShellRun fleet = RunHorizon(out, port, CommonSets(budget) + " --loss " + loss + " --loss-seed 11");
+    ASSERT_EQ(fleet.code, 0) << fleet.output;
+    const nlohmann::json s = ReadJson(out / "summary.json");
+    EXPECT_TRUE(s["committed"].get<bool>());
+    EXPECT_EQ(s["iterations"].get<int>(), budget);
+    EXPECT_EQ(s["termination"]["criterion"].get<std::string>(), "iteration_budget");
+    ExpectNobodyCalledTheGridSilent(out, s);
+    EXPECT_GT(s["messages_dropped"]["injected_loss"].get<int64_t>(), 1000);
+    EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
+    const nlohmann::json plan = ReadJson(out / "plan.json");
+    EXPECT_LE(PlanBalance(plan), 1e-9);
+    // The hard limits hold in every slot of the committed plan under noise and loss: the
+    // feeder cap (s >= 0 in capacity mode) and every station's box.
+    const auto& P = plan["available_kw"];
+    double scale = 1.0;
+    for (const auto& p : P) scale = std::max(scale, std::fabs(p.get<double>()));
+    for (size_t t = 0; t < P.size(); ++t) {
+      double load = 0.0;
+      for (const auto& row : plan["x_kw"]) {
+        EXPECT_GE(row[t].get<double>(), 0.0);
+        EXPECT_LE(row[t].get<double>(), 11.0);
+        load += row[t].get<double>();
+      }
+      EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
+    }
+    EXPECT_LE(std::fabs(s["relative_gap"].get<double>()), factor * clean_gap) << "loss-free gap " << clean_gap;
+  }
 }
 
 TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
@@ -136,6 +169,57 @@ TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left-over temp file";
   }
   EXPECT_GE(files, 40);  // 39 stations + grid.json
+}
+
+// The grid SIGKILLed mid-horizon: run_horizon.sh exits with the grid's status as the shell
+// reports it, 137 (128 + SIGKILL), as the README says; the stations, which really lost the
+// grid, say so (5), and nothing was committed.
+TEST(FleetProperty3, KilledGridIsTheLaunchersExitCode) {
+  const fs::path dir = Scratch("kill_grid");
+  const ShellRun fleet = RunHorizon(dir, 23400, CommonSets(100000) + " --round-timeout-ms 200 --kill-station grid --kill-after-s 5");
+  EXPECT_EQ(fleet.code, 137) << fleet.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["exit_codes"]["grid"].get<int>(), 137);
+  EXPECT_TRUE(s["committed"].is_null());  // the grid wrote nothing
+  for (const auto& [name, code] : s["exit_codes"].items())
+    if (name.rfind("station_", 0) == 0) {
+      EXPECT_EQ(code.get<int>(), 5) << name;
+    }
+  EXPECT_FALSE(fs::exists(dir / "state" / "grid.json"));
+}
+
+// Property 7: a station frozen for 10 s (SIGSTOP, then SIGCONT) mid-horizon. It notices that
+// it was not listening, so it never takes its own stop for the grid's silence, and it catches
+// up with the grid; nobody else calls the grid silent either; the plan commits exactly
+// balanced, with the station rejoined (its allocation in) or cleanly absent (its share on s).
+TEST(FleetProperty7, StoppedStationRejoinsOrIsAbsentAndNobodyCallsTheGridSilent) {
+  const fs::path dir = Scratch("stopped");
+  const int stopped = 7;
+  const ShellRun fleet = RunHorizon(dir, 23300, CommonSets(1000) + " --pause-station " + std::to_string(stopped) +
+                                                    " --pause-after-s 3 --pause-for-s 10");
+  ASSERT_EQ(fleet.code, 0) << fleet.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  ASSERT_TRUE(s["committed"].get<bool>()) << s["reason"];
+  EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
+  const nlohmann::json plan = ReadJson(dir / "plan.json");
+  EXPECT_LE(PlanBalance(plan), 1e-9);
+  ExpectNobodyCalledTheGridSilent(dir, s);
+  const std::string name = "station_" + std::to_string(stopped);
+  for (const auto& [who, code] : s["exit_codes"].items())
+    if (who != name) {
+      EXPECT_EQ(code.get<int>(), 0) << who;
+    }
+  const int code = s["exit_codes"][name].get<int>();
+  const nlohmann::json st = ReadJson(dir / ("station_" + std::to_string(stopped) + ".json"));
+  EXPECT_GE(st["stalls"].get<int>(), 1) << "it did not notice its own stop";
+  const std::vector<int> missing = s["missing_stations"].get<std::vector<int>>();
+  if (std::find(missing.begin(), missing.end(), stopped) == missing.end()) {
+    EXPECT_GT(st["skipped_iterations"].get<int64_t>(), 0) << "rejoined without catching up?";
+    EXPECT_EQ(code, 0);
+  } else {  // absent: it applied the plan, or heard none (4, the plan in force)
+    for (const auto& v : plan["x_kw"][stopped]) EXPECT_EQ(v.get<double>(), 0.0);
+    EXPECT_TRUE(code == 0 || code == 4) << code;
+  }
 }
 
 TEST(FleetProperty4, RerunningHorizonKIsIdempotent) {

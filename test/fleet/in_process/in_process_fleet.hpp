@@ -85,7 +85,8 @@ struct RunOptions {
   uint64_t drop_seed = 0;
   std::string drop_channels = ".*";
   // Kill agent `crash_agent` (a station, or n for the grid) as it is about to publish its
-  // `crash_at_gradient`-th gradient, i.e. gradient(crash_at_gradient - 1).
+  // `crash_at_gradient`-th gradient, i.e. gradient(crash_at_gradient - 1), or earlier if it
+  // had to repeat some (repeats are publishes too).
   int crash_agent = -1;
   int64_t crash_at_gradient = 0;
   bool record = false;  // keep every gradient_t on the bus
