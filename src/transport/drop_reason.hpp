@@ -20,6 +20,7 @@ enum class DropReason {
   kBadShape,      // decodes, but its sizes disagree with the horizon (slots, stations)
   kInjectedLoss,  // dropped on purpose by the seeded loss model (--loss)
   kOwnMessage,    // our own, heard back on a group we joined (not a fault: not in total())
+  kRepeat,        // a message already held, sent again (new seq) by a waiting sender (not a fault)
   // Authentication (AuthBus, README "Security"): checked before anything is decoded or stored.
   kBadMac,              // no trailer, or its MAC is not the claimed sender's
   kUnauthorisedSender,  // the sender may not speak on this channel, or claims another's id
@@ -29,11 +30,12 @@ enum class DropReason {
   kCount,               // the number of reasons above, for tables
 };
 std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...
-// Whether a drop says something is wrong: not our own message heard back, nor a genuine one
-// that arrived before this process knew the run (a start-up race, answered by the retries).
+// Whether a drop says something is wrong: not our own message heard back, nor a repeat of one
+// we hold, nor a genuine one that arrived before this process knew the run (a start-up race,
+// answered by the retries).
 inline bool IsFault(DropReason r) {
-  return r != DropReason::kNone && r != DropReason::kOwnMessage && r != DropReason::kUnknownRun &&
-         r != DropReason::kCount;
+  return r != DropReason::kNone && r != DropReason::kOwnMessage && r != DropReason::kRepeat &&
+         r != DropReason::kUnknownRun && r != DropReason::kCount;
 }
 
 struct DropCounters {
