@@ -77,10 +77,15 @@ endif()
 
 # pev-gap on a real fleet horizon's log and damaged copies of it. Serial: it runs a fleet.
 file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
+list(FILTER PEV_GAP_TESTS EXCLUDE REGEX "hostile_log_test")
 if(PEV_GAP_TESTS)
   pev_test(gap_tests SERIAL SOURCES ${PEV_GAP_TESTS} LIBS pevsched_gap nlohmann_json::nlohmann_json
            DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
+
+# pev-gap on hostile logs written in the test (no fleet, no udpm): not serial.
+pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_transport nlohmann_json::nlohmann_json
+         DEPENDS pev-gap)
 
 # pev-logger as real processes on udpm, and recording a real fleet horizon (tools/run_horizon.sh).
 # Serial: the fleet test runs a whole fleet; gtest_discover_tests sets properties per binary.

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/problem/agent_cost.hpp"
 #include "core/problem/optimality_gap.hpp"
 #include "fleet/problem_messages.hpp"
 #include "transport/active_slots.hpp"
@@ -122,25 +123,69 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
   out.f_star = f_star;
   FindTermination(hl, s.n, &out);
 
+  // Dense agents x T state only when the log itself holds that much data (every agent's
+  // problem, or a benchmark, plan or full set of allocations of this shape): a few small
+  // messages claiming a large n or T then cannot make the analysis allocate n x T.
+  const bool dense = have_problem ||
+                     (hl.benchmark && hl.benchmark->agents == agents && hl.benchmark->slots == T) ||
+                     (hl.plan && hl.plan->stations == s.n && hl.plan->slots == T) ||
+                     static_cast<int>(hl.allocations.size()) == agents;
   // Last known state of every agent; before its first gradient, its x0.
-  AgentMatrix x = AgentMatrix::Zero(agents, T), z = AgentMatrix::Zero(agents, T);
-  for (const auto& [id, p] : hl.problems)
-    if (id >= 0 && id < agents && static_cast<int>(p.x0.size()) == T)
-      for (int t = 0; t < T; ++t) x(id, t) = p.x0[t];
-  std::vector<double> f(agents, 0.0);
-  std::set<int> missing;
-  std::optional<AgentMatrix> x_at_end;
-  int bad_shape = 0;
+  AgentMatrix x, z;
+  if (dense) {
+    x = AgentMatrix::Zero(agents, T);
+    z = AgentMatrix::Zero(agents, T);
+  }
   // Gradients are lean (the sender's active slots only, msgs/gradient_t.lcm): their slots come
   // from the sender's agent_problem_t.
   std::map<int, std::vector<int>> active;
   for (const auto& [id, p] : hl.problems)
-    if (id >= 0 && id < agents && static_cast<int>(p.active.size()) == T)
+    if (id >= 0 && id < agents && static_cast<int>(p.x0.size()) == T && static_cast<int>(p.active.size()) == T) {
       active[id] = ActiveSlotList(p.active.data(), T);
+      if (dense)
+        for (int t = 0; t < T; ++t) x(id, t) = p.x0[t];
+    }
+  if (const auto it = active.find(options.station); it != active.end()) out.station_slots = it->second;
+  std::vector<double> f(agents, 0.0);
+  std::vector<int64_t> heard_in(agents, 0);  // iterations with a gradient from the agent
+  std::optional<AgentMatrix> x_at_end;
+  int bad_shape = 0;
+
+  // Per-agent cost and per-slot balance and spread, recomputed only where a gradient moved
+  // something: each iteration then costs O(n + T) plus what its messages carry, not O(n T),
+  // so the time stays linear in the log. The sums run in the order TotalCost,
+  // BalanceErrorAbs and GradientSpread use, so the figures are theirs to the bit.
+  std::vector<double> cost, slot_abs, slot_spread;
+  std::vector<char> touched;
+  std::vector<int> touched_list;
+  auto slot_stats = [&](int t) {
+    double sum = -problem.b[t], hi = -std::numeric_limits<double>::infinity(),
+           lo = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < agents; ++i) {
+      if (!problem.IsActive(i, t)) continue;
+      sum += problem.a[i] * x(i, t);
+      hi = std::max(hi, z(i, t));
+      lo = std::min(lo, z(i, t));
+    }
+    slot_abs[t] = std::fabs(sum);
+    slot_spread[t] = hi >= lo ? hi - lo : 0.0;
+  };
+  auto agent_cost = [&](int i) { return CostValue(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), T); };
+  const double b_scale = have_problem && T > 0 ? std::max(problem.b.cwiseAbs().maxCoeff(), 1.0) : 1.0;
+  if (have_problem) {
+    cost.resize(agents);
+    for (int i = 0; i < agents; ++i) cost[i] = agent_cost(i);
+    slot_abs.resize(T);
+    slot_spread.resize(T);
+    touched.assign(T, 0);
+    for (int t = 0; t < T; ++t) slot_stats(t);
+  }
+
   for (const auto& [k, by] : hl.gradients) {
     GapRow row;
     row.iteration = k;
     for (const auto& [id, g] : by) {
+      if (id >= 0 && id < agents) ++heard_in[id];
       const auto slots = active.find(id);
       if (id < 0 || id >= agents || slots == active.end() || g.x.size() != slots->second.size() ||
           g.z.size() != slots->second.size()) {
@@ -148,29 +193,51 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
         continue;
       }
       ++row.agents_heard;
-      for (size_t c = 0; c < slots->second.size(); ++c) {
-        x(id, slots->second[c]) = g.x[c];
-        z(id, slots->second[c]) = g.z[c];
-      }
+      if (id == options.station) row.station_x = g.x;
       f[id] = g.f;
+      if (!dense) continue;
+      for (size_t c = 0; c < slots->second.size(); ++c) {
+        const int t = slots->second[c];
+        x(id, t) = g.x[c];
+        z(id, t) = g.z[c];
+        if (have_problem && !touched[t]) {
+          touched[t] = 1;
+          touched_list.push_back(t);
+        }
+      }
+      if (have_problem) cost[id] = agent_cost(id);
     }
     row.stale_agents = agents - row.agents_heard;
-    for (int i = 0; i < agents; ++i)
-      if (!by.count(i)) missing.insert(i);
     for (double fi : f) row.f += fi;
-    row.f_recomputed = have_problem ? TotalCost(problem, x) : kNaN;
-    row.balance_error = have_problem ? BalanceErrorRel(problem, x) : kNaN;
-    row.spread = have_problem ? GradientSpread(problem, z) : kNaN;
+    if (have_problem) {
+      for (int t : touched_list) {
+        slot_stats(t);
+        touched[t] = 0;
+      }
+      touched_list.clear();
+      double total = 0.0, worst = 0.0, spread = 0.0;
+      for (double c : cost) total += c;
+      for (int t = 0; t < T; ++t) {
+        worst = std::max(worst, slot_abs[t]);
+        spread = std::max(spread, slot_spread[t]);
+      }
+      row.f_recomputed = total;
+      row.balance_error = worst / b_scale;
+      row.spread = spread;
+    } else {
+      row.f_recomputed = row.balance_error = row.spread = kNaN;
+    }
     row.f_star = f_star.value_or(kNaN);
     row.residual = row.f - row.f_star;
     row.relative_gap = RelativeGap(row.f, row.f_star);
-    if (options.station >= 0 && options.station < agents)
-      row.station_x.assign(x.row(options.station).data(), x.row(options.station).data() + T);
     if (have_problem && row.stale_agents == 0)
       out.f_mismatch_max = std::max(out.f_mismatch_max, std::fabs(row.f - row.f_recomputed));
-    if (out.termination_iteration && k == *out.termination_iteration) x_at_end = x;
+    if (dense && out.termination_iteration && k == *out.termination_iteration) x_at_end = x;
     out.rows.push_back(std::move(row));
   }
+  std::set<int> missing;
+  for (int i = 0; i < agents; ++i)
+    if (heard_in[i] < static_cast<int64_t>(out.rows.size())) missing.insert(i);
   if (bad_shape > 0) out.warnings.push_back(fmt::format("{} gradient_t of the wrong shape ignored", bad_shape));
   if (!out.rows.empty() && out.f_mismatch_max > 1e-6 * std::max(1.0, std::fabs(out.rows.back().f)))
     out.warnings.push_back(fmt::format("sum of reported f and F(x) recomputed disagree by {:.3g}", out.f_mismatch_max));
@@ -181,8 +248,10 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
                                        missing.size()));
   }
 
-  AgentMatrix xf = AgentMatrix::Zero(agents, T);
-  if (!FinalFromMessages(hl, s, &xf, &out)) {
+  AgentMatrix xf = dense ? AgentMatrix::Zero(agents, T) : AgentMatrix();
+  if (!dense) {
+    if (!out.rows.empty()) out.final_source = "gradient";
+  } else if (!FinalFromMessages(hl, s, &xf, &out)) {
     if (x_at_end) {
       xf = *x_at_end;
       out.final_source = "gradient";
@@ -200,7 +269,7 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
     }
     if (f_star && out.f_final) out.relative_gap_final = RelativeGap(*out.f_final, *f_star);
     const auto& b = hl.benchmark;
-    if (b && static_cast<int>(b->x_star.size()) == agents && b->slots == T) out.x_gap_inf_kw = XGapInf(xf, b->x_star);
+    if (dense && b && static_cast<int>(b->x_star.size()) == agents && b->slots == T) out.x_gap_inf_kw = XGapInf(xf, b->x_star);
   }
   if (options.dt && options.max_degree && have_problem)
     out.epsilon_bound = EpsilonBound(*options.dt, problem.a.minCoeff(), *options.max_degree);

@@ -26,7 +26,9 @@ struct GapRow {
   int stale_agents = 0;  // agents whose x (and f) are the last known, not this iteration's
   double f = 0.0, f_recomputed = 0.0, f_star = 0.0, residual = 0.0, relative_gap = 0.0;
   double balance_error = 0.0, spread = 0.0;
-  std::vector<double> station_x;  // options.station's x(k), every slot
+  // options.station's x(k) on its active slots (HorizonGap::station_slots), empty unless its
+  // gradient(k) was heard: states.csv then grows with the log, not with T per iteration.
+  std::vector<double> station_x;
 };
 
 struct HorizonGap {
@@ -34,6 +36,7 @@ struct HorizonGap {
   int agents = 0;  // n + 1, the grid agent included
   int slots = 0;
   std::vector<GapRow> rows;
+  std::vector<int> station_slots;  // options.station's active slots, from its agent_problem_t
   std::string criterion;          // empty if no termination was found
   std::optional<int> termination_iteration;
   std::string termination_source;  // "gradient", "allocation", "plan"

@@ -33,8 +33,9 @@ std::string StatesCsv(const GapReport& report, int station) {
   std::string out = "horizon,station,iteration,slot,x\n";
   for (const HorizonGap& h : report.horizons)
     for (const GapRow& r : h.rows)
-      for (size_t t = 0; t < r.station_x.size(); ++t)
-        out += fmt::format("{},{},{},{},{}\n", h.horizon_id, station, r.iteration, t, Num(r.station_x[t]));
+      for (size_t c = 0; c < r.station_x.size() && c < h.station_slots.size(); ++c)
+        out += fmt::format("{},{},{},{},{}\n", h.horizon_id, station, r.iteration, h.station_slots[c],
+                           Num(r.station_x[c]));
   return out;
 }
 

@@ -19,8 +19,43 @@ bool Take(const LogRecord& r, int64_t fingerprint, CollectedLog* log, std::optio
   return true;
 }
 
-void Store(const LogRecord& r, CollectedLog* log) {
+bool Sender(int32_t id, const GapLimits& l) { return id >= 0 && id < l.max_agents; }
+bool Slots(int32_t t, const GapLimits& l) { return t >= 0 && t <= l.max_slots; }
+
+// Each message's own claims (sender, n, T) within the limits. The benchmark's sender is -2.
+bool WithinLimits(const pev::gradient_t& m, const GapLimits& l) {
+  return Sender(m.header.sender_id, l) && Slots(m.slots, l) && m.num_active <= m.slots;
+}
+bool WithinLimits(const pev::horizon_t& m, const GapLimits& l) {
+  return Slots(m.slots, l) && m.stations >= 0 && m.stations < l.max_agents;
+}
+bool WithinLimits(const pev::agent_problem_t& m, const GapLimits& l) {
+  return Sender(m.header.sender_id, l) && Slots(m.slots, l);
+}
+bool WithinLimits(const pev::benchmark_t& m, const GapLimits& l) {
+  return Slots(m.slots, l) && m.agents >= 0 && m.agents <= l.max_agents;
+}
+bool WithinLimits(const pev::plan_t& m, const GapLimits& l) {
+  return Slots(m.slots, l) && m.stations >= 0 && m.stations < l.max_agents;
+}
+bool WithinLimits(const pev::allocation_t& m, const GapLimits& l) {
+  return Sender(m.header.sender_id, l) && Slots(m.slots, l);
+}
+
+template <class T>
+void Reject(std::optional<T>* m, const GapLimits& l, CollectedLog* log) {
+  if (*m && !WithinLimits(**m, l)) {
+    m->reset();
+    ++log->rejected;
+  }
+}
+
+void Store(const LogRecord& r, const GapLimits& limits, CollectedLog* log) {
   int64_t fp = 0;
+  if (r.oversized) {
+    ++log->oversized;
+    return;
+  }
   if (!ReadFingerprint(r.data.data(), r.data.size(), &fp)) {
     ++log->foreign;
     return;
@@ -36,6 +71,12 @@ void Store(const LogRecord& r, CollectedLog* log) {
     ++log->foreign;  // flux_t and anything else: not needed for the gap
     return;
   }
+  Reject(&g, limits, log);
+  Reject(&h, limits, log);
+  Reject(&p, limits, log);
+  Reject(&b, limits, log);
+  Reject(&plan, limits, log);
+  Reject(&a, limits, log);
   auto slot = [&](const pev::header_t& hd) -> HorizonLog& {
     HorizonLog& hl = log->horizons[hd.horizon_id];
     hl.horizon_id = hd.horizon_id;
@@ -62,7 +103,7 @@ void Store(const LogRecord& r, CollectedLog* log) {
 
 }  // namespace
 
-bool CollectLog(const std::string& path, CollectedLog* out, std::string* error) {
+bool CollectLog(const std::string& path, CollectedLog* out, std::string* error, const GapLimits& limits) {
   LogReaderOptions options;
   options.resync = true;
   LogReader reader(path, options);
@@ -71,7 +112,7 @@ bool CollectLog(const std::string& path, CollectedLog* out, std::string* error) 
     return false;
   }
   LogRecord r;
-  while (reader.Next(&r)) Store(r, out);
+  while (reader.Next(&r)) Store(r, limits, out);
   out->events = reader.events_read();
   out->damaged = reader.damaged();
   out->damage = reader.error();

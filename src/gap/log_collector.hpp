@@ -35,6 +35,14 @@ struct HorizonLog {
   std::map<int, pev::allocation_t> allocations;  // by sender
 };
 
+// What pev-gap accepts at all (--max-agents, --max-slots): messages whose own sizes or sender
+// exceed these are rejected and counted before anything is stored or sized from them, so no
+// message's claim can make the analysis allocate or loop beyond these bounds.
+struct GapLimits {
+  int max_agents = 1000;  // n + 1: stations and the grid agent
+  int max_slots = 1000;   // T
+};
+
 struct CollectedLog {
   std::map<int64_t, HorizonLog> horizons;
   bool damaged = false;
@@ -44,10 +52,13 @@ struct CollectedLog {
   int64_t events = 0;
   int64_t undecodable = 0;  // events with a fleet fingerprint that did not decode
   int64_t foreign = 0;      // events of other types
+  int64_t rejected = 0;     // decoded, but a sender or size beyond GapLimits (or negative)
+  int64_t oversized = 0;    // events above the reader's payload limit, skipped unread
   int64_t file_bytes = 0;
 };
 
 // False (with *error) only if the file cannot be opened; damage is read past (resync).
-bool CollectLog(const std::string& path, CollectedLog* out, std::string* error);
+bool CollectLog(const std::string& path, CollectedLog* out, std::string* error,
+                const GapLimits& limits = {});
 
 }  // namespace pevsched

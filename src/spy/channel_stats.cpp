@@ -21,7 +21,7 @@ ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
 }
 
 void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const void* data,
-                       size_t size) {
+                       size_t size, int64_t wire_bytes) {
   Channel* c = Find(channel);
   ++messages_;
   if (c->msgs == 0) {
@@ -35,16 +35,33 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
   }
   c->last_us = timestamp_us;
   ++c->msgs;
-  c->bytes += static_cast<int64_t>(size);
+  c->bytes += wire_bytes >= 0 ? wire_bytes : static_cast<int64_t>(size);
 
   int64_t hash = kNoFingerprint;
   if (!ReadFingerprint(data, size, &hash)) hash = kNoFingerprint;
   PerHash* h = nullptr;
   for (PerHash& p : c->hashes)
     if (p.hash == hash) h = &p;
-  if (h == nullptr) h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
+  const bool known = !TypeNameForHash(hash).empty();
+  if (h == nullptr) {
+    // A log of random fingerprints must not grow this list (a linear scan per message): past
+    // kMaxUnknownHashes, unknown ones are only counted, which is all the table needs of them
+    // (they are undecodable unless one is the channel's commonest, tracked from the start).
+    size_t unknown = 0;
+    for (const PerHash& p : c->hashes) unknown += TypeNameForHash(p.hash).empty() ? 1 : 0;
+    if (!known && unknown >= kMaxUnknownHashes) {
+      ++c->unknown_untracked;
+      return;
+    }
+    h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
+  }
   ++h->msgs;
-  if (hash != kNoFingerprint && CheaplyDecodable(hash, data, size)) ++h->plausible;
+  if (known && wire_bytes < 0 && CheaplyDecodable(hash, data, size)) ++h->plausible;
+}
+
+size_t ChannelStats::tracked_fingerprints(const std::string& channel) const {
+  const auto it = channels_.find(channel);
+  return it == channels_.end() ? 0 : it->second.hashes.size();
 }
 
 std::vector<ChannelRow> ChannelStats::Rows() const {

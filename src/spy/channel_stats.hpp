@@ -25,10 +25,16 @@ struct ChannelRow {
 
 class ChannelStats {
  public:
-  // timestamp_us: the log's (or the bus's) receive time.
-  void Add(const std::string& channel, int64_t timestamp_us, const void* data, size_t size);
+  // timestamp_us: the log's (or the bus's) receive time. wire_bytes: the message's real length
+  // when `data` holds only its start (an oversized log event: counted, never decodable).
+  void Add(const std::string& channel, int64_t timestamp_us, const void* data, size_t size,
+           int64_t wire_bytes = -1);
   std::vector<ChannelRow> Rows() const;  // sorted by channel name
   int64_t messages() const { return messages_; }
+  // Fingerprints tracked one by one on a channel: our types and at most kMaxUnknownHashes
+  // others; the rest are counted together. This bounds the work per message whatever the log.
+  static constexpr size_t kMaxUnknownHashes = 16;
+  size_t tracked_fingerprints(const std::string& channel) const;
 
  private:
   struct PerHash {
@@ -43,7 +49,8 @@ class ChannelStats {
     int64_t last_us = 0;
     double dt_mean = 0;  // Welford's running mean and M2 of the inter-arrival time (µs)
     double dt_m2 = 0;
-    std::vector<PerHash> hashes;  // usually one entry
+    std::vector<PerHash> hashes;  // usually one entry; at most 8 known + kMaxUnknownHashes
+    int64_t unknown_untracked = 0;  // messages of unknown fingerprints beyond those
   };
   Channel* Find(const std::string& channel);
 

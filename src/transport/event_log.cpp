@@ -20,6 +20,12 @@ int32_t BigEndian32(const uint8_t* p) {
                               (uint32_t{p[2]} << 8) | uint32_t{p[3]});
 }
 
+int64_t BigEndian64(const uint8_t* p) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
+  return static_cast<int64_t>(v);
+}
+
 std::string At(int64_t pos) { return " at byte " + std::to_string(pos); }
 
 }  // namespace
@@ -133,18 +139,26 @@ bool LogReader::Next(LogRecord* out) {
       OnDamage(why);
       continue;
     }
-    const lcm::LogEvent* ev = fseeko(f_, pos_, SEEK_SET) == 0 ? log_->readNextEvent() : nullptr;
-    if (ev == nullptr) {
-      OnDamage("lcm::LogFile could not read the event" + At(pos_));
+    // Read the event ourselves, straight into *out: lcm::LogFile would malloc the payload and
+    // we would copy it again (two payload-sized buffers per event).
+    uint8_t h[kHeaderBytes];
+    const int32_t channel_len = ReadAt(pos_, h, sizeof h) ? BigEndian32(h + 20) : 0;
+    const int64_t data_len = BigEndian32(h + 24);
+    out->oversized = data_len > options_.max_data_bytes;
+    const int64_t keep = out->oversized ? std::min<int64_t>(8, data_len) : data_len;
+    out->channel.resize(static_cast<size_t>(channel_len));
+    out->data.resize(static_cast<size_t>(keep));
+    if (channel_len < 1 || fread(out->channel.data(), 1, out->channel.size(), f_) != out->channel.size() ||
+        fread(out->data.data(), 1, out->data.size(), f_) != out->data.size()) {
+      OnDamage("read error in the event" + At(pos_));
       continue;
     }
-    out->eventnum = ev->eventnum;
-    out->timestamp = ev->timestamp;
-    out->channel = ev->channel;
-    const auto* bytes = static_cast<const uint8_t*>(ev->data);
-    out->data.assign(bytes, bytes + ev->datalen);
+    out->eventnum = BigEndian64(h + 4);
+    out->timestamp = BigEndian64(h + 12);
+    out->size = data_len;
     out->offset = pos_;
     pos_ = end;
+    if (out->oversized) ++oversized_events_;
     ++events_read_;
     return true;
   }

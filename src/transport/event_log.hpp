@@ -22,7 +22,15 @@ struct LogRecord {
   std::string channel;
   std::vector<uint8_t> data;
   int64_t offset = 0;  // byte offset of the event in the file
+  // The event's payload was larger than LogReaderOptions::max_data_bytes: `data` holds only
+  // its first 8 bytes (the fingerprint, for the tools' tables) and `size` the real length.
+  bool oversized = false;
+  int64_t size = 0;  // the payload's length in the file (data.size() unless oversized)
 };
+
+// Above any message the fleet sends (a default fleet's largest is ~31 KB) and equal to the
+// codec's kMaxMessageBytes: a bigger event is skipped, not read into memory.
+inline constexpr int64_t kMaxEventDataBytes = int64_t{1} << 28;
 
 struct LogReaderOptions {
   // false: stop at the first damage. true: skip to the next well-framed event and go on.
@@ -30,6 +38,9 @@ struct LogReaderOptions {
   // treated as damaged too: garbage may have been inserted inside it. The format has no
   // checksum, so damage that keeps every length intact is not detectable here.
   bool resync = false;
+  // Payloads above this are not read (LogRecord::oversized): a corrupt or hostile length must
+  // not make a reader allocate gigabytes, even when the file really is that long (sparse).
+  int64_t max_data_bytes = kMaxEventDataBytes;
 };
 
 class LogReader {
@@ -49,6 +60,7 @@ class LogReader {
   int64_t damage_count() const { return damage_count_; }  // damaged regions met so far
   int64_t skipped_bytes() const { return skipped_bytes_; }
   int64_t events_read() const { return events_read_; }
+  int64_t oversized_events() const { return oversized_events_; }
   int64_t file_size() const { return size_; }
 
  private:
@@ -68,6 +80,7 @@ class LogReader {
   int64_t damage_count_ = 0;
   int64_t skipped_bytes_ = 0;
   int64_t events_read_ = 0;
+  int64_t oversized_events_ = 0;
 };
 
 class LogWriter {

@@ -30,7 +30,7 @@ int RunPlots(const std::filesystem::path& dir, int slot) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   using namespace pevsched;
   CLI::App app{"pev-gap: optimality gap of a recorded fleet horizon (LCM event log)"};
   std::string log_path, out_dir, config;
@@ -48,6 +48,13 @@ int main(int argc, char** argv) {
   app.add_option("--station", options.station, "agent whose x is written and plotted (default 0)");
   app.add_option("--slot", slot, "slot of the states plot; -1 (default) sums all slots");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  GapLimits limits;
+  app.add_option("--max-agents", limits.max_agents,
+                 "largest n + 1 accepted; messages beyond it are rejected and counted (default 1000)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--max-slots", limits.max_slots,
+                 "largest T accepted; messages beyond it are rejected and counted (default 1000)")
+      ->check(CLI::Range(1, 1000000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,15 +76,23 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   CollectedLog log;
   std::string error;
-  if (!CollectLog(log_path, &log, &error)) {
+  if (!CollectLog(log_path, &log, &error, limits)) {
     std::cerr << "pev-gap: " << error << "\n";
     return 2;
   }
   const GapReport report = AnalyseLog(log, options);
+  if (log.rejected > 0)
+    std::cerr << fmt::format("pev-gap: {} message(s) rejected: a sender, n or T beyond --max-agents {} / --max-slots {}\n",
+                             log.rejected, limits.max_agents, limits.max_slots);
+  if (log.oversized > 0) std::cerr << fmt::format("pev-gap: {} oversized event(s) skipped unread\n", log.oversized);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   nlohmann::json summary = GapSummary(report);
   summary["log"] = log_path;
+  summary["rejected"] = log.rejected;
+  summary["oversized"] = log.oversized;
+  summary["max_agents"] = limits.max_agents;
+  summary["max_slots"] = limits.max_slots;
   summary["analyse_s"] = read_s;
   summary["events_per_s"] = read_s > 0 ? static_cast<double>(report.events) / read_s : 0.0;
   summary["mb_per_s"] = read_s > 0 ? static_cast<double>(report.file_bytes) / 1e6 / read_s : 0.0;
@@ -99,5 +114,16 @@ int main(int argc, char** argv) {
   std::cout << fmt::format("pev-gap: {} events, {} horizon(s), {:.0f} events/s, {:.1f} MB/s -> {}\n",
                            report.events, report.horizons.size(), summary["events_per_s"].get<double>(),
                            summary["mb_per_s"].get<double>(), out_dir);
-  return report.complete() ? 0 : 3;
+  return report.complete() && log.rejected == 0 && log.oversized == 0 ? 0 : 3;
+}
+
+int main(int argc, char** argv) {
+  // Last line of defence: whatever escapes (e.g. bad_alloc) ends with a message and code 2,
+  // never an abort. The limits above are what should keep it from happening.
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "pev-gap: " << e.what() << "\n";
+    return 2;
+  }
 }

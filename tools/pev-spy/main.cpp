@@ -119,7 +119,8 @@ int RunLog(const std::string& path, bool resync, bool json, const std::string& d
       have_first = true;
     }
     if (decode_channel.empty()) {
-      stats.Add(rec.channel, rec.timestamp, rec.data.data(), rec.data.size());
+      // An oversized event holds only its fingerprint: counted at its real size, undecodable.
+      stats.Add(rec.channel, rec.timestamp, rec.data.data(), rec.data.size(), rec.oversized ? rec.size : -1);
     } else if (rec.channel == decode_channel) {
       decoder.Handle(rec.channel, rec.timestamp, static_cast<double>(rec.timestamp - first_us) * 1e-6,
                      rec.data.data(), rec.data.size());
@@ -130,6 +131,9 @@ int RunLog(const std::string& path, bool resync, bool json, const std::string& d
   if (decoder.undecodable() > 0)
     std::cerr << fmt::format("pev-spy: {} undecodable messages on {}\n", decoder.undecodable(),
                              decode_channel);
+  if (reader.oversized_events() > 0)
+    std::cerr << fmt::format("pev-spy: {}: {} event(s) above {} MiB skipped unread (counted undecodable)\n", path,
+                             reader.oversized_events(), kMaxEventDataBytes >> 20);
   if (reader.damaged()) {
     std::cerr << fmt::format("pev-spy: {}: damaged ({}); {} events read, {} damaged regions, {} "
                              "bytes skipped{}\n",

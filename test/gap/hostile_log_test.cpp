@@ -1,0 +1,120 @@
+// pev-gap on hostile logs (issue 11 §5): one message's claim (a sender id, n, T, a payload
+// length) must not size the tool's work. Each test bounds what the tool may produce or hold by
+// sizes and counts (output bytes, peak RSS, exit code), never by seconds.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "transport/hostile_logs.hpp"
+
+namespace pevsched::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string GapBinary() {
+  const char* env = std::getenv("PEV_BIN_DIR");
+  return std::string(env != nullptr ? env : PEV_BIN_DIR_DEFAULT) + "/pev-gap";
+}
+
+class GapHostile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pev_gap_hostile_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ToolRun Gap(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv = {GapBinary(), log().string(), "--out", (dir_ / "out").string(), "--no-plots"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return RunTool(argv, dir_);
+  }
+  nlohmann::json Summary() {
+    std::ifstream in(dir_ / "out" / "summary.json");
+    return in ? nlohmann::json::parse(in) : nlohmann::json();
+  }
+  fs::path log() const { return dir_ / "hostile.lcmlog"; }
+  std::string Stderr() {
+    std::ifstream in(dir_ / "stderr");
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  fs::path dir_;
+};
+
+// 230 bytes claiming sender 0x7fff0000: HEAD sized n from it and aborted on bad_alloc.
+TEST_F(GapHostile, HugeSenderIdIsRejectedNotAllocated) {
+  {
+    LogWriter w(log().string());
+    ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 1000, HostileGradient(0x7fff0000, 1, 8, 8)));
+  }
+  const ToolRun r = Gap();
+  EXPECT_EQ(r.signal, 0) << Stderr();
+  EXPECT_EQ(r.code, 3) << Stderr();  // no horizon left: incomplete, as the README says
+  EXPECT_EQ(Summary().value("rejected", -1), 1);
+  EXPECT_LT(r.max_rss_kb, 200 * 1024);
+}
+
+// A horizon of T = 100 000 and a few thousand one-slot gradients, each its own iteration:
+// HEAD wrote T lines of states.csv per iteration (3.47 GB from a 1 MB log).
+TEST_F(GapHostile, HugeHorizonIsRejectedByDefault) {
+  {
+    LogWriter w(log().string());
+    ASSERT_TRUE(WriteMessage(w, "PEV_HORIZON", 1000, HostileHorizon(1, 100000)));
+    for (int k = 0; k < 2000; ++k)
+      ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 2000 + k, HostileGradient(0, k, 100000, 1)));
+  }
+  const ToolRun r = Gap();
+  EXPECT_EQ(r.signal, 0) << Stderr();
+  EXPECT_EQ(r.code, 3) << Stderr();
+  EXPECT_EQ(Summary().value("rejected", -1), 2001);
+  EXPECT_LT(SizeOr0(dir_ / "out" / "states.csv") + SizeOr0(dir_ / "out" / "gap.csv"), 4096u);
+}
+
+// The same horizon allowed with --max-slots: the output grows with the log, not with T per
+// iteration, and no n x T state is held for messages that carry one value each.
+TEST_F(GapHostile, AllowedHugeHorizonStaysLinearInTheLog) {
+  {
+    LogWriter w(log().string());
+    ASSERT_TRUE(WriteMessage(w, "PEV_HORIZON", 1000, HostileHorizon(1, 100000)));
+    for (int k = 0; k < 2000; ++k)
+      ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 2000 + k, HostileGradient(0, k, 100000, 1)));
+  }
+  const ToolRun r = Gap({"--max-slots", "100000"});
+  EXPECT_EQ(r.signal, 0) << Stderr();
+  EXPECT_EQ(r.code, 3) << Stderr();  // no problems, no benchmark: incomplete
+  const nlohmann::json s = Summary();
+  ASSERT_EQ(s["horizons"].size(), 1u);
+  EXPECT_EQ(s["horizons"][0]["iterations"], 2000);
+  const auto out = SizeOr0(dir_ / "out" / "states.csv") + SizeOr0(dir_ / "out" / "gap.csv");
+  EXPECT_LT(out, 2 * SizeOr0(log()));
+  EXPECT_LT(r.max_rss_kb, 200 * 1024);
+}
+
+// A 2 GB sparse file holding one well-framed event: HEAD read it into memory twice (4.1 GB).
+TEST_F(GapHostile, OversizedEventIsSkippedUnread) {
+  ASSERT_TRUE(WriteSparseEvent(log(), 0x7fff0000));
+  const ToolRun r = Gap();
+  EXPECT_EQ(r.signal, 0) << Stderr();
+  EXPECT_EQ(r.code, 3) << Stderr();
+  EXPECT_EQ(Summary().value("oversized", -1), 1);
+  EXPECT_LT(r.max_rss_kb, 200 * 1024);
+}
+
+TEST_F(GapHostile, LimitsAreCheckedOnTheCommandLine) {
+  {
+    LogWriter w(log().string());
+    ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 1000, HostileGradient(0, 1, 8, 8)));
+  }
+  EXPECT_EQ(Gap({"--max-slots", "0"}).code, 2);
+  EXPECT_EQ(Gap({"--max-agents", "-1"}).code, 2);
+}
+
+}  // namespace
+}  // namespace pevsched::testing

@@ -1,0 +1,119 @@
+#pragma once
+// Hostile LCM event logs for the log tools' tests (issue 11 §5): well-framed events whose
+// messages claim huge senders, horizons or sizes, and a runner that reports a tool's exit code
+// and peak memory. Work is bounded by sizes and counts in these tests, never by seconds.
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "transport/codec.hpp"
+#include "transport/event_log.hpp"
+
+namespace pevsched::testing {
+
+inline pev::header_t HostileHeader(int32_t sender, int32_t iteration, int64_t horizon = 64) {
+  pev::header_t h{};
+  h.fleet_id = 1;
+  h.horizon_id = horizon;
+  h.sender_id = sender;
+  h.iteration = iteration;
+  return h;
+}
+
+// A gradient claiming `slots` slots but carrying `num_active` values (lean, as the fleet sends).
+inline pev::gradient_t HostileGradient(int32_t sender, int32_t iteration, int32_t slots, int32_t num_active) {
+  pev::gradient_t g{};
+  g.header = HostileHeader(sender, iteration);
+  g.slots = slots;
+  g.num_active = num_active;
+  g.z.assign(static_cast<size_t>(num_active), 0.5);
+  g.x.assign(static_cast<size_t>(num_active), 1.5);
+  g.criterion = "";
+  return g;
+}
+
+inline pev::horizon_t HostileHorizon(int32_t stations, int32_t slots) {
+  pev::horizon_t h{};
+  h.header = HostileHeader(stations, 0);
+  h.slots = slots;
+  h.available_kw.assign(static_cast<size_t>(slots), 100.0);
+  h.stations = stations;
+  h.start = 1;
+  h.present.assign(static_cast<size_t>(stations), 1);
+  return h;
+}
+
+template <class T>
+bool WriteMessage(LogWriter& w, const std::string& channel, int64_t t_us, const T& msg) {
+  const std::vector<uint8_t> bytes = Encode(msg);
+  return !bytes.empty() && w.Write(channel, t_us, bytes.data(), bytes.size());
+}
+
+// One event whose header claims `data_len` payload bytes, the file extended (sparsely) to hold
+// them: a well-framed log that a reader trusting the length would read into memory.
+inline bool WriteSparseEvent(const std::filesystem::path& p, int32_t data_len) {
+  const std::string channel = "PEV_GRADIENT";
+  std::vector<uint8_t> h = {0xED, 0xA1, 0xDA, 0x01};
+  auto be = [&](uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) h.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  be(0, 8);  // event number
+  be(1000, 8);  // timestamp
+  be(channel.size(), 4);
+  be(static_cast<uint32_t>(data_len), 4);
+  h.insert(h.end(), channel.begin(), channel.end());
+  const std::vector<uint8_t> fp = Encode(HostileGradient(0, 0, 1, 1));  // a real fingerprint
+  h.insert(h.end(), fp.begin(), fp.begin() + 8);
+  FILE* f = std::fopen(p.c_str(), "wb");
+  if (f == nullptr) return false;
+  bool ok = std::fwrite(h.data(), 1, h.size(), f) == h.size();
+  ok = std::fclose(f) == 0 && ok;
+  const auto total = static_cast<off_t>(h.size() - 8) + data_len;
+  return ok && ::truncate(p.c_str(), total) == 0;
+}
+
+struct ToolRun {
+  int code = -1;            // exit code; -1 if killed by a signal (e.g. an abort)
+  int signal = 0;
+  long max_rss_kb = 0;      // the child's peak resident set (getrusage of the waited child)
+};
+
+// Runs argv with stdout and stderr to files in `dir`; waits without a deadline (ctest's
+// timeout is the backstop).
+inline ToolRun RunTool(const std::vector<std::string>& argv, const std::filesystem::path& dir) {
+  ToolRun r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open((dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open((dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return r;
+  r.max_rss_kb = usage.ru_maxrss;
+  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  return r;
+}
+
+inline std::uintmax_t SizeOr0(const std::filesystem::path& p) {
+  std::error_code ec;
+  const auto n = std::filesystem::file_size(p, ec);
+  return ec ? 0 : n;
+}
+
+}  // namespace pevsched::testing
