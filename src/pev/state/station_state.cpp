@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -31,13 +32,22 @@ std::string StationStatePath(const std::string& dir, int station) {
 }
 
 StationState LoadStationState(const std::string& dir, int station) {
+  const std::string path = StationStatePath(dir, station);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    StationState state;
+    state.station = station;
+    return state;
+  }
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  return ParseStationState(text, path, station);
+}
+
+StationState ParseStationState(const std::string& text, const std::string& path, int station) {
   StationState state;
   state.station = station;
-  const std::string path = StationStatePath(dir, station);
-  std::ifstream in(path);
-  if (!in) return state;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = nlohmann::json::parse(text);
     if (j.at("station").get<int>() != station)
       throw ConfigError(path, 0, "station", fmt::format("expected station {}", station));
     for (const auto& [k, c] : j.at("committed").items())

@@ -53,6 +53,8 @@ FleetState LoadFleetState(const std::string& dir, int stations, size_t sessions,
 // Loads DIR/station_<i>.json; a missing file is an empty state. Throws ConfigError (exit 2) on
 // a corrupt file, naming it.
 StationState LoadStationState(const std::string& dir, int station);
+// The same from the file's text; `path` names it in errors.
+StationState ParseStationState(const std::string& text, const std::string& path, int station);
 void SaveStationState(const std::string& dir, const StationState& state);
 std::string StationStatePath(const std::string& dir, int station);
 
