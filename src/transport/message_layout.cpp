@@ -1,6 +1,7 @@
 #include "transport/message_layout.hpp"
 
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <string>
@@ -167,6 +168,12 @@ class Walker {
       const int64_t len = ReadSigned(4);  // a string's length includes its NUL
       pos_ += 4;
       if (len < 1 || static_cast<uint64_t>(len) > Left()) return false;
+      // NUL-terminated with no NUL inside: lcm-gen's encoders write strlen() + 1 bytes, so a
+      // string with an embedded NUL decodes to one that cannot be re-encoded to its own
+      // getEncodedSize() (found by fuzz_decode_gradient_t), and other languages' decoders read
+      // it differently.
+      const auto* str = p_ + pos_;
+      if (str[len - 1] != 0 || std::memchr(str, 0, static_cast<size_t>(len - 1)) != nullptr) return false;
       pos_ += static_cast<size_t>(len);
     }
     return true;

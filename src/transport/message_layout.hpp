@@ -11,7 +11,8 @@ namespace pevsched {
 
 // True if type_name (as T::getTypeName(), e.g. "gradient_t") is laid out exactly in
 // data[0, size): fingerprint, then every field, every length >= 0 and backed by bytes, every
-// string's length within the buffer, nothing left over. True for a type it does not know.
+// string's length within the buffer and NUL-terminated with no NUL inside, nothing left over.
+// True for a type it does not know.
 bool LayoutPlausible(std::string_view type_name, const void* data, size_t size);
 
 // False if the build's layout table could not be parsed (tested, so never in a good build).

@@ -1,6 +1,7 @@
 // Message codec: memq round trip of every type, decoding garbage, shapes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -237,6 +238,25 @@ TEST(Codec, HugeLengthFieldsAreRejectedBeforeDecoding) {
   for (int i = 0; i < 4; ++i) flux[44 + i] = 0;                     // num_active
   EXPECT_FALSE(Decode(flux.data(), flux.size(), &f));
   EXPECT_TRUE(LayoutPlausible("unknown_t", nullptr, 0));
+}
+
+// A string must be NUL-terminated with no NUL inside: lcm-gen's encoder writes strlen() + 1
+// bytes, so "feasibility\0drift" decoded to a message that could not be re-encoded (found by
+// fuzz_decode_gradient_t; test/fuzz/corpus/fuzz_decode_gradient_t/crash-embedded-nul-*).
+TEST(Codec, StringsWithInnerOrMissingNulAreUndecodable) {
+  const pev::gradient_t g = MakeGradient();  // criterion "feasibility_drift"
+  const Bytes good = Encode(g);
+  pev::gradient_t out{};
+  ASSERT_TRUE(Decode(good.data(), good.size(), &out));
+  const std::string needle = "feasibility_drift";
+  const auto at = std::search(good.begin(), good.end(), needle.begin(), needle.end()) - good.begin();
+  ASSERT_LT(static_cast<size_t>(at), good.size());
+  Bytes inner = good;
+  inner[static_cast<size_t>(at) + 11] = 0;  // the '_'
+  EXPECT_FALSE(Decode(inner.data(), inner.size(), &out));
+  Bytes unterminated = good;
+  unterminated[static_cast<size_t>(at) + needle.size()] = 'x';  // the terminating NUL
+  EXPECT_FALSE(Decode(unterminated.data(), unterminated.size(), &out));
 }
 
 TEST(Codec, InconsistentShapesAreNotPublished) {
