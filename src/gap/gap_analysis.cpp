@@ -129,7 +129,8 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
   const bool dense = have_problem ||
                      (hl.benchmark && hl.benchmark->agents == agents && hl.benchmark->slots == T) ||
                      (hl.plan && hl.plan->stations == s.n && hl.plan->slots == T) ||
-                     static_cast<int>(hl.allocations.size()) == agents;
+                     std::count_if(hl.allocations.begin(), hl.allocations.end(),
+                                   [&](const auto& a) { return a.second.slots == T; }) == agents;
   // Last known state of every agent; before its first gradient, its x0.
   AgentMatrix x, z;
   if (dense) {

@@ -24,7 +24,9 @@ bool Slots(int32_t t, const GapLimits& l) { return t >= 0 && t <= l.max_slots; }
 
 // Each message's own claims (sender, n, T) within the limits. The benchmark's sender is -2.
 bool WithinLimits(const pev::gradient_t& m, const GapLimits& l) {
-  return Sender(m.header.sender_id, l) && Slots(m.slots, l) && m.num_active <= m.slots;
+  // Iterations count from 0; a negative one is no fleet's (and k - 1 of INT32_MIN overflows).
+  return Sender(m.header.sender_id, l) && Slots(m.slots, l) && m.num_active <= m.slots &&
+         m.header.iteration >= 0;
 }
 bool WithinLimits(const pev::horizon_t& m, const GapLimits& l) {
   return Slots(m.slots, l) && m.stations >= 0 && m.stations < l.max_agents;

@@ -11,6 +11,8 @@ namespace pevsched {
 namespace {
 // Messages shorter than a fingerprint are filed under this (it is no LCM type's hash).
 constexpr int64_t kNoFingerprint = 0;
+// Log timestamps are whatever the file says: their difference as int64 can overflow (UB).
+double MinusUs(int64_t a, int64_t b) { return static_cast<double>(a) - static_cast<double>(b); }
 }  // namespace
 
 ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
@@ -27,7 +29,7 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
   if (c->msgs == 0) {
     c->first_us = timestamp_us;
   } else {
-    const double dt = static_cast<double>(timestamp_us - c->last_us);
+    const double dt = MinusUs(timestamp_us, c->last_us);
     const auto n = static_cast<double>(c->msgs);  // number of intervals after this one
     const double delta = dt - c->dt_mean;
     c->dt_mean += delta / n;
@@ -85,7 +87,7 @@ std::vector<ChannelRow> ChannelStats::Rows() const {
       // An unknown type cannot be checked: only its other fingerprints count as undecodable.
       r.undecodable = c.msgs - (type.empty() ? best->msgs : best->plausible);
     }
-    const double span_s = static_cast<double>(c.last_us - c.first_us) * 1e-6;
+    const double span_s = MinusUs(c.last_us, c.first_us) * 1e-6;
     if (c.msgs >= 2 && span_s > 0) {
       r.hz = static_cast<double>(c.msgs - 1) / span_s;
       r.period_ms = 1000.0 / r.hz;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pevsched {
 namespace {
@@ -136,7 +137,8 @@ bool SeqTracker::Accept(const std::string& channel, const pev::header_t& header)
   if (seq < 0) return false;
   Window& w = windows_[{channel, header.sender_id}];
   if (seq > w.max_seq) {
-    const int64_t shift = seq - w.max_seq;
+    // Unsigned: seq - max_seq overflows int64 for seq = INT64_MAX after max_seq = -1.
+    const uint64_t shift = static_cast<uint64_t>(seq) - static_cast<uint64_t>(w.max_seq);
     w.seen = (shift >= 64 ? 0 : w.seen << shift) | 1u;
     w.max_seq = seq;
   } else {
@@ -149,8 +151,13 @@ bool SeqTracker::Accept(const std::string& channel, const pev::header_t& header)
 }
 
 int64_t SeqTracker::missing() const {
+  // max_seq - accepted + 1 cannot overflow (accepted >= 1); the sum saturates, since a hostile
+  // sender can claim seq = INT64_MAX.
   int64_t n = 0;
-  for (const auto& [key, w] : windows_) n += w.max_seq + 1 - w.accepted;
+  for (const auto& [key, w] : windows_) {
+    const int64_t gap = w.max_seq - w.accepted + 1;
+    n = gap > std::numeric_limits<int64_t>::max() - n ? std::numeric_limits<int64_t>::max() : n + gap;
+  }
   return n;
 }
 

@@ -3,6 +3,7 @@
 // sizes and counts (output bytes, peak RSS, exit code), never by seconds.
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -105,6 +106,38 @@ TEST_F(GapHostile, OversizedEventIsSkippedUnread) {
   EXPECT_EQ(r.code, 3) << Stderr();
   EXPECT_EQ(Summary().value("oversized", -1), 1);
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
+}
+
+// A criterion that is not UTF-8 (any bytes decode): HEAD's summary.json dump threw, so pev-gap
+// wrote nothing and exited 2. Found by review while writing the fuzz harnesses.
+TEST_F(GapHostile, NonUtf8CriterionStillWritesTheSummary) {
+  {
+    LogWriter w(log().string());
+    pev::gradient_t g = HostileGradient(0, 3, 1, 1);
+    g.finished = pev::gradient_t::FINISH_HERE;
+    g.criterion = "\xff\xfe drift";
+    ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 1000, g));
+  }
+  const ToolRun r = Gap();
+  EXPECT_EQ(r.code, 3) << Stderr();
+  const nlohmann::json s = Summary();
+  ASSERT_EQ(s["horizons"].size(), 1u);
+  EXPECT_EQ(s["horizons"][0]["termination"]["criterion"], "\xef\xbf\xbd\xef\xbf\xbd drift");
+}
+
+// A gradient at iteration INT32_MIN saying FINISH_PREVIOUS: the termination iteration k - 1
+// overflowed (UBSan). Negative iterations are rejected like other impossible claims.
+TEST_F(GapHostile, NegativeIterationIsRejected) {
+  {
+    LogWriter w(log().string());
+    pev::gradient_t g = HostileGradient(0, std::numeric_limits<int32_t>::min(), 1, 1);
+    g.finished = pev::gradient_t::FINISH_PREVIOUS;
+    ASSERT_TRUE(WriteMessage(w, "PEV_GRADIENT", 1000, g));
+  }
+  const ToolRun r = Gap();
+  EXPECT_EQ(r.signal, 0) << Stderr();
+  EXPECT_EQ(r.code, 3) << Stderr();
+  EXPECT_EQ(Summary().value("rejected", -1), 1);
 }
 
 TEST_F(GapHostile, LimitsAreCheckedOnTheCommandLine) {

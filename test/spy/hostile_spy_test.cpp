@@ -1,7 +1,9 @@
 // pev-spy on hostile logs (issue 11 §5): distinct fingerprints by the hundred thousand (HEAD's
 // per-channel list made that quadratic) and a 2 GB sparse event (HEAD held it twice in memory).
 // Bounded by counts and sizes, never by seconds.
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <random>
 #include <string>
@@ -97,6 +99,21 @@ TEST(SpyHostile, OversizedEventIsCountedNotRead) {
   EXPECT_EQ(SizeOr0(d / "stdout"), 0u);
   EXPECT_LT(decode.max_rss_kb, 200 * 1024);
   fs::remove_all(d);
+}
+
+// Timestamps are the file's word too: INT64_MIN after INT64_MAX overflowed the inter-arrival
+// time (UB, which the sanitizer build halts on). Found by review.
+TEST(SpyHostile, ExtremeTimestampsAreNoOverflow) {
+  ChannelStats stats;
+  const std::vector<uint8_t> g = Encode(HostileGradient(0, 0, 1, 1));
+  for (const int64_t t : {std::numeric_limits<int64_t>::max(), std::numeric_limits<int64_t>::min(),
+                          std::numeric_limits<int64_t>::max()})
+    stats.Add("EDGE", t, g.data(), g.size());
+  const auto rows = stats.Rows();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].msgs, 3);
+  EXPECT_TRUE(std::isfinite(rows[0].jitter_ms));
+  EXPECT_EQ(rows[0].hz, 0.0);  // no positive span
 }
 
 }  // namespace

@@ -189,5 +189,16 @@ TEST(Checks, SeqTrackerAcceptsReorderingAndRejectsRepeats) {
   EXPECT_EQ(t.missing(), (100 + 1 - 5) + 1 + 1);  // A/1: 96 gaps; A/2 and B/1: seq 0
 }
 
+// A sender's first seq may be INT64_MAX (the logger counts whatever arrives): the window shift
+// and the gap count overflowed int64 (UB). Found by review; the sanitizer build checks it.
+TEST(Checks, SeqTrackerSurvivesExtremeSequenceNumbers) {
+  SeqTracker t;
+  const int64_t max = std::numeric_limits<int64_t>::max();
+  EXPECT_TRUE(t.Accept("A", Header(1, 0, max)));
+  EXPECT_FALSE(t.Accept("A", Header(1, 0, max)));
+  EXPECT_TRUE(t.Accept("B", Header(1, 0, max)));
+  EXPECT_EQ(t.missing(), max);  // saturates
+}
+
 }  // namespace
 }  // namespace pevsched

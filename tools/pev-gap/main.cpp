@@ -102,7 +102,8 @@ int Run(int argc, char** argv) {
     out.WriteFile("states.csv", StatesCsv(report, options.station));
     if (!no_plots && RunPlots(out.path(), slot) != 0)
       summary["plots"] = "failed (python3-matplotlib missing?)";
-    out.WriteFile("summary.json", summary.dump(1) + "\n");
+    // Strings from the log (criterion, reason) may be any bytes: U+FFFD, not a throw.
+    out.WriteFile("summary.json", summary.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     out.Commit();
   } catch (const std::exception& e) {
     std::cerr << "pev-gap: writing " << out_dir << ": " << e.what() << "\n";

@@ -122,7 +122,7 @@ int RunLog(const std::string& path, bool resync, bool json, const std::string& d
       // An oversized event holds only its fingerprint: counted at its real size, undecodable.
       stats.Add(rec.channel, rec.timestamp, rec.data.data(), rec.data.size(), rec.oversized ? rec.size : -1);
     } else if (rec.channel == decode_channel) {
-      decoder.Handle(rec.channel, rec.timestamp, static_cast<double>(rec.timestamp - first_us) * 1e-6,
+      decoder.Handle(rec.channel, rec.timestamp, (static_cast<double>(rec.timestamp) - static_cast<double>(first_us)) * 1e-6,
                      rec.data.data(), rec.data.size());
       if (decoder.done()) break;
     }
@@ -161,7 +161,7 @@ int RunFollow(const std::string& url, bool json, const std::string& decode_chann
       stats.Add(m.channel, m.receive_utime, m.data, m.size);
     } else {
       decoder.Handle(m.channel, m.receive_utime,
-                     static_cast<double>(m.receive_utime - first_us) * 1e-6, m.data, m.size);
+                     (static_cast<double>(m.receive_utime) - static_cast<double>(first_us)) * 1e-6, m.data, m.size);
       std::cout.flush();  // one line at a time for pipes
     }
   });
