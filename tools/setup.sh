@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev coinor-libipopt-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib iproute2
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "time_scale.hpp"
 
 #include "transport/active_slots.hpp"
 #include "transport/codec.hpp"
@@ -68,7 +69,7 @@ inline std::string CommonSets(int iterations) {
 inline ShellRun RunHorizon(const fs::path& out, int port, const std::string& extra) {
   return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
                SourceDir() + "/config/fleet.yaml --out " + out.string() + " --port " +
-               std::to_string(port) + " --timeout-s 240 " + extra);
+               std::to_string(port) + " --timeout-s " + pevsched::testing::ScaledSeconds(240) + " " + extra);
 }
 
 inline nlohmann::json ReadJson(const fs::path& p) {

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "time_scale.hpp"
 
 #include "pev/benchmark_t.hpp"
 #include "pev/gradient_t.hpp"
@@ -122,7 +123,7 @@ class GapTool : public ::testing::Test {
     std::string out;
     fleet_code_ = Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
                             SourceDir() + "/config/fleet.yaml --out " + (dir_ / "fleet").string() +
-                            " --port 26100 --timeout-s 240 --set termination.max_iterations=100"
+                            " --port 26100 --timeout-s " + pevsched::testing::ScaledSeconds(240) + " --set termination.max_iterations=100"
                             " --round-timeout-ms 20000",
                         &out);
     for (const auto& e : fs::directory_iterator(dir_ / "fleet"))
