@@ -14,4 +14,5 @@ cmake --build "$build" -j2
 export PEV_TEST_TIME_SCALE=${PEV_TEST_TIME_SCALE:-3}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tools/sanitizers/lsan.supp:print_suppressions=0}
 ctest --test-dir "$build" --output-on-failure -j2 --timeout 2700
