@@ -18,8 +18,13 @@ while [ $# -gt 0 ]; do
   esac
 done
 tools/setup.sh
-cmake -S . -B "$build" -DPEV_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j2 --target fuzz_all
+mkdir -p "$build"
+# The build's output goes to a file, so the table below is what stdout shows.
+if ! { cmake -S . -B "$build" -DPEV_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo &&
+       cmake --build "$build" -j2 --target fuzz_all; } >"$build/fuzz_build.log" 2>&1; then
+  tail -30 "$build/fuzz_build.log" >&2
+  exit 2
+fi
 # The harnesses' commands as ctest knows them (test/fuzz/CMakeLists.txt), with our runs.
 mapfile -t tests < <(ctest --test-dir "$build" --show-only=json-v1 | python3 -c '
 import json, sys
