@@ -16,11 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string GapBinary() {
-  const char* env = std::getenv("PEV_BIN_DIR");
-  return std::string(env != nullptr ? env : PEV_BIN_DIR_DEFAULT) + "/pev-gap";
-}
-
 class GapHostile : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -33,7 +28,7 @@ class GapHostile : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   ToolRun Gap(const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv = {GapBinary(), log().string(), "--out", (dir_ / "out").string(), "--no-plots"};
+    std::vector<std::string> argv = {ToolPath("pev-gap"), log().string(), "--out", (dir_ / "out").string(), "--no-plots"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return RunTool(argv, dir_);
   }

@@ -19,11 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string SpyPath() {
-  const char* env = std::getenv("PEV_BIN_DIR");
-  return std::string(env != nullptr ? env : PEV_DEFAULT_BIN_DIR) + "/pev-spy";
-}
-
 fs::path Scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("pev_spy_hostile_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
@@ -70,7 +65,7 @@ TEST(SpyHostile, ManyFingerprintLogReadsToTheEnd) {
       ASSERT_TRUE(w.Write("NOISE", static_cast<int64_t>(i), bytes.data(), bytes.size()));
     }
   }
-  const ToolRun r = RunTool({SpyPath(), log.string(), "--json"}, d);
+  const ToolRun r = RunTool({ToolPath("pev-spy"), log.string(), "--json"}, d);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.code, 0);
   const nlohmann::json rows = ReadJson(d / "stdout");
@@ -85,7 +80,7 @@ TEST(SpyHostile, OversizedEventIsCountedNotRead) {
   const fs::path d = Scratch("sparse");
   const fs::path log = d / "sparse.lcmlog";
   ASSERT_TRUE(WriteSparseEvent(log, 0x7fff0000));
-  const ToolRun r = RunTool({SpyPath(), log.string(), "--json"}, d);
+  const ToolRun r = RunTool({ToolPath("pev-spy"), log.string(), "--json"}, d);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.code, 0);  // well framed: not damage
   const nlohmann::json rows = ReadJson(d / "stdout");
@@ -94,7 +89,7 @@ TEST(SpyHostile, OversizedEventIsCountedNotRead) {
   EXPECT_EQ(rows[0]["msgs"], 1);
   EXPECT_EQ(rows[0]["undecodable"], 1);
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
-  const ToolRun decode = RunTool({SpyPath(), log.string(), "--decode", "PEV_GRADIENT"}, d);
+  const ToolRun decode = RunTool({ToolPath("pev-spy"), log.string(), "--decode", "PEV_GRADIENT"}, d);
   EXPECT_EQ(decode.code, 0);
   EXPECT_EQ(SizeOr0(d / "stdout"), 0u);
   EXPECT_LT(decode.max_rss_kb, 200 * 1024);

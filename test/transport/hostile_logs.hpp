@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -77,6 +78,13 @@ inline bool WriteSparseEvent(const std::filesystem::path& p, int32_t data_len) {
   ok = std::fclose(f) == 0 && ok;
   const auto total = static_cast<off_t>(h.size() - 8) + data_len;
   return ok && ::truncate(p.c_str(), total) == 0;
+}
+
+// build/bin/<name>, or $PEV_BIN_DIR/<name> (ctest passes only the first ENVIRONMENT entry,
+// so the default is compiled in by test/CMakeLists.txt).
+inline std::string ToolPath(const std::string& name) {
+  const char* env = std::getenv("PEV_BIN_DIR");
+  return std::string(env != nullptr ? env : PEV_BIN_DIR_DEFAULT) + "/" + name;
 }
 
 struct ToolRun {
