@@ -5,8 +5,9 @@
 # example messages and logs written at build time by fuzz_make_seeds.
 # ctest's short runs: all harnesses together take about a minute on a quiet 2-core machine.
 # The harnesses that parse text or write each input to a file run about 10x slower than the
-# message decoders, so they get a tenth (RUNS_SCALE 10).
-set(PEV_FUZZ_RUNS 20000 CACHE STRING "executions per message harness when ctest runs it")
+# message decoders, so they get a twentieth (RUNS_SCALE 20). At 20000 and a tenth, all 16 took
+# 236 s on this machine under a load of 15 (three other builds), hence these numbers.
+set(PEV_FUZZ_RUNS 10000 CACHE STRING "executions per message harness when ctest runs it")
 set(PEV_FUZZ_SEEDS ${CMAKE_BINARY_DIR}/fuzz-seeds)
 add_custom_target(fuzz_all)
 
@@ -71,12 +72,12 @@ foreach(type header_t horizon_t agent_problem_t gradient_t flux_t allocation_t p
   pev_fuzzer(fuzz_decode_${type} SOURCES fuzz_message.cpp LIBS pevsched_transport
              DEFINES PEV_FUZZ_TYPE=${type} SEEDS messages/${type})
 endforeach()
-pev_fuzzer(fuzz_inbox RUNS_SCALE 10 SOURCES fuzz_inbox.cpp LIBS pevsched_fleet SEEDS messages/inbox)
-pev_fuzzer(fuzz_event_log RUNS_SCALE 10 SOURCES fuzz_event_log.cpp LIBS pevsched_transport SEEDS logs)
-pev_fuzzer(fuzz_gap_log RUNS_SCALE 10 SOURCES fuzz_gap_log.cpp LIBS pevsched_gap SEEDS logs)
-pev_fuzzer(fuzz_spy_log RUNS_SCALE 10 SOURCES fuzz_spy_log.cpp LIBS pevsched_spy SEEDS logs)
-pev_fuzzer(fuzz_config RUNS_SCALE 10 SOURCES fuzz_config.cpp LIBS pevsched_sim pevsched_pev
+pev_fuzzer(fuzz_inbox RUNS_SCALE 20 SOURCES fuzz_inbox.cpp LIBS pevsched_fleet SEEDS messages/inbox)
+pev_fuzzer(fuzz_event_log RUNS_SCALE 20 SOURCES fuzz_event_log.cpp LIBS pevsched_transport SEEDS logs)
+pev_fuzzer(fuzz_gap_log RUNS_SCALE 20 SOURCES fuzz_gap_log.cpp LIBS pevsched_gap SEEDS logs)
+pev_fuzzer(fuzz_spy_log RUNS_SCALE 20 SOURCES fuzz_spy_log.cpp LIBS pevsched_spy SEEDS logs)
+pev_fuzzer(fuzz_config RUNS_SCALE 20 SOURCES fuzz_config.cpp LIBS pevsched_sim pevsched_pev
            DEFINES PEV_FUZZ_FLEET_CONFIG="${PROJECT_SOURCE_DIR}/config/fleet.yaml" SEEDS config)
-pev_fuzzer(fuzz_scenario_csv RUNS_SCALE 10 SOURCES fuzz_scenario_csv.cpp LIBS pevsched_pev SEEDS scenario)
-pev_fuzzer(fuzz_data_csv RUNS_SCALE 10 SOURCES fuzz_data_csv.cpp LIBS pevsched_pev SEEDS data_csv)
-pev_fuzzer(fuzz_state_json RUNS_SCALE 10 SOURCES fuzz_state_json.cpp LIBS pevsched_pev SEEDS state)
+pev_fuzzer(fuzz_scenario_csv RUNS_SCALE 20 SOURCES fuzz_scenario_csv.cpp LIBS pevsched_pev SEEDS scenario)
+pev_fuzzer(fuzz_data_csv RUNS_SCALE 20 SOURCES fuzz_data_csv.cpp LIBS pevsched_pev SEEDS data_csv)
+pev_fuzzer(fuzz_state_json RUNS_SCALE 20 SOURCES fuzz_state_json.cpp LIBS pevsched_pev SEEDS state)
