@@ -18,7 +18,13 @@ function(pev_test name)
   endif()
   set(props ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
   if(PT_SERIAL)
-    list(APPEND props RUN_SERIAL TRUE TIMEOUT 600)
+    # Under the sanitizers every process of a fleet runs 2-3x slower (README "Fuzzing and
+    # sanitizers"): the backstop grows with the fleets' own budgets (PEV_TEST_TIME_SCALE).
+    if(PEV_SANITIZE)
+      list(APPEND props RUN_SERIAL TRUE TIMEOUT 1800)
+    else()
+      list(APPEND props RUN_SERIAL TRUE TIMEOUT 600)
+    endif()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
@@ -77,10 +83,15 @@ endif()
 
 # pev-gap on a real fleet horizon's log and damaged copies of it. Serial: it runs a fleet.
 file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
+list(FILTER PEV_GAP_TESTS EXCLUDE REGEX "hostile_log_test")
 if(PEV_GAP_TESTS)
   pev_test(gap_tests SERIAL SOURCES ${PEV_GAP_TESTS} LIBS pevsched_gap nlohmann_json::nlohmann_json
            DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
 endif()
+
+# pev-gap on hostile logs written in the test (no fleet, no udpm): not serial.
+pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_transport nlohmann_json::nlohmann_json
+         DEPENDS pev-gap)
 
 # pev-logger as real processes on udpm, and recording a real fleet horizon (tools/run_horizon.sh).
 # Serial: the fleet test runs a whole fleet; gtest_discover_tests sets properties per binary.

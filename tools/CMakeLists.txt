@@ -17,6 +17,9 @@ foreach(src ${PEV_BENCHES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pevsched_core pevsched_centralised benchmark::benchmark)
 endforeach()
+if(TARGET auth_bench)
+  target_link_libraries(auth_bench PRIVATE pevsched_transport)
+endif()
 
 # pev-record: minimal LCM recorder (standard event logs), see README "LCM transport".
 add_executable(pev-record pev-record/main.cpp)

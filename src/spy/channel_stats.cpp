@@ -11,6 +11,8 @@ namespace pevsched {
 namespace {
 // Messages shorter than a fingerprint are filed under this (it is no LCM type's hash).
 constexpr int64_t kNoFingerprint = 0;
+// Log timestamps are whatever the file says: their difference as int64 can overflow (UB).
+double MinusUs(int64_t a, int64_t b) { return static_cast<double>(a) - static_cast<double>(b); }
 }  // namespace
 
 ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
@@ -21,13 +23,13 @@ ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
 }
 
 void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const void* data,
-                       size_t size) {
+                       size_t size, int64_t wire_bytes) {
   Channel* c = Find(channel);
   ++messages_;
   if (c->msgs == 0) {
     c->first_us = timestamp_us;
   } else {
-    const double dt = static_cast<double>(timestamp_us - c->last_us);
+    const double dt = MinusUs(timestamp_us, c->last_us);
     const auto n = static_cast<double>(c->msgs);  // number of intervals after this one
     const double delta = dt - c->dt_mean;
     c->dt_mean += delta / n;
@@ -35,16 +37,33 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
   }
   c->last_us = timestamp_us;
   ++c->msgs;
-  c->bytes += static_cast<int64_t>(size);
+  c->bytes += wire_bytes >= 0 ? wire_bytes : static_cast<int64_t>(size);
 
   int64_t hash = kNoFingerprint;
   if (!ReadFingerprint(data, size, &hash)) hash = kNoFingerprint;
   PerHash* h = nullptr;
   for (PerHash& p : c->hashes)
     if (p.hash == hash) h = &p;
-  if (h == nullptr) h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
+  const bool known = !TypeNameForHash(hash).empty();
+  if (h == nullptr) {
+    // A log of random fingerprints must not grow this list (a linear scan per message): past
+    // kMaxUnknownHashes, unknown ones are only counted, which is all the table needs of them
+    // (they are undecodable unless one is the channel's commonest, tracked from the start).
+    size_t unknown = 0;
+    for (const PerHash& p : c->hashes) unknown += TypeNameForHash(p.hash).empty() ? 1 : 0;
+    if (!known && unknown >= kMaxUnknownHashes) {
+      ++c->unknown_untracked;
+      return;
+    }
+    h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
+  }
   ++h->msgs;
-  if (hash != kNoFingerprint && CheaplyDecodable(hash, data, size)) ++h->plausible;
+  if (known && wire_bytes < 0 && CheaplyDecodable(hash, data, size)) ++h->plausible;
+}
+
+size_t ChannelStats::tracked_fingerprints(const std::string& channel) const {
+  const auto it = channels_.find(channel);
+  return it == channels_.end() ? 0 : it->second.hashes.size();
 }
 
 std::vector<ChannelRow> ChannelStats::Rows() const {
@@ -68,7 +87,7 @@ std::vector<ChannelRow> ChannelStats::Rows() const {
       // An unknown type cannot be checked: only its other fingerprints count as undecodable.
       r.undecodable = c.msgs - (type.empty() ? best->msgs : best->plausible);
     }
-    const double span_s = static_cast<double>(c.last_us - c.first_us) * 1e-6;
+    const double span_s = MinusUs(c.last_us, c.first_us) * 1e-6;
     if (c.msgs >= 2 && span_s > 0) {
       r.hz = static_cast<double>(c.msgs - 1) / span_s;
       r.period_ms = 1000.0 / r.hz;

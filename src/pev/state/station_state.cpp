@@ -34,11 +34,19 @@ std::string StationStatePath(const std::string& dir, int station) {
 
 StationState LoadStationState(const std::string& dir, int station, const std::vector<Session>& sessions,
                               const StationSpec& spec) {
+  const std::string path = StationStatePath(dir, station);
+  if (!std::filesystem::exists(path)) {
+    StationState state;
+    state.station = station;
+    return state;
+  }
+  return ParseStationState(JsonFile::Read(path), station, sessions, spec);
+}
+
+StationState ParseStationState(const JsonFile& f, int station, const std::vector<Session>& sessions,
+                               const StationSpec& spec) {
   StationState state;
   state.station = station;
-  const std::string path = StationStatePath(dir, station);
-  if (!std::filesystem::exists(path)) return state;
-  const JsonFile f = JsonFile::Read(path);
   f.Object({}, {"station", "committed", "plans"});
   if (f.Integer({"station"}, 0, limits::kMaxStations - 1) != station)
     f.Fail({"station"}, fmt::format("expected {}, the station this file is named after", station));

@@ -61,6 +61,9 @@ FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& se
 // throws ConfigError (exit 2) naming the file, line, column and key.
 StationState LoadStationState(const std::string& dir, int station, const std::vector<Session>& sessions,
                               const StationSpec& spec);
+// The same checks on a file already read (JsonFile::Parse names it): what the fuzzer drives.
+StationState ParseStationState(const JsonFile& file, int station, const std::vector<Session>& sessions,
+                               const StationSpec& spec);
 void SaveStationState(const std::string& dir, const StationState& state);
 std::string StationStatePath(const std::string& dir, int station);
 
