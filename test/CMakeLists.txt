@@ -18,8 +18,11 @@ function(pev_test name)
   endif()
   set(props ENVIRONMENT "PEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
   if(PT_SERIAL)
-    # Under the sanitizers every process of a fleet runs 2-3x slower (README "Fuzzing and
-    # sanitizers"): the backstop grows with the fleets' own budgets (PEV_TEST_TIME_SCALE).
+    # LABELS process: whole fleets of processes, which CI's sanitizer stage leaves out (README
+    # "Fuzzing and sanitizers"; tools/run_sanitized_tests.sh --all runs them too). Under the
+    # sanitizers every process of a fleet runs 2-3x slower: the backstop grows with the fleets'
+    # own budgets (PEV_TEST_TIME_SCALE).
+    list(APPEND props LABELS process)
     if(PEV_SANITIZE)
       list(APPEND props RUN_SERIAL TRUE TIMEOUT 1800)
     else()

@@ -3,8 +3,14 @@
 # g++), in its own build directory (build-asan): every library, service, tool and test binary
 # instrumented, UBSan halting on its first finding. .ci/run calls it after tools/run_tests.sh.
 # README "Fuzzing and sanitizers" says how long it takes and which timeouts it stretches.
+#   tools/run_sanitized_tests.sh [--all] [BUILD_DIR]
+# Without --all it leaves out the tests labelled `process` (whole fleets of real processes on
+# udpm, test/CMakeLists.txt): under ASan they would take most of CI's 90 minutes, and the
+# in-process fleet tests (fleet_inprocess_tests) run the same sessions under the sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+select=(-LE process)
+if [ "${1:-}" = "--all" ]; then select=(); shift; fi
 build=${1:-build-asan}
 tools/setup.sh
 cmake -S . -B "$build" -DPEV_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
@@ -15,4 +21,4 @@ export PEV_TEST_TIME_SCALE=${PEV_TEST_TIME_SCALE:-3}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tools/sanitizers/lsan.supp:print_suppressions=0}
-ctest --test-dir "$build" --output-on-failure -j2 --timeout 2700
+ctest --test-dir "$build" --output-on-failure -j2 --timeout 2700 "${select[@]}"

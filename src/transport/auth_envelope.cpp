@@ -9,8 +9,8 @@ namespace {
 
 constexpr char kMagic[4] = {'P', 'V', 'A', '1'};
 constexpr char kKdfContext[crypto_kdf_CONTEXTBYTES + 1] = "pevfleet";
-static_assert(sizeof(SenderKey) == crypto_auth_hmacsha512256_KEYBYTES);
-static_assert(kMacBytes == crypto_auth_hmacsha512256_BYTES);
+static_assert(sizeof(SenderKey) >= crypto_generichash_KEYBYTES_MIN && sizeof(SenderKey) <= crypto_generichash_KEYBYTES_MAX);
+static_assert(kMacBytes >= crypto_generichash_BYTES_MIN && kMacBytes <= crypto_generichash_BYTES_MAX);
 static_assert(kFleetSecretBytes == crypto_kdf_KEYBYTES);
 
 void PutBig(uint8_t* p, uint64_t v, int bytes) {
@@ -32,17 +32,19 @@ void WriteFields(const TrailerFields& f, uint8_t* p) {
   std::memcpy(p + 20, kMagic, 4);
 }
 
+// Keyed BLAKE2b-256 (libsodium's crypto_generichash): a MAC, and about twice as fast as
+// HMAC-SHA-512-256 on the fleet's messages of a few hundred bytes (tools/bench/auth_bench).
 void ComputeMac(const std::string& channel, const uint8_t* payload, size_t size,
                 const uint8_t* fields, const SenderKey& key, uint8_t* mac) {
-  crypto_auth_hmacsha512256_state st;
-  crypto_auth_hmacsha512256_init(&st, key.data(), key.size());
+  crypto_generichash_state st;
+  crypto_generichash_init(&st, key.data(), key.size(), kMacBytes);
   uint8_t len[4];
   PutBig(len, static_cast<uint32_t>(channel.size()), 4);
-  crypto_auth_hmacsha512256_update(&st, len, sizeof len);
-  crypto_auth_hmacsha512256_update(&st, reinterpret_cast<const uint8_t*>(channel.data()), channel.size());
-  crypto_auth_hmacsha512256_update(&st, payload, size);
-  crypto_auth_hmacsha512256_update(&st, fields, kTrailerBytes - kMacBytes);
-  crypto_auth_hmacsha512256_final(&st, mac);
+  crypto_generichash_update(&st, len, sizeof len);
+  crypto_generichash_update(&st, reinterpret_cast<const uint8_t*>(channel.data()), channel.size());
+  crypto_generichash_update(&st, payload, size);
+  crypto_generichash_update(&st, fields, kTrailerBytes - kMacBytes);
+  crypto_generichash_final(&st, mac, kMacBytes);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 //
 //   run nonce (16) | seq (8) | utime (8) | sender (4) | magic "PVA1" (4) | MAC (32)
 //
-// with integers big-endian, and MAC = HMAC-SHA-512-256 under the sender's key of
+// with integers big-endian, and MAC = keyed BLAKE2b-256 (crypto_generichash) under the sender's key of
 //   len(channel) (4) | channel | payload | the trailer up to the MAC.
 // A trailer rather than a header, so the bytes still start with the LCM fingerprint: lcm-spy
 // and any LCM decoder read the message as before (they ignore bytes after it). The channel is

@@ -72,6 +72,7 @@ foreach(type header_t horizon_t agent_problem_t gradient_t flux_t allocation_t p
   pev_fuzzer(fuzz_decode_${type} SOURCES fuzz_message.cpp LIBS pevsched_transport
              DEFINES PEV_FUZZ_TYPE=${type} SEEDS messages/${type})
 endforeach()
+pev_fuzzer(fuzz_auth SOURCES fuzz_auth.cpp LIBS pevsched_transport SEEDS messages/gradient_t)
 pev_fuzzer(fuzz_inbox RUNS_SCALE 20 SOURCES fuzz_inbox.cpp LIBS pevsched_fleet SEEDS messages/inbox)
 pev_fuzzer(fuzz_event_log RUNS_SCALE 20 SOURCES fuzz_event_log.cpp LIBS pevsched_transport SEEDS logs)
 pev_fuzzer(fuzz_gap_log RUNS_SCALE 20 SOURCES fuzz_gap_log.cpp LIBS pevsched_gap SEEDS logs)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config/json_file.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 
 namespace pevsched {

@@ -1,0 +1,58 @@
+// AuthBus's receive checks (README "Security") on arbitrary bytes: the input's first byte picks
+// the channel, the rest arrives as one datagram. Nothing may crash, and nothing may reach a
+// handler unless it carries a valid MAC under the fleet key, which no input the fuzzer can
+// make does: every delivery is a finding. Seeds: the encoded gradients (unsealed).
+#include <functional>
+#include <regex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fuzz_util.hpp"
+#include "transport/auth_bus.hpp"
+
+namespace {
+
+using namespace pevsched;
+
+class DirectBus final : public Bus {
+ public:
+  bool Publish(const std::string&, const void*, size_t) override { return true; }
+  void Subscribe(const std::string& re, MessageHandler h) override { subs_.emplace_back(std::regex(re), std::move(h)); }
+  int Handle(int) override { return 0; }
+  void Deliver(const std::string& channel, const uint8_t* data, size_t size) {
+    for (auto& [re, h] : subs_)
+      if (std::regex_match(channel, re)) h(ReceivedMessage{channel, 1, data, size});
+  }
+
+ private:
+  std::vector<std::pair<std::regex, MessageHandler>> subs_;
+};
+
+const char* const kChannels[] = {"PEV_GRADIENT", "PEV_PLAN", "PEV_HORIZON", "PEV_OTHER"};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  static FleetSecret secret = [] {
+    FleetSecret s;
+    s.fill(0x42);
+    return s;
+  }();
+  DirectBus raw;
+  AuthPolicy policy;
+  policy.self = 1;
+  policy.authority = 5;
+  policy.may_send = [](const std::string& channel, int32_t sender) {
+    return channel == "PEV_GRADIENT" ? sender >= 0 && sender <= 5 : sender == 5;
+  };
+  AuthBus bus(raw, secret, policy);
+  int delivered = 0;
+  for (const char* ch : kChannels) bus.Subscribe(std::string("^") + ch + "$", [&](const ReceivedMessage&) { ++delivered; });
+  raw.Deliver(kChannels[data[0] % 4], data + 1, size - 1);
+  const int64_t dropped = bus.TransportDrops().total() + bus.TransportDrops().Get(DropReason::kUnknownRun);
+  pevsched::fuzz::Check(delivered == 0, "no datagram without the key's MAC reaches a handler");
+  pevsched::fuzz::Check(dropped == 1, "every datagram is dropped once, by one reason");
+  return 0;
+}
