@@ -253,6 +253,7 @@ TEST(Checks, ScreenDropsBadTextEnumsAndPowersAsOutOfRange) {
   EXPECT_EQ(screen(h), DropReason::kNone);
   h.start = 2;
   EXPECT_EQ(screen(h), DropReason::kOutOfRange);
+}
 
 // A sender's first seq may be INT64_MAX (the logger counts whatever arrives): the window shift
 // and the gap count overflowed int64 (UB). Found by review; the sanitizer build checks it.
