@@ -161,9 +161,11 @@ TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
       EXPECT_EQ(code.get<int>(), 0) << name;
     }
   }
-  // Every state file that exists is complete JSON (written by temp file, fsync, rename).
+  // Every state file that exists is complete JSON (written by temp file, fsync, rename); the
+  // fleet key the launcher wrote beside them is no state file.
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir / "state")) {
+    if (entry.path().filename() == "fleet.key") continue;
     ++files;
     EXPECT_NO_THROW(ReadJson(entry.path())) << entry.path();
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left-over temp file";
