@@ -222,6 +222,9 @@ bool NegotiationAgent::MovedPast(int sender, int64_t k, bool flux) const {
 // (a station may wait up to three round timeouts for the grid before it speaks again), while
 // this process was listening.
 bool NegotiationAgent::Alive(int agent) const {
+  // Not polled for longer than a stall: this process was stopped or starved between polls
+  // (outside Poll, which would have noticed), so nothing it has not heard can be judged yet.
+  if (Clock::now() - last_poll_ > milliseconds(options_.stall_ms)) return present_[agent];
   const int limit_ms = std::max(options_.dead_after_ms, 3 * options_.round_timeout_ms);
   const auto since = std::max(inbox_.LastHeard(agent), listening_since_);
   return present_[agent] && Clock::now() - since < milliseconds(limit_ms);
