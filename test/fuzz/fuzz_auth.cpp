@@ -14,20 +14,7 @@
 namespace {
 
 using namespace pevsched;
-
-class DirectBus final : public Bus {
- public:
-  bool Publish(const std::string&, const void*, size_t) override { return true; }
-  void Subscribe(const std::string& re, MessageHandler h) override { subs_.emplace_back(std::regex(re), std::move(h)); }
-  int Handle(int) override { return 0; }
-  void Deliver(const std::string& channel, const uint8_t* data, size_t size) {
-    for (auto& [re, h] : subs_)
-      if (std::regex_match(channel, re)) h(ReceivedMessage{channel, 1, data, size});
-  }
-
- private:
-  std::vector<std::pair<std::regex, MessageHandler>> subs_;
-};
+using pevsched::fuzz::DirectBus;
 
 const char* const kChannels[] = {"PEV_GRADIENT", "PEV_PLAN", "PEV_HORIZON", "PEV_OTHER"};
 

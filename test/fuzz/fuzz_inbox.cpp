@@ -14,21 +14,7 @@
 namespace {
 
 using namespace pevsched;
-
-// A Bus that hands a message straight to the subscribed handlers (the inbox's only view).
-class DirectBus final : public Bus {
- public:
-  bool Publish(const std::string&, const void*, size_t) override { return true; }
-  void Subscribe(const std::string& re, MessageHandler h) override { subs_.emplace_back(std::regex(re), std::move(h)); }
-  int Handle(int) override { return 0; }
-  void Deliver(const std::string& channel, const uint8_t* data, size_t size) {
-    for (auto& [re, h] : subs_)
-      if (std::regex_match(channel, re)) h(ReceivedMessage{channel, 1, data, size});
-  }
-
- private:
-  std::vector<std::pair<std::regex, MessageHandler>> subs_;
-};
+using pevsched::fuzz::DirectBus;
 
 // The fleet of transport/messages.hpp: fleet 7, horizon 42, stations 0..4, grid 5, T = 3.
 AllocationInstance MakeInstance() {

@@ -7,7 +7,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <regex>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "transport/bus.hpp"
 
 namespace pevsched::fuzz {
 
@@ -31,5 +36,20 @@ inline void Check(bool ok, const char* what) {
     std::abort();
   }
 }
+
+// A Bus that hands a message straight to the subscribed handlers: what a harness drives.
+class DirectBus final : public Bus {
+ public:
+  bool Publish(const std::string&, const void*, size_t) override { return true; }
+  void Subscribe(const std::string& re, MessageHandler h) override { subs_.emplace_back(std::regex(re), std::move(h)); }
+  int Handle(int) override { return 0; }
+  void Deliver(const std::string& channel, const uint8_t* data, size_t size) {
+    for (auto& [re, h] : subs_)
+      if (std::regex_match(channel, re)) h(ReceivedMessage{channel, 1, data, size});
+  }
+
+ private:
+  std::vector<std::pair<std::regex, MessageHandler>> subs_;
+};
 
 }  // namespace pevsched::fuzz

@@ -50,6 +50,14 @@ AuthPolicy Policy(int32_t self, std::atomic<int64_t>* clock = nullptr) {
 
 std::vector<uint8_t> Bytes(const pev::gradient_t& g) { return Encode(g); }
 
+// Every datagram `bus` hears, as an eavesdropper would keep it (trailer and all).
+void Capture(Bus& bus, std::vector<std::vector<uint8_t>>* out) {
+  bus.Subscribe(".*", [out](const ReceivedMessage& m) {
+    const auto* p = static_cast<const uint8_t*>(m.data);
+    out->emplace_back(p, p + m.size);
+  });
+}
+
 // A receiver that keeps every payload its handlers are given.
 struct Listener {
   std::unique_ptr<InProcessBus> raw;
@@ -165,10 +173,7 @@ TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
   // Capture the grid's sealed bytes as an eavesdropper would.
   auto tap = hub.Connect();
   std::vector<std::vector<uint8_t>> captured;
-  tap->Subscribe(".*", [&](const ReceivedMessage& m) {
-    const auto* p = static_cast<const uint8_t*>(m.data);
-    captured.emplace_back(p, p + m.size);
-  });
+  Capture(*tap, &captured);
   for (int k = 0; k < 3; ++k) {
     const std::vector<uint8_t> g = Bytes(MakeGradient(kGrid, k, k));
     ASSERT_TRUE(grid.Publish(kGradient, g.data(), g.size()));
@@ -192,10 +197,7 @@ TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
   AuthBus old_grid(*old_grid_raw, Secret(1), Policy(kGrid, &clock));
   auto old_tap = hub2.Connect();
   std::vector<std::vector<uint8_t>> old_run;
-  old_tap->Subscribe(".*", [&](const ReceivedMessage& m) {
-    const auto* p = static_cast<const uint8_t*>(m.data);
-    old_run.emplace_back(p, p + m.size);
-  });
+  Capture(*old_tap, &old_run);
   clock = clock - 60'000'000;  // recorded a minute ago
   const std::vector<uint8_t> g = Bytes(MakeGradient(kGrid, 5, 5));
   ASSERT_TRUE(old_grid.Publish(kGradient, g.data(), g.size()));
@@ -220,20 +222,14 @@ TEST(AuthBus, ReorderedMessagesAreAcceptedOnceEach) {
   Listener station(hub, Secret(1), Policy(2));
   auto tap = hub.Connect();
   std::vector<std::vector<uint8_t>> captured;
-  tap->Subscribe(".*", [&](const ReceivedMessage& m) {
-    const auto* p = static_cast<const uint8_t*>(m.data);
-    captured.emplace_back(p, p + m.size);
-  });
+  Capture(*tap, &captured);
   // Sealed by the grid but withheld from the station: publish on a hub it is not on.
   InProcessHub quiet;
   auto quiet_raw = quiet.Connect();
   AuthBus quiet_grid(*quiet_raw, Secret(1), Policy(kGrid));
   auto quiet_tap = quiet.Connect();
   std::vector<std::vector<uint8_t>> sealed;
-  quiet_tap->Subscribe(".*", [&](const ReceivedMessage& m) {
-    const auto* p = static_cast<const uint8_t*>(m.data);
-    sealed.emplace_back(p, p + m.size);
-  });
+  Capture(*quiet_tap, &sealed);
   for (int k = 0; k < 10; ++k) {
     const std::vector<uint8_t> g = Bytes(MakeGradient(kGrid, k, k));
     ASSERT_TRUE(quiet_grid.Publish(kGradient, g.data(), g.size()));
