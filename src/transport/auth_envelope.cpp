@@ -55,11 +55,20 @@ bool SodiumReady() {
 }
 
 const SenderKey& SenderKeys::For(int32_t sender) {
-  auto it = keys_.find(sender);
-  if (it != keys_.end()) return it->second;
-  SenderKey key{};
-  crypto_kdf_derive_from_key(key.data(), key.size(), static_cast<uint32_t>(sender), kKdfContext, secret_.data());
-  return keys_.emplace(sender, key).first->second;
+  const int64_t slot = int64_t{sender} - kFirstCached;
+  SenderKey* key = &scratch_;
+  if (slot >= 0 && slot < kCached) {
+    const auto i = static_cast<size_t>(slot);
+    if (keys_.size() <= i) {
+      keys_.resize(i + 1);
+      derived_.resize(i + 1, false);
+    }
+    if (derived_[i]) return keys_[i];
+    derived_[i] = true;
+    key = &keys_[i];
+  }
+  crypto_kdf_derive_from_key(key->data(), key->size(), static_cast<uint32_t>(sender), kKdfContext, secret_.data());
+  return *key;
 }
 
 std::vector<uint8_t> Seal(const std::string& channel, const void* payload, size_t size,

@@ -17,7 +17,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -42,15 +41,23 @@ struct TrailerFields {
   int32_t sender = 0;
 };
 
-// Derives and caches the per-sender keys of one fleet secret.
+// Derives and caches the per-sender keys of one fleet secret. Every received message needs
+// its sender's key, so the cache is a flat table over the senders a fleet can have (the
+// benchmark's -2 up to the limit on stations); a key outside it is derived each time, so a
+// hostile stream of sender ids cannot grow memory.
 class SenderKeys {
  public:
+  static constexpr int32_t kFirstCached = -8;
+  static constexpr int32_t kCached = 4096;
+
   explicit SenderKeys(const FleetSecret& secret) : secret_(secret) {}
-  const SenderKey& For(int32_t sender);
+  const SenderKey& For(int32_t sender);  // valid until the next call
 
  private:
   FleetSecret secret_;
-  std::map<int32_t, SenderKey> keys_;
+  std::vector<SenderKey> keys_;     // index sender - kFirstCached
+  std::vector<bool> derived_;       // keys_[i] holds the key
+  SenderKey scratch_{};             // the key of a sender outside the table
 };
 
 // payload | trailer (MAC under `key`, which must be fields.sender's).

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -89,7 +90,8 @@ class SeqTracker {
     uint64_t seen = 0;  // bit d: max_seq - d was seen
     int64_t accepted = 0;
   };
-  std::map<std::pair<std::string, int32_t>, Window> windows_;
+  // By channel, then sender: a message's lookup compares its channel without building a key.
+  std::map<std::string, std::unordered_map<int32_t, Window>, std::less<>> windows_;
 };
 
 }  // namespace pevsched
