@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <fmt/format.h>
@@ -17,6 +18,7 @@ namespace pevsched {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr size_t kReorderIterations = 256;
 
 struct Shape {
   int n = 0;  // stations; agent n is the grid agent
@@ -28,8 +30,7 @@ Shape FindShape(const HorizonLog& hl) {
   if (hl.announcement) return {hl.announcement->stations, hl.announcement->slots};
   // No announcement: the grid agent is the highest sender heard.
   for (const auto& [id, p] : hl.problems) s = {std::max(s.n, id), p.slots};
-  for (const auto& [k, by] : hl.gradients)
-    for (const auto& [id, g] : by) s.n = std::max(s.n, id);
+  s.n = std::max(s.n, hl.max_gradient_sender);
   return s;
 }
 
@@ -52,11 +53,10 @@ bool RebuildProblem(const HorizonLog& hl, int agents, Problem* problem, std::str
 
 // The grid agent's decision: FINISH_PREVIOUS means x(k-1) is the result.
 void FindTermination(const HorizonLog& hl, int grid, HorizonGap* out) {
-  for (const auto& [k, by] : hl.gradients) {
-    const auto it = by.find(grid);
-    if (it == by.end() || it->second.finished == pev::gradient_t::GOING_ON) continue;
-    out->criterion = it->second.criterion;
-    out->termination_iteration = it->second.finished == pev::gradient_t::FINISH_PREVIOUS ? k - 1 : k;
+  if (const auto it = hl.finish_decisions.find(grid); it != hl.finish_decisions.end()) {
+    const FinishDecision& d = it->second;
+    out->criterion = d.criterion;
+    out->termination_iteration = d.finished == pev::gradient_t::FINISH_PREVIOUS ? d.iteration - 1 : d.iteration;
     out->termination_source = "gradient";
     return;
   }
@@ -98,148 +98,176 @@ bool FinalFromMessages(const HorizonLog& hl, const Shape& s, AgentMatrix* x, Hor
   return false;
 }
 
-}  // namespace
+// One horizon's analysis, fed one iteration at a time in increasing order: it holds the
+// agents' last known state (n + 1 by T), never the log's gradients.
+class HorizonAnalysis {
+ public:
+  HorizonAnalysis(const HorizonLog& hl, const GapOptions& options);
+  void AddIteration(int k, const std::map<int, GradientSample>& by);
+  HorizonGap Finish(int64_t late_gradients);
 
-HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
-  HorizonGap out;
-  out.horizon_id = hl.horizon_id;
-  const Shape s = FindShape(hl);
-  const int agents = s.n + 1, T = s.slots;
-  out.agents = agents;
-  out.slots = T;
-  if (!hl.announcement) out.warnings.push_back("no horizon_t announcement in the log");
-
-  Problem problem;
-  std::string why;
-  const bool have_problem = RebuildProblem(hl, agents, &problem, &why);
-  if (!have_problem)
-    out.warnings.push_back("problem not rebuilt (" + why + "): f_recomputed, balance and spread are null");
-  const std::optional<double> f_star =
-      hl.benchmark ? std::optional<double>(hl.benchmark->f_star) : std::nullopt;
-  if (!f_star) {
-    out.complete = false;
-    out.warnings.push_back("no benchmark_t in the log: f_star is null");
+ private:
+  void SlotStats(int t);
+  double AgentCost(int i) const {
+    return CostValue(problem_.costs[i], x_.row(i).data(), problem_.ActiveRow(i), T_);
   }
-  out.f_star = f_star;
-  FindTermination(hl, s.n, &out);
 
-  // Dense agents x T state only when the log itself holds that much data (every agent's
-  // problem, or a benchmark, plan or full set of allocations of this shape): a few small
-  // messages claiming a large n or T then cannot make the analysis allocate n x T.
-  const bool dense = have_problem ||
-                     (hl.benchmark && hl.benchmark->agents == agents && hl.benchmark->slots == T) ||
-                     (hl.plan && hl.plan->stations == s.n && hl.plan->slots == T) ||
-                     std::count_if(hl.allocations.begin(), hl.allocations.end(),
-                                   [&](const auto& a) { return a.second.slots == T; }) == agents;
-  // Last known state of every agent; before its first gradient, its x0.
-  AgentMatrix x, z;
-  if (dense) {
-    x = AgentMatrix::Zero(agents, T);
-    z = AgentMatrix::Zero(agents, T);
-  }
-  // Gradients are lean (the sender's active slots only, msgs/gradient_t.lcm): their slots come
-  // from the sender's agent_problem_t.
-  std::map<int, std::vector<int>> active;
-  for (const auto& [id, p] : hl.problems)
-    if (id >= 0 && id < agents && static_cast<int>(p.x0.size()) == T && static_cast<int>(p.active.size()) == T) {
-      active[id] = ActiveSlotList(p.active.data(), T);
-      if (dense)
-        for (int t = 0; t < T; ++t) x(id, t) = p.x0[t];
-    }
-  if (const auto it = active.find(options.station); it != active.end()) out.station_slots = it->second;
-  std::vector<double> f(agents, 0.0);
-  std::vector<int64_t> heard_in(agents, 0);  // iterations with a gradient from the agent
-  std::optional<AgentMatrix> x_at_end;
-  int bad_shape = 0;
-
+  const HorizonLog& hl_;
+  const GapOptions& options_;
+  HorizonGap out_;
+  Shape s_;
+  int agents_ = 0, T_ = 0;
+  Problem problem_;
+  bool have_problem_ = false, dense_ = false;
+  std::optional<double> f_star_;
+  AgentMatrix x_, z_;  // last known state of every agent; before its first gradient, its x0
+  std::map<int, std::vector<int>> active_;
+  std::vector<double> f_;
+  std::vector<int64_t> heard_in_;  // iterations with a gradient from the agent
+  std::optional<AgentMatrix> x_at_end_;
+  int bad_shape_ = 0;
   // Per-agent cost and per-slot balance and spread, recomputed only where a gradient moved
   // something: each iteration then costs O(n + T) plus what its messages carry, not O(n T),
   // so the time stays linear in the log. The sums run in the order TotalCost,
   // BalanceErrorAbs and GradientSpread use, so the figures are theirs to the bit.
-  std::vector<double> cost, slot_abs, slot_spread;
-  std::vector<char> touched;
-  std::vector<int> touched_list;
-  auto slot_stats = [&](int t) {
-    double sum = -problem.b[t], hi = -std::numeric_limits<double>::infinity(),
-           lo = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < agents; ++i) {
-      if (!problem.IsActive(i, t)) continue;
-      sum += problem.a[i] * x(i, t);
-      hi = std::max(hi, z(i, t));
-      lo = std::min(lo, z(i, t));
-    }
-    slot_abs[t] = std::fabs(sum);
-    slot_spread[t] = hi >= lo ? hi - lo : 0.0;
-  };
-  auto agent_cost = [&](int i) { return CostValue(problem.costs[i], x.row(i).data(), problem.ActiveRow(i), T); };
-  const double b_scale = have_problem && T > 0 ? std::max(problem.b.cwiseAbs().maxCoeff(), 1.0) : 1.0;
-  if (have_problem) {
-    cost.resize(agents);
-    for (int i = 0; i < agents; ++i) cost[i] = agent_cost(i);
-    slot_abs.resize(T);
-    slot_spread.resize(T);
-    touched.assign(T, 0);
-    for (int t = 0; t < T; ++t) slot_stats(t);
-  }
+  std::vector<double> cost_, slot_abs_, slot_spread_;
+  std::vector<char> touched_;
+  std::vector<int> touched_list_;
+  double b_scale_ = 1.0;
+};
 
-  for (const auto& [k, by] : hl.gradients) {
-    GapRow row;
-    row.iteration = k;
-    for (const auto& [id, g] : by) {
-      if (id >= 0 && id < agents) ++heard_in[id];
-      const auto slots = active.find(id);
-      if (id < 0 || id >= agents || slots == active.end() || g.x.size() != slots->second.size() ||
-          g.z.size() != slots->second.size()) {
-        ++bad_shape;
-        continue;
-      }
-      ++row.agents_heard;
-      if (id == options.station) row.station_x = g.x;
-      f[id] = g.f;
-      if (!dense) continue;
-      for (size_t c = 0; c < slots->second.size(); ++c) {
-        const int t = slots->second[c];
-        x(id, t) = g.x[c];
-        z(id, t) = g.z[c];
-        if (have_problem && !touched[t]) {
-          touched[t] = 1;
-          touched_list.push_back(t);
-        }
-      }
-      if (have_problem) cost[id] = agent_cost(id);
-    }
-    row.stale_agents = agents - row.agents_heard;
-    for (double fi : f) row.f += fi;
-    if (have_problem) {
-      for (int t : touched_list) {
-        slot_stats(t);
-        touched[t] = 0;
-      }
-      touched_list.clear();
-      double total = 0.0, worst = 0.0, spread = 0.0;
-      for (double c : cost) total += c;
-      for (int t = 0; t < T; ++t) {
-        worst = std::max(worst, slot_abs[t]);
-        spread = std::max(spread, slot_spread[t]);
-      }
-      row.f_recomputed = total;
-      row.balance_error = worst / b_scale;
-      row.spread = spread;
-    } else {
-      row.f_recomputed = row.balance_error = row.spread = kNaN;
-    }
-    row.f_star = f_star.value_or(kNaN);
-    row.residual = row.f - row.f_star;
-    row.relative_gap = RelativeGap(row.f, row.f_star);
-    if (have_problem && row.stale_agents == 0)
-      out.f_mismatch_max = std::max(out.f_mismatch_max, std::fabs(row.f - row.f_recomputed));
-    if (dense && out.termination_iteration && k == *out.termination_iteration) x_at_end = x;
-    out.rows.push_back(std::move(row));
+HorizonAnalysis::HorizonAnalysis(const HorizonLog& hl, const GapOptions& options) : hl_(hl), options_(options) {
+  out_.horizon_id = hl.horizon_id;
+  s_ = FindShape(hl);
+  agents_ = s_.n + 1;
+  T_ = s_.slots;
+  out_.agents = agents_;
+  out_.slots = T_;
+  if (!hl.announcement) out_.warnings.push_back("no horizon_t announcement in the log");
+
+  std::string why;
+  have_problem_ = RebuildProblem(hl, agents_, &problem_, &why);
+  if (!have_problem_)
+    out_.warnings.push_back("problem not rebuilt (" + why + "): f_recomputed, balance and spread are null");
+  f_star_ = hl.benchmark ? std::optional<double>(hl.benchmark->f_star) : std::nullopt;
+  if (!f_star_) {
+    out_.complete = false;
+    out_.warnings.push_back("no benchmark_t in the log: f_star is null");
   }
+  out_.f_star = f_star_;
+  FindTermination(hl, s_.n, &out_);
+
+  // Dense agents x T state only when the log itself holds that much data (every agent's
+  // problem, or a benchmark, plan or full set of allocations of this shape): a few small
+  // messages claiming a large n or T then cannot make the analysis allocate n x T.
+  dense_ = have_problem_ ||
+           (hl.benchmark && hl.benchmark->agents == agents_ && hl.benchmark->slots == T_) ||
+           (hl.plan && hl.plan->stations == s_.n && hl.plan->slots == T_) ||
+           std::count_if(hl.allocations.begin(), hl.allocations.end(),
+                         [&](const auto& a) { return a.second.slots == T_; }) == agents_;
+  if (dense_) {
+    x_ = AgentMatrix::Zero(agents_, T_);
+    z_ = AgentMatrix::Zero(agents_, T_);
+  }
+  // Gradients are lean (the sender's active slots only, msgs/gradient_t.lcm): their slots come
+  // from the sender's agent_problem_t.
+  for (const auto& [id, p] : hl.problems)
+    if (id >= 0 && id < agents_ && static_cast<int>(p.x0.size()) == T_ && static_cast<int>(p.active.size()) == T_) {
+      active_[id] = ActiveSlotList(p.active.data(), T_);
+      if (dense_)
+        for (int t = 0; t < T_; ++t) x_(id, t) = p.x0[t];
+    }
+  if (const auto it = active_.find(options.station); it != active_.end()) out_.station_slots = it->second;
+  f_.assign(agents_, 0.0);
+  heard_in_.assign(agents_, 0);
+  b_scale_ = have_problem_ && T_ > 0 ? std::max(problem_.b.cwiseAbs().maxCoeff(), 1.0) : 1.0;
+  if (have_problem_) {
+    cost_.resize(agents_);
+    for (int i = 0; i < agents_; ++i) cost_[i] = AgentCost(i);
+    slot_abs_.resize(T_);
+    slot_spread_.resize(T_);
+    touched_.assign(T_, 0);
+    for (int t = 0; t < T_; ++t) SlotStats(t);
+  }
+}
+
+void HorizonAnalysis::SlotStats(int t) {
+  double sum = -problem_.b[t], hi = -std::numeric_limits<double>::infinity(),
+         lo = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < agents_; ++i) {
+    if (!problem_.IsActive(i, t)) continue;
+    sum += problem_.a[i] * x_(i, t);
+    hi = std::max(hi, z_(i, t));
+    lo = std::min(lo, z_(i, t));
+  }
+  slot_abs_[t] = std::fabs(sum);
+  slot_spread_[t] = hi >= lo ? hi - lo : 0.0;
+}
+
+void HorizonAnalysis::AddIteration(int k, const std::map<int, GradientSample>& by) {
+  GapRow row;
+  row.iteration = k;
+  for (const auto& [id, g] : by) {
+    if (id >= 0 && id < agents_) ++heard_in_[id];
+    const auto slots = active_.find(id);
+    if (id < 0 || id >= agents_ || slots == active_.end() || g.x.size() != slots->second.size() ||
+        g.z.size() != slots->second.size()) {
+      ++bad_shape_;
+      continue;
+    }
+    ++row.agents_heard;
+    if (id == options_.station) row.station_x = g.x;
+    f_[id] = g.f;
+    if (!dense_) continue;
+    for (size_t c = 0; c < slots->second.size(); ++c) {
+      const int t = slots->second[c];
+      x_(id, t) = g.x[c];
+      z_(id, t) = g.z[c];
+      if (have_problem_ && !touched_[t]) {
+        touched_[t] = 1;
+        touched_list_.push_back(t);
+      }
+    }
+    if (have_problem_) cost_[id] = AgentCost(id);
+  }
+  row.stale_agents = agents_ - row.agents_heard;
+  for (double fi : f_) row.f += fi;
+  if (have_problem_) {
+    for (int t : touched_list_) {
+      SlotStats(t);
+      touched_[t] = 0;
+    }
+    touched_list_.clear();
+    double total = 0.0, worst = 0.0, spread = 0.0;
+    for (double c : cost_) total += c;
+    for (int t = 0; t < T_; ++t) {
+      worst = std::max(worst, slot_abs_[t]);
+      spread = std::max(spread, slot_spread_[t]);
+    }
+    row.f_recomputed = total;
+    row.balance_error = worst / b_scale_;
+    row.spread = spread;
+  } else {
+    row.f_recomputed = row.balance_error = row.spread = kNaN;
+  }
+  row.f_star = f_star_.value_or(kNaN);
+  row.residual = row.f - row.f_star;
+  row.relative_gap = RelativeGap(row.f, row.f_star);
+  if (have_problem_ && row.stale_agents == 0)
+    out_.f_mismatch_max = std::max(out_.f_mismatch_max, std::fabs(row.f - row.f_recomputed));
+  if (dense_ && out_.termination_iteration && k == *out_.termination_iteration) x_at_end_ = x_;
+  out_.rows.push_back(std::move(row));
+}
+
+HorizonGap HorizonAnalysis::Finish(int64_t late_gradients) {
+  HorizonGap& out = out_;
   std::set<int> missing;
-  for (int i = 0; i < agents; ++i)
-    if (heard_in[i] < static_cast<int64_t>(out.rows.size())) missing.insert(i);
-  if (bad_shape > 0) out.warnings.push_back(fmt::format("{} gradient_t of the wrong shape ignored", bad_shape));
+  for (int i = 0; i < agents_; ++i)
+    if (heard_in_[i] < static_cast<int64_t>(out.rows.size())) missing.insert(i);
+  if (bad_shape_ > 0) out.warnings.push_back(fmt::format("{} gradient_t of the wrong shape ignored", bad_shape_));
+  if (late_gradients > 0)
+    out.warnings.push_back(fmt::format("{} gradient_t more than {} iterations late in the log ignored", late_gradients,
+                                       kReorderIterations));
   if (!out.rows.empty() && out.f_mismatch_max > 1e-6 * std::max(1.0, std::fabs(out.rows.back().f)))
     out.warnings.push_back(fmt::format("sum of reported f and F(x) recomputed disagree by {:.3g}", out.f_mismatch_max));
   out.missing_agents.assign(missing.begin(), missing.end());
@@ -249,44 +277,96 @@ HorizonGap AnalyseHorizon(const HorizonLog& hl, const GapOptions& options) {
                                        missing.size()));
   }
 
-  AgentMatrix xf = dense ? AgentMatrix::Zero(agents, T) : AgentMatrix();
-  if (!dense) {
+  AgentMatrix xf = dense_ ? AgentMatrix::Zero(agents_, T_) : AgentMatrix();
+  if (!dense_) {
     if (!out.rows.empty()) out.final_source = "gradient";
-  } else if (!FinalFromMessages(hl, s, &xf, &out)) {
-    if (x_at_end) {
-      xf = *x_at_end;
+  } else if (!FinalFromMessages(hl_, s_, &xf, &out)) {
+    if (x_at_end_) {
+      xf = *x_at_end_;
       out.final_source = "gradient";
     } else if (!out.rows.empty()) {
-      xf = x;
+      xf = x_;
       out.final_source = "gradient";
     }
     if (!out.final_source.empty())
       out.warnings.push_back("no plan_t or allocations; the final x is the last gradients' x");
   }
   if (!out.final_source.empty()) {
-    if (have_problem) {
-      out.f_final = TotalCost(problem, xf);
-      out.balance_error_final = BalanceErrorRel(problem, xf);
+    if (have_problem_) {
+      out.f_final = TotalCost(problem_, xf);
+      out.balance_error_final = BalanceErrorRel(problem_, xf);
     }
-    if (f_star && out.f_final) out.relative_gap_final = RelativeGap(*out.f_final, *f_star);
-    const auto& b = hl.benchmark;
-    if (dense && b && static_cast<int>(b->x_star.size()) == agents && b->slots == T) out.x_gap_inf_kw = XGapInf(xf, b->x_star);
+    if (f_star_ && out.f_final) out.relative_gap_final = RelativeGap(*out.f_final, *f_star_);
+    const auto& b = hl_.benchmark;
+    if (dense_ && b && static_cast<int>(b->x_star.size()) == agents_ && b->slots == T_)
+      out.x_gap_inf_kw = XGapInf(xf, b->x_star);
   }
-  if (options.dt && options.max_degree && have_problem)
-    out.epsilon_bound = EpsilonBound(*options.dt, problem.a.minCoeff(), *options.max_degree);
+  if (options_.dt && options_.max_degree && have_problem_)
+    out.epsilon_bound = EpsilonBound(*options_.dt, problem_.a.minCoeff(), *options_.max_degree);
   else
     out.warnings.push_back("epsilon_bound needs --dt, --max-degree and the rebuilt problem");
-  return out;
+  return std::move(out_);
 }
+
+// Puts each horizon's gradients in iteration order for its HorizonAnalysis. Agents run
+// asynchronously, so iteration k's gradients reach the log interleaved with later ones: the
+// last kReorderIterations iterations are held open (the last copy of a repeated gradient
+// wins), and a gradient for an iteration already analysed is counted late and ignored.
+class IterationOrder : public GradientSink {
+ public:
+  IterationOrder(const CollectedLog& log, const GapOptions& options) {
+    for (const auto& [id, hl] : log.horizons) streams_.emplace(id, std::make_unique<Stream>(hl, options));
+  }
+  void Gradient(int64_t horizon_id, int iteration, int sender, GradientSample&& sample) override {
+    const auto it = streams_.find(horizon_id);
+    if (it == streams_.end()) return;  // the first pass saw every horizon; a changed file
+    Stream& st = *it->second;
+    if (st.analysed_up_to && iteration <= *st.analysed_up_to) {
+      ++st.late;
+      return;
+    }
+    st.open[iteration][sender] = std::move(sample);
+    if (st.open.size() > kReorderIterations) st.AnalyseOldest();
+  }
+  GapReport Finish() {
+    GapReport r;
+    for (auto& [id, st] : streams_) {
+      while (!st->open.empty()) st->AnalyseOldest();
+      r.horizons.push_back(st->analysis.Finish(st->late));
+    }
+    return r;
+  }
+
+ private:
+  struct Stream {
+    Stream(const HorizonLog& hl, const GapOptions& options) : analysis(hl, options) {}
+    void AnalyseOldest() {
+      const auto oldest = open.begin();
+      analysis.AddIteration(oldest->first, oldest->second);
+      analysed_up_to = oldest->first;
+      open.erase(oldest);
+    }
+    HorizonAnalysis analysis;
+    std::map<int, std::map<int, GradientSample>> open;  // iteration -> sender -> sample
+    std::optional<int> analysed_up_to;
+    int64_t late = 0;
+  };
+  std::map<int64_t, std::unique_ptr<Stream>> streams_;
+};
+
+}  // namespace
 
 bool GapReport::complete() const {
   if (log_damaged || horizons.empty()) return false;
   return std::all_of(horizons.begin(), horizons.end(), [](const HorizonGap& h) { return h.complete; });
 }
 
-GapReport AnalyseLog(const CollectedLog& log, const GapOptions& options) {
-  GapReport r;
-  for (const auto& [id, hl] : log.horizons) r.horizons.push_back(AnalyseHorizon(hl, options));
+bool AnalyseLog(const std::string& path, const CollectedLog& log, const GapOptions& options,
+                const GapLimits& limits, GapReport* report, std::string* error) {
+  IterationOrder order(log, options);
+  if (!StreamGradients(path, limits, &order, error)) return false;
+  GapReport& r = *report;
+  r = order.Finish();
   r.log_damaged = log.damaged;
   r.damage = log.damage;
   r.damage_count = log.damage_count;
@@ -294,7 +374,7 @@ GapReport AnalyseLog(const CollectedLog& log, const GapOptions& options) {
   r.events = log.events;
   r.undecodable = log.undecodable;
   r.file_bytes = log.file_bytes;
-  return r;
+  return true;
 }
 
 }  // namespace pevsched

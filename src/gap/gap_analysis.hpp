@@ -58,8 +58,12 @@ struct GapReport {
   bool complete() const;  // undamaged, and every horizon complete
 };
 
-HorizonGap AnalyseHorizon(const HorizonLog& log, const GapOptions& options);
-GapReport AnalyseLog(const CollectedLog& log, const GapOptions& options);
+// The second pass over the log at `path`, whose first pass gave `log` (CollectLog): the
+// gradients are streamed, in iteration order per horizon, so memory holds each horizon's
+// n + 1 by T state and a reorder window of iterations, not the log. False (with *error) only
+// if the file cannot be opened again.
+bool AnalyseLog(const std::string& path, const CollectedLog& log, const GapOptions& options,
+                const GapLimits& limits, GapReport* report, std::string* error);
 
 std::string GapCsv(const GapReport& report);
 std::string StatesCsv(const GapReport& report, int station);  // horizon,iteration,slot,x

@@ -1,5 +1,8 @@
 #include "gap/log_collector.hpp"
 
+#include <algorithm>
+#include <memory>
+
 #include "transport/codec.hpp"
 #include "transport/event_log.hpp"
 
@@ -52,6 +55,16 @@ void Reject(std::optional<T>* m, const GapLimits& l, CollectedLog* log) {
   }
 }
 
+// The second pass's view of a record: the gradient, if it is one the first pass counted as good.
+std::optional<pev::gradient_t> GoodGradient(const LogRecord& r, const GapLimits& limits) {
+  int64_t fp = 0;
+  if (r.oversized || !ReadFingerprint(r.data.data(), r.data.size(), &fp) || fp != pev::gradient_t::getHash())
+    return std::nullopt;
+  pev::gradient_t g;
+  if (!Decode(r.data.data(), r.data.size(), &g) || !WithinLimits(g, limits)) return std::nullopt;
+  return g;
+}
+
 void Store(const LogRecord& r, const GapLimits& limits, CollectedLog* log) {
   int64_t fp = 0;
   if (r.oversized) {
@@ -85,8 +98,14 @@ void Store(const LogRecord& r, const GapLimits& limits, CollectedLog* log) {
     return hl;
   };
   if (g) {
-    GradientSample s{g->x, g->z, g->f, g->finished, g->criterion};
-    slot(g->header).gradients[g->header.iteration][g->header.sender_id] = std::move(s);
+    HorizonLog& hl = slot(g->header);
+    const int sender = g->header.sender_id, k = g->header.iteration;
+    hl.max_gradient_sender = std::max(hl.max_gradient_sender, sender);
+    if (g->finished != pev::gradient_t::GOING_ON) {
+      const auto it = hl.finish_decisions.find(sender);
+      if (it == hl.finish_decisions.end() || k < it->second.iteration)
+        hl.finish_decisions[sender] = FinishDecision{k, g->finished, g->criterion};
+    }
   } else if (h) {
     HorizonLog& hl = slot(h->header);
     if (!hl.announcement || h->start != 0) hl.announcement = std::move(*h);
@@ -103,16 +122,24 @@ void Store(const LogRecord& r, const GapLimits& limits, CollectedLog* log) {
   }
 }
 
+// Both passes read the same way (resync past damage), so they see the same records.
+std::unique_ptr<LogReader> OpenLog(const std::string& path, std::string* error) {
+  LogReaderOptions options;
+  options.resync = true;
+  auto reader = std::make_unique<LogReader>(path, options);
+  if (!reader->good()) {
+    *error = reader->error().empty() ? "cannot open " + path : reader->error();
+    return nullptr;
+  }
+  return reader;
+}
+
 }  // namespace
 
 bool CollectLog(const std::string& path, CollectedLog* out, std::string* error, const GapLimits& limits) {
-  LogReaderOptions options;
-  options.resync = true;
-  LogReader reader(path, options);
-  if (!reader.good()) {
-    *error = reader.error().empty() ? "cannot open " + path : reader.error();
-    return false;
-  }
+  const auto opened = OpenLog(path, error);
+  if (!opened) return false;
+  LogReader& reader = *opened;
   LogRecord r;
   while (reader.Next(&r)) Store(r, limits, out);
   out->events = reader.events_read();
@@ -121,6 +148,19 @@ bool CollectLog(const std::string& path, CollectedLog* out, std::string* error, 
   out->damage_count = reader.damage_count();
   out->skipped_bytes = reader.skipped_bytes();
   out->file_bytes = reader.file_size();
+  return true;
+}
+
+bool StreamGradients(const std::string& path, const GapLimits& limits, GradientSink* sink, std::string* error) {
+  const auto reader = OpenLog(path, error);
+  if (!reader) return false;
+  LogRecord r;
+  while (reader->Next(&r)) {
+    std::optional<pev::gradient_t> g = GoodGradient(r, limits);
+    if (!g) continue;
+    sink->Gradient(g->header.horizon_id, g->header.iteration, g->header.sender_id,
+                   GradientSample{std::move(g->x), std::move(g->z), g->f, g->finished, std::move(g->criterion)});
+  }
   return true;
 }
 

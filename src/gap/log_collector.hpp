@@ -1,7 +1,10 @@
 #pragma once
-// pev-gap's first pass: every fleet message of an LCM event log, grouped by horizon. Messages
-// are recognised by their type fingerprint, not their channel, so a log recorded under another
-// channel prefix reads the same.
+// pev-gap reads a log in two passes, so that its memory does not grow with the log. The first
+// (CollectLog) keeps every fleet message but the gradients, grouped by horizon, and of the
+// gradients only what sizes the analysis (the highest sender, the termination decisions). The
+// second (StreamGradients) hands each gradient to a sink as it is read. Messages are recognised
+// by their type fingerprint, not their channel, so a log recorded under another channel prefix
+// reads the same.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -17,10 +20,17 @@
 
 namespace pevsched {
 
-// What pev-gap needs of one gradient_t (echoes are dropped to keep the memory small).
+// What pev-gap needs of one gradient_t.
 struct GradientSample {
   std::vector<double> x, z;
   double f = 0.0;
+  int8_t finished = 0;
+  std::string criterion;
+};
+
+// A gradient whose sender declared the end (finished != GOING_ON), the earliest per sender.
+struct FinishDecision {
+  int iteration = 0;
   int8_t finished = 0;
   std::string criterion;
 };
@@ -29,7 +39,8 @@ struct HorizonLog {
   int64_t horizon_id = 0;
   std::optional<pev::horizon_t> announcement;  // the start = 1 one if it was recorded
   std::map<int, pev::agent_problem_t> problems;  // by sender
-  std::map<int, std::map<int, GradientSample>> gradients;  // iteration -> sender -> sample
+  int max_gradient_sender = -1;               // the highest sender of a gradient_t
+  std::map<int, FinishDecision> finish_decisions;  // by sender
   std::optional<pev::benchmark_t> benchmark;
   std::optional<pev::plan_t> plan;  // the last one that is not PENDING (else the last one)
   std::map<int, pev::allocation_t> allocations;  // by sender
@@ -60,5 +71,13 @@ struct CollectedLog {
 // False (with *error) only if the file cannot be opened; damage is read past (resync).
 bool CollectLog(const std::string& path, CollectedLog* out, std::string* error,
                 const GapLimits& limits = {});
+
+// The second pass: every gradient_t that decodes and is within the limits, in log order.
+class GradientSink {
+ public:
+  virtual ~GradientSink() = default;
+  virtual void Gradient(int64_t horizon_id, int iteration, int sender, GradientSample&& sample) = 0;
+};
+bool StreamGradients(const std::string& path, const GapLimits& limits, GradientSink* sink, std::string* error);
 
 }  // namespace pevsched

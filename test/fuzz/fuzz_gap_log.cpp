@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   GapOptions options;
   options.dt = 0.01;
   options.max_degree = 3;
-  const GapReport report = AnalyseLog(log, options);
+  GapReport report;
+  fuzz::Check(AnalyseLog(path, log, options, limits, &report, &error), "the scratch log opens again");
   const std::string gap = GapCsv(report), states = StatesCsv(report, options.station);
   const std::string summary = GapSummary(report).dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
   // Every row and every states line comes from at least one event of the log.

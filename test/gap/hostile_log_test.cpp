@@ -93,6 +93,35 @@ TEST_F(GapHostile, AllowedHugeHorizonStaysLinearInTheLog) {
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
 }
 
+// pev-gap streams the gradients in a second pass: it holds a reorder window of iterations,
+// not the log. HEAD kept every gradient, so 4 agents x 2400 iterations of 500-slot gradients
+// (a 77 MB log) held 77 MB. Here four times the log may add an eighth of the growth at most.
+TEST_F(GapHostile, MemoryDoesNotGrowWithTheLog) {
+  auto run = [&](int iterations, uintmax_t* log_bytes) {
+    fs::remove(log());
+    {
+      LogWriter w(log().string());
+      EXPECT_TRUE(WriteMessage(w, "PEV_HORIZON", 1000, HostileHorizon(3, 500)));
+      for (int k = 0; k < iterations; ++k)
+        for (int i = 0; i < 4; ++i)
+          EXPECT_TRUE(WriteMessage(w, "PEV_GRADIENT", 2000 + 4 * k + i, HostileGradient(i, k, 500, 500)));
+    }
+    *log_bytes = SizeOr0(log());
+    const ToolRun r = Gap();
+    EXPECT_EQ(r.signal, 0) << Stderr();
+    EXPECT_EQ(r.code, 3) << Stderr();  // no problems, no benchmark: incomplete
+    const nlohmann::json s = Summary();
+    EXPECT_EQ(s["horizons"][0]["iterations"], iterations);
+    return r.max_rss_kb;
+  };
+  uintmax_t small_log = 0, big_log = 0;
+  const long small_rss = run(600, &small_log);
+  const long big_rss = run(2400, &big_log);
+  ASSERT_GT(big_log, small_log + 50'000'000u);
+  EXPECT_LT(big_rss - small_rss, static_cast<long>((big_log - small_log) / 1024 / 8))
+      << "peak RSS " << small_rss << " kB on " << small_log << " B, " << big_rss << " kB on " << big_log << " B";
+}
+
 // A 2 GB sparse file holding one well-framed event: HEAD read it into memory twice (4.1 GB).
 TEST_F(GapHostile, OversizedEventIsSkippedUnread) {
   ASSERT_TRUE(WriteSparseEvent(log(), 0x7fff0000));

@@ -80,7 +80,11 @@ int Run(int argc, char** argv) {
     std::cerr << "pev-gap: " << error << "\n";
     return 2;
   }
-  const GapReport report = AnalyseLog(log, options);
+  GapReport report;
+  if (!AnalyseLog(log_path, log, options, limits, &report, &error)) {
+    std::cerr << "pev-gap: " << error << "\n";
+    return 2;
+  }
   if (log.rejected > 0)
     std::cerr << fmt::format("pev-gap: {} message(s) rejected: a sender, n or T beyond --max-agents {} / --max-slots {}\n",
                              log.rejected, limits.max_agents, limits.max_slots);
