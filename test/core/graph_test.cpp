@@ -636,6 +636,22 @@ TEST(EdgeSchedule, DropoutIsTheDocumentedCounterHash) {
       const bool dropped = ToOpenUnit(HashCounter(o.seed, e, k, 0xD0, 0, 0)) < o.dropout;
       ASSERT_EQ(s.IsActive(e, k), !dropped) << "edge " << e << " iteration " << k;
     }
+  // The same rule computed independently, in Python 3 (mix as in noise_test.cpp's comment):
+  //   def hash_counter(seed, a, b, c, d, stream):
+  //       h = mix(seed ^ 0x6a09e667f3bcc909)
+  //       for v in (a, b, c, d, stream): h = mix(h ^ v)
+  //       return h
+  //   for k in range(4):
+  //       print(''.join('1' if ((hash_counter(1234, e, k, 0xD0, 0, 0) >> 11) + 0.5) / 2**53 < 0.25
+  //                     else '0' for e in range(28)))
+  // printed which of the 28 edges are dropped in iterations 0..3 (1 = dropped):
+  const char* dropped_by_python[] = {"1000000000000001010000000010", "0010100111100100000000000001",
+                                     "0001001011100110000000000100", "0110000000000000000001001000"};
+  EXPECT_EQ(HashCounter(1234, 5, 3, 0xD0, 0, 0), 0xf7a4add98196e3d5ULL);
+  ASSERT_EQ(g.edges.size(), 28u);
+  for (int64_t k = 0; k < 4; ++k)
+    for (int e = 0; e < 28; ++e)
+      EXPECT_EQ(!s.IsActive(e, k), dropped_by_python[k][e] == '1') << "edge " << e << " iteration " << k;
   o.seed = 1235;
   const EdgeSchedule other(g, o);
   int differ = 0;

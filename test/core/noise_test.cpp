@@ -72,12 +72,79 @@ constexpr double kKsCritical = 1.95;
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
-TEST(NoiseDraw, SameInputsSameValue) {
-  for (NoiseKind kind : kKinds) {
-    const NoiseModel a(Options(kind)), b(Options(kind));
-    for (uint32_t r = 0; r < 50; ++r)
-      EXPECT_TRUE(SameBits(a.Draw(r, 3, 77, r % 9), b.Draw(r, 3, 77, r % 9))) << ToString(kind);
+// Values pinned from an independent implementation, Python 3 written from the definitions in
+// counter_rng.hpp and ziggurat.hpp (its tables from math.exp/log/sqrt and math.erfc, not from
+// this code's constexpr ones, so the Gaussian values agree to a few ulp, not to the bit):
+//
+//   M = (1 << 64) - 1
+//   def mix(z):                                   # SplitMix64's finaliser
+//       z = (z + 0x9e3779b97f4a7c15) & M
+//       z = ((z ^ (z >> 30)) * 0xbf58476d1ce4e5b9) & M
+//       z = ((z ^ (z >> 27)) * 0x94d049bb133111eb) & M
+//       return z ^ (z >> 31)
+//   def key(seed, r, s, k):
+//       h = mix(seed ^ 0xbb67ae8584caa73b)
+//       for v in (r, s, k): h = mix(h ^ v)
+//       return h
+//   def bits(key, slot, lane): return mix((key + ((lane << 32 | slot) * 0x9e3779b97f4a7c15)) & M)
+//   def unit(b): return ((b >> 11) + 0.5) / 2**53
+//   R = 3.6541528853610088; fr = math.exp(-R*R/2)
+//   V = R*fr + math.sqrt(math.pi/2) * math.erfc(R/math.sqrt(2))
+//   X = [V/fr, R] + [0.0]*255; F = [0.0, fr] + [0.0]*255
+//   for i in range(1, 255):
+//       X[i+1] = math.sqrt(-2*math.log(F[i] + V/X[i])); F[i+1] = math.exp(-X[i+1]**2/2)
+//   X[256], F[256] = 0.0, 1.0
+//   def normal(key, slot):                        # Doornik's ziggurat, lanes 0, 1, 2, ...
+//       lane = 0; b = bits(key, slot, 0)
+//       def nxt():
+//           nonlocal lane; lane += 1; return bits(key, slot, lane)
+//       while True:
+//           i = b & 0xff; x = ((((b >> 11)*2 + 1) - 2**53) / 2**53) * X[i]
+//           if abs(x) < X[i+1]: return x
+//           if i == 0:
+//               while True:
+//                   e1 = -math.log(unit(nxt()))/R; e2 = -math.log(unit(nxt()))
+//                   if 2*e2 > e1*e1: return math.copysign(R + e1, x)
+//           if F[i] + unit(nxt())*(F[i+1] - F[i]) < math.exp(-x*x/2): return x
+//           b = nxt()
+//
+// normal(key(seed, r, s, k), t) is Draw(r, s, k, t) at std 1; the uniform of half-width w is
+// w*(2*unit(bits(key, t, 0)) - 1), the Laplace of scale b is -b*copysign(log1p(-2|u|), u) with
+// u = unit(bits(key, t, 0)) - 0.5. A change to the mixing, the stream layout or the sampler
+// moves these values by far more than the tolerance.
+TEST(NoiseDraw, PinnedValuesOfAnIndependentReference) {
+  EXPECT_EQ(Mix64(0), 0xe220a8397b1dcdafULL);  // SplitMix64's first output from seed 0
+  EXPECT_EQ(CounterStreamKey(1, 0, 1, 0), 0xfe14bd5aebe3e094ULL);
+  struct Pin {
+    uint64_t seed;
+    uint32_t r, s;
+    uint64_t k;
+    uint32_t t;
+    double value;
+  };
+  // The last two of seed 7 take the wedge and the tail (rejections on lanes 1, 2, ...).
+  const Pin gaussian[] = {{1, 0, 1, 0, 0, -0.7154093070071178},
+                          {1, 3, 7, 42, 5, -0.11831359021209194},
+                          {1, 12, 11, 1000, 95, -0.7242678478315847},
+                          {1, 39, 40, 2999, 17, -0.47402921117144853},
+                          {1, 4294967295u, 4294967294u, (uint64_t{1} << 40) + 3, 4000000000u, 0.19397278997054876},
+                          {7, 2, 5, 9, 122, 0.3394460484962961},
+                          {7, 2, 5, 9, 445, -3.945463081828727}};
+  for (const Pin& p : gaussian) {
+    NoiseOptions o{NoiseKind::kGaussian, 1.0};
+    o.seed = p.seed;
+    EXPECT_NEAR(NoiseModel(o).Draw(p.r, p.s, p.k, p.t), p.value, 1e-13 * std::fabs(p.value))
+        << p.seed << " " << p.r << " " << p.s << " " << p.k << " " << p.t;
   }
+  NoiseOptions uniform{NoiseKind::kUniform, 0.0};
+  uniform.uniform_half_width = 3.0;
+  const NoiseModel u(uniform);
+  EXPECT_EQ(u.Draw(3, 7, 42, 0), 1.293109795912855);  // exact: no table, no libm
+  EXPECT_EQ(u.Draw(3, 7, 42, 5), -0.23638076370299432);
+  EXPECT_EQ(u.Draw(3, 7, 42, 96), -1.7748900603341835);
+  NoiseOptions laplace{NoiseKind::kLaplace, 0.0};
+  laplace.laplace_scale = 0.5;
+  EXPECT_NEAR(NoiseModel(laplace).Draw(3, 7, 42, 5), 0.04103557523301949, 1e-15);
 }
 
 TEST(NoiseDraw, DrawIsTheEdgeStreamsDrawForRandomTuples) {

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -178,12 +179,16 @@ TEST(PevSimOutputs, WritesEveryFileAndAProblemAnIndependentSolverCanResolve) {
 namespace pevsched {
 namespace {
 
+// Without noise and with steps of 0.05..0.2 every accel-sign run and most sign runs reach 1e-3
+// within 300 iterations (the fastest in 31 and 138), and the fastest is not the one that ends
+// nearest F* (a smaller dt ends nearer), so the rule "fewest iterations to 1e-3" is told apart
+// from the fallback.
 TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
   const fs::path dir = TempDir("sweep");
-  const fs::path cfg = WriteConfig(dir, kGood);
+  const fs::path cfg = WriteConfig(dir, Replace(kGood, "  kind: gaussian\n  std: 0.01", "  kind: none"));
   const fs::path out = dir / "out";
   const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
-                             " --no-plots --sweep dt=0.005,0.01,0.02 --sweep mu2_clip=0.5,1");
+                             " --no-plots --sweep dt=0.05,0.1,0.2 --sweep mu2_clip=0.5,1");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_EQ(summary["runs"].size(), 2u * 3u * 2u);
@@ -193,18 +198,48 @@ TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
   EXPECT_EQ(seen.size(), 6u);  // sign has no mu2_clip param: its 2 copies per dt coincide here
   // The tuned entry of each dynamics is the run with the fewest iterations to 1e-3, checked
   // against the runs themselves.
+  ASSERT_EQ(summary["tuned"].size(), 2u);
   for (const auto& [name, best] : summary["tuned"].items()) {
     int64_t fewest = INT64_MAX;
+    double nearest = INFINITY;
     for (const auto& run : summary["runs"]) {
       if (run["dynamics"].get<std::string>() + "/" + run["mode"].get<std::string>() != name) continue;
       if (run["iterations_to_residual"].contains("1e-03"))
         fewest = std::min<int64_t>(fewest, run["iterations_to_residual"]["1e-03"].get<int64_t>());
+      nearest = std::min(nearest, std::fabs(run["final_relative_residual"].get<double>()));
     }
-    if (fewest != INT64_MAX) {
-      EXPECT_EQ(best["iterations_to_residual"]["1e-03"].get<int64_t>(), fewest) << name;
-    }
+    ASSERT_NE(fewest, INT64_MAX) << name << ": no run reached 1e-3, the test checks the fallback only";
+    EXPECT_EQ(best["iterations_to_residual"]["1e-03"].get<int64_t>(), fewest) << name;
+    EXPECT_GT(std::fabs(best["final_relative_residual"].get<double>()), nearest)
+        << name << ": the fastest run is also the nearest, so the two rules are not told apart";
   }
-  EXPECT_EQ(summary["tuned"].size(), 2u);
+}
+
+// When no run of a dynamics reaches 1e-3 (noise, small steps, 300 iterations: the best reaches
+// 1e-2 only), `tuned` falls back to the run with the smallest final residual |F - F*|/|F*|.
+// The sweep's order puts that run in the middle (dt = 0.02 ends nearest), neither first nor last.
+TEST(PevSimSweep, WhenNoRunReaches1e3TheTunedRunIsTheNearestToTheOptimum) {
+  const fs::path dir = TempDir("sweep_fallback");
+  const fs::path cfg = WriteConfig(dir, kGood);
+  const fs::path out = dir / "out";
+  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
+                             " --no-plots --sweep dt=0.005,0.02,0.01 --sweep mu2_clip=1,0.5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(summary["tuned"].size(), 2u);
+  for (const auto& [name, best] : summary["tuned"].items()) {
+    double nearest = INFINITY;
+    std::string nearest_label;
+    for (const auto& run : summary["runs"]) {
+      if (run["dynamics"].get<std::string>() + "/" + run["mode"].get<std::string>() != name) continue;
+      ASSERT_FALSE(run["iterations_to_residual"].contains("1e-03")) << run["label"];
+      const double residual = std::fabs(run["final_relative_residual"].get<double>());
+      if (residual < nearest) nearest = residual, nearest_label = run["label"].get<std::string>();
+    }
+    EXPECT_EQ(best["label"].get<std::string>(), nearest_label) << name;
+    EXPECT_EQ(best["final_relative_residual"].get<double>(), nearest) << name;
+    EXPECT_TRUE(best["iterations_to_residual"]["1e-03"].is_null()) << name;
+  }
 }
 
 TEST(PevSimSweep, MalformedSweepIsABadInput) {
