@@ -5,7 +5,7 @@
 #
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
-#                        [--kill-station I|grid --kill-after-s T]
+#                        [--kill-station I|grid --kill-after-s T | --kill-when GLOB]
 #                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
 #                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...]
 # --netns-*: run the recorder, benchmark and grid in network namespace NS and station i in
@@ -14,7 +14,7 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
-timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=(); plots=1
+timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; kill_when=""; sets=(); plots=1
 ttl=0; netns_grid=""; netns_stations=()
 pause_station=""; pause_after=""; pause_for=
 while [ $# -gt 0 ]; do
@@ -30,6 +30,7 @@ while [ $# -gt 0 ]; do
     --round-timeout-ms) round_ms="$2"; shift 2 ;;
     --kill-station) kill_station="$2"; shift 2 ;;
     --kill-after-s) kill_after="$2"; shift 2 ;;
+    --kill-when) kill_when="$2"; shift 2 ;;
     --pause-station) pause_station="$2"; shift 2 ;;
     --pause-after-s) pause_after="$2"; shift 2 ;;
     --pause-for-s) pause_for="$2"; shift 2 ;;
@@ -84,7 +85,11 @@ for i in $(seq 0 $((stations - 1))); do
 done
 if [ -n "$kill_station" ]; then
   victim=${pids[station_$kill_station]:-${pids[grid]}}
-  ( sleep "${kill_after:-1}"; kill -KILL "$victim" 2>/dev/null ) &
+  if [ -n "$kill_when" ]; then  # as soon as a file matches the glob (e.g. the victim's temp state file)
+    ( until compgen -G "$kill_when" > /dev/null; do sleep 0.001; done; kill -KILL "$victim" 2>/dev/null ) &
+  else
+    ( sleep "${kill_after:-1}"; kill -KILL "$victim" 2>/dev/null ) &
+  fi
   killer=$!
 fi
 if [ -n "$pause_station" ]; then  # SIGSTOP, then SIGCONT: a process frozen, not dead
@@ -115,12 +120,13 @@ def load(name):
         with open(os.path.join(out, name + ".json")) as f: return json.load(f)
     except (OSError, ValueError): return None
 grid = load("grid") or {}
-received, repeated, repeats, dropped = 0, 0, 0, {}
+received, repeated, repeats, timed_out, dropped = 0, 0, 0, 0, {}
 for name in ["grid", "benchmark"] + [f"station_{i}" for i in range(stations)]:
     s = load(name)
     if not s: continue
     received += s.get("messages_received", 0)
     repeats += s.get("repeats", 0)
+    timed_out += s.get("timed_out_rounds", 0)
     for reason, n in s.get("messages_dropped", {}).items():
         # Not faults (DropReason's IsFault): our own heard back, copies of what was already held,
         # and a genuine message before the run was known.
@@ -142,6 +148,7 @@ summary = {
     "seconds_to_relative_gap": grid.get("seconds_to_relative_gap"),
     "iterations_to_relative_gap": grid.get("iterations_to_relative_gap"),
     "messages_received": received, "repeats_sent": repeats, "messages_repeated": repeated, "messages_dropped": dropped,
+    "timed_out_rounds": timed_out,
     "log": log, "plan": os.path.join(out, "plan.json"),
 }
 tmp = os.path.join(out, "summary.json.tmp")

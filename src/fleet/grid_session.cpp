@@ -186,7 +186,7 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
       {"balance_error_max", plan.balance_error_rel}, {"reconciliation_max_kw", plan.reconciliation_max},
       {"projection_kw", plan.projection_kw}, {"projection_total_kw", plan.projection_total_kw},
       {"missing_stations", plan.missing}, {"f_final", f_final}, {"negotiate_s", negotiate_s},
-      {"repeats", r.repeats}, {"stalls", r.stalls}};
+      {"repeats", r.repeats}, {"stalls", r.stalls}, {"timed_out_rounds", r.timed_out_rounds}};
   if (const auto& b = inbox.Benchmark()) AddBenchmarkFigures(h, r, plan, f_final, *b, &summary);
   if (!r.seconds_by_iteration.empty() && r.seconds_by_iteration.back() > 0)
     summary["iterations_per_s"] = static_cast<double>(r.iterations) / r.seconds_by_iteration.back();

@@ -241,6 +241,7 @@ void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
   const auto start = Clock::now();
   const auto station_deadline = start + milliseconds(options_.round_timeout_ms);
   const auto grid_deadline = start + milliseconds(3 * options_.round_timeout_ms);
+  bool timed_out = false;
   auto next_deadline = [&](bool* complete) -> std::optional<Clock::time_point> {
     if (!IsGrid() && (inbox_.Plan() || Newest(grid, false) > k)) return std::nullopt;  // decided
     const auto now = Clock::now();
@@ -253,9 +254,11 @@ void NegotiationAgent::AwaitGradients(int64_t k, const std::vector<int>& from) {
       if (now < deadline && (!wait || deadline > *wait)) wait = deadline;
     }
     *complete = !missing;
+    timed_out = missing && !wait;
     return wait;
   };
   Listen(gradient_delay_, next_deadline);
+  timed_out_rounds_ += timed_out;
 }
 
 void NegotiationAgent::AwaitFluxes(int64_t k) {
@@ -263,14 +266,20 @@ void NegotiationAgent::AwaitFluxes(int64_t k) {
   for (const IncidentEdge& e : edges_)
     if (!e.owner && Alive(e.peer)) owners.push_back(e.peer);
   const auto deadline = Clock::now() + milliseconds(options_.round_timeout_ms);
+  bool timed_out = false;
   auto next_deadline = [&](bool* complete) -> std::optional<Clock::time_point> {
     *complete = !owners.empty();
     for (int s : owners)
       if (!inbox_.Flux(k, s) && !MovedPast(s, k, true)) *complete = false;
-    if (*complete || owners.empty() || Clock::now() >= deadline) return std::nullopt;
+    if (*complete || owners.empty()) return std::nullopt;
+    if (Clock::now() >= deadline) {
+      timed_out = true;
+      return std::nullopt;
+    }
     return deadline;
   };
   Listen(flux_delay_, next_deadline);
+  timed_out_rounds_ += timed_out;
 }
 
 int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, double* heard_cost) {
@@ -492,6 +501,7 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
   }
   result.stalls = stalls_;
   result.repeats = repeats_;
+  result.timed_out_rounds = timed_out_rounds_;
   result.x = x_;
   result.f = CostValue(h_.problem.costs[self_], x_.data(), h_.problem.ActiveRow(self_), T_);
   result.edges = edges_;

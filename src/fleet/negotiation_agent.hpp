@@ -45,6 +45,9 @@ struct NegotiationResult {
   int64_t skipped = 0;     // iterations a lagging station jumped over to rejoin the grid
   int stalls = 0;          // polls that returned far too late (this process was stopped)
   int64_t repeats = 0;     // times it repeated its latest messages while waiting
+  // Rounds (gradient or flux) that went on without a message still expected, at the round
+  // timeout: an edge absent for that iteration. 0 in a loss-free fleet, else it left pev-sim.
+  int64_t timed_out_rounds = 0;
   // Per incident edge: owner: cumulative flux sent; peer: cumulative flux applied.
   std::vector<IncidentEdge> edges;
   std::vector<std::vector<double>> counters;
@@ -127,6 +130,7 @@ class NegotiationAgent {
   Clock::time_point last_poll_{};
   int stalls_ = 0;
   int64_t repeats_ = 0;
+  int64_t timed_out_rounds_ = 0;
 };
 
 }  // namespace pevsched

@@ -80,6 +80,7 @@ StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationS
   stats = {{"station", self}, {"iterations", r.iterations},
            {"termination", r.criterion}, {"grid_heard", r.grid_heard},
            {"stalls", r.stalls}, {"skipped_iterations", r.skipped}, {"repeats", r.repeats},
+           {"timed_out_rounds", r.timed_out_rounds},
            {"plan_received", got_plan}};
   ServiceExit code = ServiceExit::kOk;
   if (!got_plan && !r.grid_heard) code = ServiceExit::kGridSilent;

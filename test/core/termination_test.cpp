@@ -49,10 +49,11 @@ TEST(SpreadTermination, FiresOnTheFirstWindowWhoseStartingSpreadIsBelowTolerance
   const int window = s.graph.Diameter() + 1;
   ASSERT_EQ(r.iterations % window, 0);
   EXPECT_LT(spread[r.iterations - window], t.spread_tolerance);
-  // The window before did not qualify, else it would have stopped there.
-  if (r.iterations >= 2 * window) {
-    EXPECT_GE(spread[r.iterations - 2 * window], t.spread_tolerance);
-  }
+  // No window before qualified, else it would have stopped there; and there were some, so this
+  // is checked (the path starts far from consensus).
+  ASSERT_GE(r.iterations, 3 * window);
+  for (int start = 0; start < r.iterations - window; start += window)
+    EXPECT_GE(spread[start], t.spread_tolerance) << "window starting at " << start;
 }
 
 TEST(SpreadTermination, ATooShortWindowUnderestimatesOnAPath) {

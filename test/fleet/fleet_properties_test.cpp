@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <tuple>
 
@@ -53,6 +54,8 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
   EXPECT_NEAR(summary["negotiated_x_gap_inf_kw"].get<double>(), sim_summary["runs"][0]["x_gap_inf"].get<double>(), 1e-6);
   EXPECT_LE(summary["balance_error_max"].get<double>(), 1e-9);
   EXPECT_EQ(summary["messages_dropped"].size(), 0u) << summary["messages_dropped"].dump();
+  // No round went on at its timeout: every edge was present in every iteration.
+  EXPECT_EQ(summary["timed_out_rounds"].get<int64_t>(), 0);
 }
 
 TEST(FleetProperty1, NoLossFleetEqualsSimulatorAndEndsNearTheBenchmark) {
@@ -109,7 +112,9 @@ TEST(FleetProperty2, LossAtTheDefaultRoundTimeoutRunsTheBudgetBalancedNearTheLos
   const int budget = 150;
   const ShellRun clean = RunHorizon(dir / "clean", 23100, CommonSets(budget));
   ASSERT_EQ(clean.code, 0) << clean.output;
-  const double clean_gap = std::fabs(ReadJson(dir / "clean" / "summary.json")["relative_gap"].get<double>());
+  const nlohmann::json clean_summary = ReadJson(dir / "clean" / "summary.json");
+  EXPECT_EQ(clean_summary["timed_out_rounds"].get<int64_t>(), 0);
+  const double clean_gap = std::fabs(clean_summary["relative_gap"].get<double>());
   for (const auto& [loss, port, factor] : {std::tuple{"0.1", 23200, 2.0}, std::tuple{"0.3", 21200, 5.0}}) {
     SCOPED_TRACE(std::string("loss ") + loss);
     const fs::path out = dir / loss;
@@ -142,35 +147,38 @@ TEST(FleetProperty2, LossAtTheDefaultRoundTimeoutRunsTheBudgetBalancedNearTheLos
   }
 }
 
-TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
+// A station SIGKILLed mid-negotiation: the grid waits for it until it is silent (rounds time
+// out meanwhile), then commits without it, exactly balanced, its share on s; the launcher exits
+// with the grid's 0. (A kill inside the state-write window: FleetProperty4.)
+TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlan) {
   const fs::path dir = Scratch("kill");
   const ShellRun fleet = RunHorizon(dir, 21300, CommonSets(400) + " --round-timeout-ms 200 --kill-station 5 --kill-after-s 3");
+  EXPECT_EQ(fleet.code, 0) << fleet.output;
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["exit_codes"]["station_5"].get<int>(), 137) << fleet.output;  // SIGKILL
-  if (s["committed"].get<bool>()) {
-    EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
-    EXPECT_NE(s["reason"].get<std::string>().find("station 5"), std::string::npos) << s["reason"];
-    const nlohmann::json plan = ReadJson(dir / "plan.json");
-    for (const auto& v : plan["x_kw"][5]) EXPECT_EQ(v.get<double>(), 0.0);
-  } else {
-    EXPECT_FALSE(s["reason"].get<std::string>().empty());
-  }
+  ASSERT_TRUE(s["committed"].get<bool>()) << s["reason"];
+  EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
+  EXPECT_NE(s["reason"].get<std::string>().find("station 5"), std::string::npos) << s["reason"];
+  EXPECT_EQ(s["missing_stations"], nlohmann::json::array({5}));
+  const nlohmann::json plan = ReadJson(dir / "plan.json");
+  EXPECT_LE(PlanBalance(plan), 1e-9);
+  for (const auto& v : plan["x_kw"][5]) EXPECT_EQ(v.get<double>(), 0.0);
+  // Its neighbours waited for it, round after round, until they judged it silent.
+  EXPECT_GT(s["timed_out_rounds"].get<int64_t>(), 0);
   // The others finished.
   for (const auto& [name, code] : s["exit_codes"].items()) {
     if (name != "station_5") {
       EXPECT_EQ(code.get<int>(), 0) << name;
     }
   }
-  // Every state file that exists is complete JSON (written by temp file, fsync, rename); the
-  // fleet key the launcher wrote beside them is no state file.
+  // Every state file that exists is complete JSON; the fleet key is no state file.
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir / "state")) {
     if (entry.path().filename() == "fleet.key") continue;
     ++files;
     EXPECT_NO_THROW(ReadJson(entry.path())) << entry.path();
-    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left-over temp file";
   }
-  EXPECT_GE(files, 40);  // 39 stations + grid.json
+  EXPECT_EQ(files, 40);  // 39 stations + grid.json: station 5 died before it had a plan to apply
 }
 
 // The grid SIGKILLed mid-horizon: run_horizon.sh exits with the grid's status as the shell
@@ -224,18 +232,40 @@ TEST(FleetProperty7, StoppedStationRejoinsOrIsAbsentAndNobodyCallsTheGridSilent)
   }
 }
 
-TEST(FleetProperty4, RerunningHorizonKIsIdempotent) {
+// Horizon k run twice on one state directory, the second time with station 5 SIGKILLed the
+// moment its temp state file appears, i.e. inside the write window (temp file, fsync, rename).
+// The rerun replaces k's entries, never adds; and the killed station's state file is still
+// complete and the same as after the first run (a rerun writes the same entry), whether the
+// kill landed before the rename or, if the write was quicker than the killer, after it.
+TEST(FleetProperty4, RerunningHorizonKIsIdempotentAndAKillWhileWritingCorruptsNoState) {
   const fs::path dir = Scratch("rerun");
-  const std::string extra = CommonSets(120) + " --state " + (dir / "state").string() + " --round-timeout-ms 20000";
+  const fs::path state = dir / "state";
+  const std::string extra = CommonSets(120) + " --state " + state.string() + " --round-timeout-ms 20000";
   ASSERT_EQ(RunHorizon(dir / "first", 21400, extra).code, 0);
-  const nlohmann::json first = ReadJson(dir / "state" / "station_3.json");
+  const nlohmann::json first = ReadJson(state / "station_3.json");
+  const nlohmann::json first5 = ReadJson(state / "station_5.json");
   const nlohmann::json plan1 = ReadJson(dir / "first" / "plan.json");
-  ASSERT_EQ(RunHorizon(dir / "second", 21500, extra).code, 0);
-  const nlohmann::json second = ReadJson(dir / "state" / "station_3.json");
+  const ShellRun rerun = RunHorizon(dir / "second", 21500, extra + " --kill-station 5 --kill-when '" +
+                                                                state.string() + "/station_5.json.tmp-*'");
+  EXPECT_EQ(rerun.code, 0) << rerun.output;  // the grid's: it committed before anyone wrote
+  const nlohmann::json s = ReadJson(dir / "second" / "summary.json");
+  EXPECT_TRUE(s["committed"].get<bool>());
+  EXPECT_EQ(s["timed_out_rounds"].get<int64_t>(), 0);
+  const int code5 = s["exit_codes"]["station_5"].get<int>();
+  EXPECT_TRUE(code5 == 137 || code5 == 0) << code5;
+  const nlohmann::json second = ReadJson(state / "station_3.json");
   const nlohmann::json plan2 = ReadJson(dir / "second" / "plan.json");
   EXPECT_EQ(first, second);  // the same entry for k, not a second one, not a doubled energy
   EXPECT_EQ(first["committed"].size(), 1u);
   EXPECT_EQ(plan1["x_kw"], plan2["x_kw"]);
+  nlohmann::json second5;
+  ASSERT_NO_THROW(second5 = ReadJson(state / "station_5.json"));
+  EXPECT_EQ(second5, first5);
+  // A temp file left behind shows the kill landed between open and rename (readers ignore it).
+  bool inside = false;
+  for (const auto& entry : fs::directory_iterator(state))
+    inside |= entry.path().filename().string().rfind("station_5.json.tmp-", 0) == 0;
+  std::cout << "station 5: exit " << code5 << (inside ? ", killed inside the write window\n" : "\n");
 }
 
 TEST(FleetProperty6, NodeModeUnderNoiseHoldsBalanceUntilDriftTerminates) {
@@ -251,7 +281,10 @@ TEST(FleetProperty6, NodeModeUnderNoiseHoldsBalanceUntilDriftTerminates) {
   const auto gradients = GradientsInLog(s["log"].get<std::string>());
   const nlohmann::json plan = ReadJson(dir / "plan.json");
   const auto& P = plan["available_kw"];
-  // Balance from the logged states: exact up to the returned iterate, lost right after it.
+  // Balance from the logged states: exact up to the returned iterate, lost right after it;
+  // relative to max(max |P|, 1), as the drift criterion measures it (BalanceErrorRel).
+  double scale = 1.0;
+  for (const auto& p : P) scale = std::max(scale, std::fabs(p.get<double>()));
   auto balance = [&](int k) {
     double worst = 0.0;
     for (size_t t = 0; t < P.size(); ++t) {
@@ -259,7 +292,7 @@ TEST(FleetProperty6, NodeModeUnderNoiseHoldsBalanceUntilDriftTerminates) {
       for (int i = 0; i < agents; ++i) sum += gradients.at({k, i}).x[t];
       worst = std::max(worst, std::fabs(sum));
     }
-    return worst / 150.0;
+    return worst / scale;
   };
   for (int k = 0; k <= stop; ++k) EXPECT_LE(balance(k), 1e-6 + 1e-12) << k;
   EXPECT_GT(balance(stop + 1), 1e-6);

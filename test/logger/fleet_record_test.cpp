@@ -56,14 +56,8 @@ TEST(PevLoggerFleet, RecordsAFullHorizonWithZeroLoss) {
   EXPECT_EQ(j["channels"]["PEV_GRADIENT"]["messages"], reference.at("PEV_GRADIENT"));
   EXPECT_EQ(j["channels"]["PEV_GRADIENT"]["seq_gaps"], 0);
   EXPECT_EQ(j["channels"]["PEV_GRADIENT"]["duplicates"], 0);
-  // Every other channel is gap-free too, except PEV_BENCHMARK: pev-benchmark stamps seq 1, 2, 3
-  // (MakeHeader consumes 0 before its loop re-stamps), so the logger rightly reports seq 0 as
-  // missing there. Known upstream bug, not the logger's.
-  for (const auto& [channel, c] : j["channels"].items()) {
-    if (channel != "PEV_BENCHMARK") {
-      EXPECT_EQ(c["seq_gaps"], 0) << channel << ": " << j.dump(1);
-    }
-  }
+  // Every other channel is gap-free too, PEV_BENCHMARK included (its seq once started at 1).
+  for (const auto& [channel, c] : j["channels"].items()) EXPECT_EQ(c["seq_gaps"], 0) << channel << ": " << j.dump(1);
   EXPECT_EQ(j["queue_drops"], 0);
 }
 
