@@ -14,7 +14,7 @@
 # uninterrupted run would (rerunning a horizon replaces its slot, never adds to it).
 # Exit: 0 the day ran (horizons that committed nothing used the plan in force: see
 # summary.json), 2 bad arguments, a state directory of another day or a bad day.json (nothing
-# runs), 1 pev-day failed.
+# runs), 1 pev-day failed, 3 no horizon of the day committed (pev-day's code; report written).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"

@@ -94,11 +94,15 @@ PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const Negot
     plan.projection_kw = moved.moved_kw;
     plan.projection_total_kw = moved.moved_total_kw;
   }
-  plan.balance_error_rel = BalanceErrorRel(p, plan.x);
-  plan.committed = plan.x.allFinite() && plan.balance_error_rel <= 1e-9;
+  plan.committed = PlanCanCommit(p, plan.x, &plan.balance_error_rel);
   if (!plan.committed) notes.push_back("plan does not balance: the previous plan stays in force");
   for (const std::string& note : notes) plan.reason += (plan.reason.empty() ? "" : "; ") + note;
   return plan;
+}
+
+bool PlanCanCommit(const Problem& p, const AgentMatrix& x, double* balance_error_rel) {
+  *balance_error_rel = BalanceErrorRel(p, x);
+  return x.allFinite() && *balance_error_rel <= 1e-9;
 }
 
 }  // namespace pevsched

@@ -29,4 +29,8 @@ struct PlanResult {
 // projected onto the hard limits (core/problem/hard_limits.hpp), balance kept.
 PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid);
 
+// The commit check: a plan (n + 1 rows) is committed only if it is finite and balances
+// Σ a_i x_i = P to 1e-9 relative (BalanceErrorRel); `balance_error_rel` gets the error.
+bool PlanCanCommit(const Problem& p, const AgentMatrix& x, double* balance_error_rel);
+
 }  // namespace pevsched

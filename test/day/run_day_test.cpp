@@ -138,6 +138,98 @@ TEST(RunDay, EnergyAccountingClosesForDepartedEvs) {
   EXPECT_GE(s["cost_ratio_vs_offline"].get<double>(), 1.0 - 1e-6);
 }
 
+// A CSV file as rows of named fields (a naive parse: no quoting in these files).
+std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (names.empty()) {
+      names = f;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < names.size(); ++c) row[names[c]] = c < f.size() ? f[c] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// pev-day's KPIs recomputed here from what the stations applied (their state files), the prices
+// and P(t) in day.csv and the tariff cycle the README states (`station.tariff`: a list cycled
+// over the stations): energy cost, energy drawn, peak and capacity violation; and sessions.csv's
+// delivered energy against the state files. day.csv prints 6 digits, hence the tolerances.
+TEST(RunDay, KpisAgreeWithAnIndependentComputationFromTheDaysFiles) {
+  const std::vector<std::string> tariff_cycle = {"nl_day_ahead", "sce_tou_ev_4", "sce_tou_ev_8", "pge_a10"};
+  const auto day = ReadCsv(Uninterrupted() / "day.csv");
+  ASSERT_EQ(day.size(), static_cast<size_t>(kTo - kFrom + 1));
+  std::map<int64_t, std::vector<double>> power;  // slot -> per station, as applied
+  std::map<int, double> delivered;                // session -> energy
+  for (int i = 0; i < kStations; ++i) {
+    const nlohmann::json st = ReadJson(Uninterrupted() / "state" / ("station_" + std::to_string(i) + ".json"));
+    for (const auto& [key, c] : st["committed"].items()) {
+      power[std::stoll(key)].resize(kStations, 0.0);
+      power[std::stoll(key)][i] = c["power_kw"].get<double>();
+      if (c["session"].get<int>() >= 0) delivered[c["session"].get<int>()] += c["energy_kwh"].get<double>();
+    }
+  }
+  double cost = 0.0, drawn = 0.0, peak = 0.0, violation = 0.0;
+  for (const auto& row : day) {
+    const int64_t k = std::stoll(row.at("slot"));
+    ASSERT_EQ(power.count(k), 1u) << k;
+    double fleet = 0.0;
+    for (int i = 0; i < kStations; ++i) {
+      const double p = power[k][i];
+      fleet += p;
+      cost += std::stod(row.at("price_" + tariff_cycle[i % tariff_cycle.size()] + "_per_kwh")) * 0.25 * p;
+      drawn += 0.25 * p;
+    }
+    EXPECT_NEAR(std::stod(row.at("fleet_kw")), fleet, 1e-9 + 1e-5 * fleet) << k;
+    peak = std::max(peak, fleet);
+    violation += std::max(fleet - std::stod(row.at("available_kw")), 0.0);
+  }
+  ASSERT_GT(drawn, 1.0) << "a day that draws nothing tests nothing";
+  const nlohmann::json s = ReadJson(Uninterrupted() / "summary.json");
+  EXPECT_NEAR(s["energy_cost_eur"].get<double>(), cost, 1e-5 * cost);
+  EXPECT_NEAR(s["energy_drawn_kwh"].get<double>(), drawn, 1e-9 * drawn);
+  EXPECT_NEAR(s["peak_kw"].get<double>(), peak, 1e-9 * peak);
+  EXPECT_NEAR(s["capacity_violation_kw_slots"].get<double>(), violation, 1e-4 + 1e-5 * violation);
+  const auto sessions = ReadCsv(Uninterrupted() / "sessions.csv");
+  ASSERT_FALSE(sessions.empty());
+  for (const auto& row : sessions) {
+    const int j = std::stoi(row.at("session"));
+    const double got = delivered.count(j) ? delivered[j] : 0.0;
+    EXPECT_NEAR(std::stod(row.at("delivered_kwh")), got, 1e-9 + 1e-5 * got) << "session " << j;
+  }
+}
+
+// A day in which no horizon commits (every fleet killed at a 1 s timeout, long before its
+// 100000-iteration budget): pev-day still writes the report (slots on fallback or missing),
+// then exits 3, and so does run_day.sh (README "A day of charging"). --keep-logs none keeps no
+// horizon's LCM log.
+TEST(RunDay, ADayWhoseHorizonsAllFailExitsThree) {
+  const fs::path dir = Scratch("day_all_failed");
+  const ShellRun r = Shell(BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
+                           "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kFrom + 1) +
+                           " --out " + dir.string() + " --port 25100 --timeout-s 1 --no-plots --no-baselines --keep-logs none" +
+                           " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
+                           " --set termination.max_iterations=100000");
+  EXPECT_EQ(r.code, 3) << r.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["horizons"].get<int>(), 2);
+  EXPECT_EQ(s["horizons_committed"].get<int>(), 0);
+  EXPECT_EQ(s["station_slots_from_plan"].get<int>(), 0);
+  for (int k = kFrom; k <= kFrom + 1; ++k) {
+    const nlohmann::json h = ReadJson(dir / "horizons" / std::to_string(k) / "summary.json");
+    EXPECT_EQ(h["exit_codes"]["grid"].get<int>(), 124) << "horizon " << k << " was meant to be killed at the timeout";
+    for (const auto& entry : fs::directory_iterator(dir / "horizons" / std::to_string(k)))
+      EXPECT_NE(entry.path().extension(), ".lcmlog") << entry.path();
+  }
+}
+
 TEST(RunDay, EveryCommittedPlanBalances) {
   for (int k = kFrom; k <= kTo; ++k) {
     const nlohmann::json plan = ReadJson(Uninterrupted() / "horizons" / std::to_string(k) / "plan.json");
@@ -227,6 +319,9 @@ TEST(RunDay, WhenTheGridDiesEveryStationAppliesThePlanInForce) {
                              " --out " + dir.string() + " --port 28400 --round-timeout-ms 20000 --no-plots --no-baselines" +
                              sets + kDaySets);
   ASSERT_EQ(day.code, 0) << day.output;
+  // --keep-logs first (the default): the first horizon's LCM log stays, the second's does not.
+  EXPECT_TRUE(fs::exists(dir / "horizons" / std::to_string(kFrom) / ("horizon_" + std::to_string(kFrom) + ".lcmlog")));
+  EXPECT_FALSE(fs::exists(dir / "horizons" / std::to_string(kFrom + 1) / ("horizon_" + std::to_string(kFrom + 1) + ".lcmlog")));
   const int k = kFrom + 2;
   // A long budget, so the negotiation is still running when the grid is killed.
   const ShellRun h = Shell(BinEnv() + SourceDir() + "/tools/run_horizon.sh --config " + SourceDir() +

@@ -26,9 +26,10 @@ nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(testin
 
 TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
   const fs::path out = testing::TempDir("sim_fleet") / "out";
-  // The default budget (3000), as a user runs it: the README promises 1e-3 within about 130
-  // iterations (fill start) and a chattering floor near 1e-3 (8e-4 at the end in one run); a
-  // 10x worse floor or a slower approach fails here.
+  // The default budget (3000), as a user runs it: the README's table ("PEV horizon in pev-sim")
+  // promises 1e-2 from the start (fill start), 1e-3 within about 130 iterations, 1e-4 reached
+  // (at 796) and a chattering floor of 1e-4…2e-3 (8e-4 at the end); a 10x worse floor, a
+  // start that is not the fill start or a slower approach fails here.
   const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() + " --no-plots");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "trajectory.csv", "problem.json", "states.csv"})
@@ -47,6 +48,9 @@ TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
   EXPECT_LT(std::fabs(run["final_relative_residual"].get<double>()), 3e-3);
   ASSERT_TRUE(run["iterations_to_residual"].contains("1e-03")) << run.dump();
   EXPECT_LE(run["iterations_to_residual"]["1e-03"].get<int>(), 400);
+  EXPECT_LE(run["iterations_to_residual"]["1e-02"].get<int>(), 10);
+  ASSERT_TRUE(run["iterations_to_residual"].contains("1e-04")) << run.dump();
+  EXPECT_LE(run["iterations_to_residual"]["1e-04"].get<int>(), 2000);
   EXPECT_EQ(run["iterations"], 3000);
   EXPECT_LT(run["max_feasibility_error"].get<double>(), 1e-9) << "edge accounting stays balanced under noise";
   EXPECT_EQ(s["noise"]["kind"], "gaussian");

@@ -253,3 +253,61 @@ TEST(PevSimSweep, MalformedSweepIsABadInput) {
 
 }  // namespace
 }  // namespace pevsched
+
+namespace pevsched {
+namespace {
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Without --config pev-sim runs the embedded copy of config/paper_fig1.yaml: the same runs,
+// the same optimum and the same trajectories as with that file given.
+TEST(PevSimDefaults, WithoutConfigItRunsTheEmbeddedPaperFig1) {
+  const fs::path dir = TempDir("embedded");
+  const std::string sets = " --no-plots --set termination.max_iterations=60";
+  Result r = RunPevSim("--out " + (dir / "embedded").string() + sets);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = RunPevSim("--config " + std::string(PEV_SOURCE_DIR_DEFAULT) + "/config/paper_fig1.yaml --out " +
+                (dir / "file").string() + sets);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = nlohmann::json::parse(std::ifstream(dir / "embedded" / "summary.json"));
+  const auto b = nlohmann::json::parse(std::ifstream(dir / "file" / "summary.json"));
+  EXPECT_EQ(a["f_star"], b["f_star"]);
+  ASSERT_EQ(a["runs"].size(), b["runs"].size());
+  ASSERT_GE(a["runs"].size(), 2u);
+  for (size_t i = 0; i < a["runs"].size(); ++i) {
+    EXPECT_EQ(a["runs"][i]["label"], b["runs"][i]["label"]);
+    EXPECT_EQ(a["runs"][i]["f_final"], b["runs"][i]["f_final"]) << a["runs"][i]["label"];
+  }
+  EXPECT_EQ(ReadAll(dir / "embedded" / "trajectory.csv"), ReadAll(dir / "file" / "trajectory.csv"));
+}
+
+// A runtime failure after every file was staged (here the final rename: a non-empty directory
+// sits where the previous --out DIR is moved aside, DIR.old-PID; `exec` keeps the shell's pid)
+// exits 1, and leaves the previous DIR exactly as it was and no staging directory behind.
+TEST(PevSimDefaults, ARuntimeFailureExitsOneAndLeavesThePreviousOutputWhole) {
+  const fs::path dir = TempDir("runtime_failure");
+  const fs::path out = dir / "out";
+  Result r = RunPevSim("--out " + out.string() + " --no-plots --set termination.max_iterations=40");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string before = ReadAll(out / "summary.json");
+  const char* bin = std::getenv("PEV_BIN_DIR");
+  const std::string cmd = "sh -c 'mkdir -p " + out.string() + ".old-$$/blocker && exec " +
+                          std::string(bin ? bin : "build/bin") + "/pev-sim --out " + out.string() +
+                          " --no-plots --set termination.max_iterations=50' 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
+  EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
+  EXPECT_EQ(ReadAll(out / "summary.json"), before);
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".staging-"), std::string::npos) << entry.path();
+}
+
+}  // namespace
+}  // namespace pevsched

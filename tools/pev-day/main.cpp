@@ -2,7 +2,8 @@
 // Reads the fleet config, the scenario and the station state files that tools/run_day.sh left,
 // computes the day's KPIs, solves the whole day offline with Ipopt (perfect foresight), runs
 // the uncontrolled and centralised-MPC baselines, and writes OUT/summary.json, day.csv,
-// sessions.csv and the PNG plots. Exit 0 ok, 1 Ipopt or a write failed, 2 bad input.
+// sessions.csv and the PNG plots. Exit 0 ok, 1 Ipopt or a write failed, 2 bad input, 3 the
+// report is written but no horizon of the day committed a plan (every slot ran on fallback).
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -132,6 +133,12 @@ int Report(const Args& a) {
       100.0 * summary["delivered_vs_max_share"].get<double>(), 100.0 * summary["sessions_fully_served_share"].get<double>(),
       100.0 * most.sessions_fully_servable_share, GridErrorKey(c), summary[GridErrorKey(c)].get<double>(),
       summary["cost_ratio_vs_offline"].get<double>(), a.out_dir);
+  // A day in which the fleet never agreed is a failed day, whatever the fallback delivered:
+  // scripts and CI must not read it as a success.
+  if (horizons > 0 && committed == 0) {
+    std::cerr << "pev-day: none of the day's " << horizons << " horizons committed a plan\n";
+    return 3;
+  }
   return 0;
 }
 

@@ -97,6 +97,9 @@ struct RunOptions {
   std::optional<FleetSecret> secret;
   // Runs on its own thread with its own endpoint until `stop` (foreign traffic).
   std::function<void(InProcessHub&, InProcessBus&, const std::atomic<bool>& stop)> intruder;
+  // Changes the agents' copies of the fleet before they start (index as `crashed`), e.g. one
+  // station loaded under another config.
+  std::function<void(std::vector<FleetProcess>& copies)> tweak;
 };
 
 struct FleetRun {
@@ -137,6 +140,7 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
     c.negotiation = o.negotiation;
     c.secret = o.secret;
   }
+  if (o.tweak) o.tweak(copies);
   // What each agent's session talks on: its endpoint, or an AuthBus over it.
   std::vector<std::unique_ptr<Bus>> secured;
   std::vector<Bus*> talk;
