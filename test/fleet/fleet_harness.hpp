@@ -171,4 +171,34 @@ inline SimTrajectory ReadSim(const fs::path& dir) {
   return s;
 }
 
+// How far a fleet's logged trajectory is from pev-sim's on the same horizon: every iteration
+// the log holds (F from every agent's gradient, and each agent's x at slot 0), against
+// trajectory.csv and states.csv in `sim_dir`.
+struct TrajectoryDistance {
+  size_t iterations = 0;  // iterations with every agent's gradient in the log
+  double cost_rel = 0.0, state_kw = 0.0;
+  double moved_kw = 0.0;  // how far some agent's x moved from iteration 0 to the last
+};
+inline TrajectoryDistance FleetAgainstSim(const nlohmann::json& summary, const fs::path& sim_dir) {
+  const int agents = summary["stations"].get<int>() + 1;
+  const auto gradients = GradientsInLog(summary["log"].get<std::string>());
+  const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, agents);
+  const SimTrajectory traj = ReadSim(sim_dir);
+  TrajectoryDistance d;
+  d.iterations = fleet_cost.size();
+  for (const auto& [k, f] : fleet_cost) {
+    EXPECT_TRUE(traj.cost.count(k) && traj.states.count(k)) << "pev-sim has no iteration " << k;
+    if (!traj.cost.count(k) || !traj.states.count(k)) return d;
+    d.cost_rel = std::max(d.cost_rel, std::fabs(f - traj.cost.at(k)) / std::fabs(traj.cost.at(k)));
+    for (int i = 0; i < agents; ++i)
+      d.state_kw = std::max(d.state_kw, std::fabs(gradients.at({k, i}).x[0] - traj.states.at(k)[i]));
+  }
+  if (!fleet_cost.empty()) {
+    const int first = fleet_cost.begin()->first, last = fleet_cost.rbegin()->first;
+    for (int i = 0; i < agents; ++i)
+      d.moved_kw = std::max(d.moved_kw, std::fabs(gradients.at({last, i}).x[0] - gradients.at({first, i}).x[0]));
+  }
+  return d;
+}
+
 }  // namespace pevsched::fleet_test

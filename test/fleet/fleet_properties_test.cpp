@@ -26,26 +26,13 @@ void ExpectFleetEqualsSimulator(const std::string& name, int port, const std::st
 
   const nlohmann::json summary = ReadJson(dir / "fleet" / "summary.json");
   const nlohmann::json sim_summary = ReadJson(dir / "sim" / "summary.json");
-  const int agents = summary["stations"].get<int>() + 1;
-  const auto gradients = GradientsInLog(summary["log"].get<std::string>());
-  const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, agents);
-  const SimTrajectory traj = ReadSim(dir / "sim");
-  ASSERT_EQ(fleet_cost.size(), static_cast<size_t>(iterations + 1)) << "the log must hold every iteration";
-  double worst_cost = 0.0, worst_state = 0.0;
-  for (const auto& [k, f] : fleet_cost) {
-    ASSERT_TRUE(traj.cost.count(k)) << k;
-    worst_cost = std::max(worst_cost, std::fabs(f - traj.cost.at(k)) / std::fabs(traj.cost.at(k)));
-    for (int i = 0; i < agents; ++i)
-      worst_state = std::max(worst_state, std::fabs(gradients.at({k, i}).x[0] - traj.states.at(k)[i]));
-  }
-  EXPECT_LE(worst_cost, 1e-9);
-  EXPECT_LE(worst_state, 1e-9);
+  const TrajectoryDistance d = FleetAgainstSim(summary, dir / "sim");
+  ASSERT_EQ(d.iterations, static_cast<size_t>(iterations + 1)) << "the log must hold every iteration";
+  EXPECT_LE(d.cost_rel, 1e-9);
+  EXPECT_LE(d.state_kw, 1e-9);
   // The trajectory moved, so equality is not trivial (the fill start begins near F*, so look
   // at the states rather than the cost).
-  double moved = 0.0;
-  for (int i = 0; i < agents; ++i)
-    moved = std::max(moved, std::fabs(gradients.at({iterations, i}).x[0] - gradients.at({0, i}).x[0]));
-  EXPECT_GT(moved, 0.05);
+  EXPECT_GT(d.moved_kw, 0.05);
 
   // pev-benchmark solved the same problem pev-sim's Ipopt did, from the messages alone.
   EXPECT_NEAR(summary["f_star"].get<double>(), sim_summary["f_star"].get<double>(),

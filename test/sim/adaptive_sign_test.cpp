@@ -133,8 +133,10 @@ TEST(AdaptiveSign, EdgeModeBalanceIsExactUnderNoiseAndTheSeedFixesTheTrajectory)
   EXPECT_LE(a.max_balance_error, 1e-12);
   EXPECT_EQ((a.x - b.x).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT((a.x - c.x).cwiseAbs().maxCoeff(), 1e-9);
-  // Under noise it still gets close: the rule does not freeze far from the optimum.
-  EXPECT_LE(RelativeGap(p, a), 1e-2);
+  // Under noise it still gets close: the rule does not freeze far from the optimum. Measured:
+  // 1.2e-3 at std 0.05 after 800 iterations (1.5e-4 without noise); a step rule that froze or
+  // a floor 3x higher fails.
+  EXPECT_LE(std::fabs(RelativeGap(p, a)), 3e-3);
 }
 
 // A well-conditioned instance: on the paper's (some g_i near 0, x* far from the start) a ring

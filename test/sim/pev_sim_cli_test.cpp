@@ -179,16 +179,15 @@ TEST(PevSimOutputs, WritesEveryFileAndAProblemAnIndependentSolverCanResolve) {
 namespace pevsched {
 namespace {
 
-// Without noise and with steps of 0.05..0.2 every accel-sign run and most sign runs reach 1e-3
-// within 300 iterations (the fastest in 31 and 138), and the fastest is not the one that ends
-// nearest F* (a smaller dt ends nearer), so the rule "fewest iterations to 1e-3" is told apart
-// from the fallback.
+// Without noise and with steps of 0.05..0.2 every run reaches 1e-3 within 1500 iterations (the
+// fastest in 31 and 138), and the fastest is not the one that ends nearest F* (a smaller dt
+// ends nearer), so the rule "fewest iterations to 1e-3" is told apart from the fallback.
 TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
   const fs::path dir = TempDir("sweep");
   const fs::path cfg = WriteConfig(dir, Replace(kGood, "  kind: gaussian\n  std: 0.01", "  kind: none"));
   const fs::path out = dir / "out";
   const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
-                             " --no-plots --sweep dt=0.05,0.1,0.2 --sweep mu2_clip=0.5,1");
+                             " --no-plots --set termination.max_iterations=1500 --sweep dt=0.05,0.1,0.2 --sweep mu2_clip=0.5,1");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_EQ(summary["runs"].size(), 2u * 3u * 2u);

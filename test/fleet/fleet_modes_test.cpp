@@ -1,0 +1,87 @@
+// The fleet's other modes and its defaults, on the real udpm bus, each run against pev-sim on
+// the same horizon (8 stations, so three small fleets): grid tracking mode with spread
+// termination, at the default round timeout, dt and budgets; then the next horizon warm (the
+// default: 600 iterations), and again with fleet.warm_start=false stopped by
+// termination.max_time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fleet_harness.hpp"
+
+namespace pevsched::fleet_test {
+namespace {
+
+// Tracking mode (κ s², no σ_g), 8 stations whose sessions the sampler draws. No budget, no dt
+// and no round timeout given: the defaults (3000 cold, 600 warm, dt 0.003, 2000 ms) apply.
+const std::string kSmallTracking =
+    " --set fleet.stations=8 --set 'fleet.sessions_file=\"\"'"
+    " --set 'grid={mode: tracking, quadratic: 1.0e-3, transformer_kw: 150, households: 25}'";
+constexpr double kDefaultDt = 0.003;
+
+struct Compared {
+  nlohmann::json fleet, sim;
+  TrajectoryDistance distance;
+};
+
+// Horizon k by the fleet and by pev-sim, from the same state directory.
+Compared RunBoth(const fs::path& dir, int port, int k, const fs::path& state, const std::string& sets) {
+  Compared c;
+  const std::string horizon = " --set fleet.horizon=" + std::to_string(k);
+  const ShellRun sim = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " +
+                             (dir / "sim").string() + " --no-plots" + (fs::exists(state) ? " --state " + state.string() : "") +
+                             horizon + sets);
+  EXPECT_EQ(sim.code, 0) << sim.output;
+  const ShellRun fleet = RunHorizon(dir / "fleet", port, "--no-plots --state " + state.string() + horizon + sets);
+  EXPECT_EQ(fleet.code, 0) << fleet.output;
+  if (sim.code != 0 || fleet.code != 0) return c;
+  c.fleet = ReadJson(dir / "fleet" / "summary.json");
+  c.sim = ReadJson(dir / "sim" / "summary.json");
+  c.distance = FleetAgainstSim(c.fleet, dir / "sim");
+  EXPECT_LE(c.distance.cost_rel, 1e-9);
+  EXPECT_LE(c.distance.state_kw, 1e-9);
+  EXPECT_EQ(c.fleet["timed_out_rounds"].get<int64_t>(), 0);
+  EXPECT_TRUE(c.fleet["committed"].get<bool>()) << c.fleet["reason"];
+  // The fleet stopped where, when and why pev-sim did.
+  EXPECT_EQ(c.fleet["termination"], c.sim["runs"][0]["termination"]);
+  EXPECT_EQ(c.distance.iterations, static_cast<size_t>(c.fleet["iterations"].get<int>() + 1));
+  return c;
+}
+
+TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults) {
+  const fs::path dir = Scratch("modes");
+  const fs::path state = dir / "state";
+  const int k = 64;
+  const int port = 25200;  // and port + 100, port + 200: one block of 100 per fleet
+  // 1. Spread termination inside the fleet: with tolerance 0.031 the neighbour-only consensus
+  //    (pev-sim's, on this seed) fires at iteration 666, far from the first window and from
+  //    the 3000 budget; its time is 666 default steps.
+  const Compared a = RunBoth(dir / "spread", port, k, state, kSmallTracking + " --set termination.spread_tolerance=0.031");
+  ASSERT_FALSE(a.fleet.is_null());
+  EXPECT_EQ(a.fleet["termination"]["criterion"], "gradient_spread");
+  const int stop = a.fleet["termination"]["iteration"].get<int>();
+  EXPECT_GT(stop, 100);
+  EXPECT_LT(stop, 3000);
+  EXPECT_NEAR(a.fleet["termination"]["time"].get<double>(), stop * kDefaultDt, 1e-9);
+  EXPECT_FALSE(a.fleet["warm_started"].get<bool>());
+  EXPECT_GT(a.distance.moved_kw, 0.05);
+
+  // 2. The next horizon starts warm from the plan just committed, and runs the warm budget.
+  const Compared b = RunBoth(dir / "warm", port + 100, k + 1, state, kSmallTracking);
+  ASSERT_FALSE(b.fleet.is_null());
+  EXPECT_TRUE(b.fleet["warm_started"].get<bool>());
+  EXPECT_EQ(b.fleet["termination"]["criterion"], "iteration_budget");
+  EXPECT_EQ(b.fleet["iterations"].get<int>(), 600);
+
+  // 3. The same horizon with fleet.warm_start=false: a cold start on the same state, stopped by
+  //    termination.max_time = 0.3 (100 default steps).
+  const Compared c = RunBoth(dir / "cold", port + 200, k + 1, state,
+                             kSmallTracking + " --set fleet.warm_start=false --set termination.max_time=0.3");
+  ASSERT_FALSE(c.fleet.is_null());
+  EXPECT_FALSE(c.fleet["warm_started"].get<bool>());
+  EXPECT_EQ(c.fleet["termination"]["criterion"], "time_budget");
+  EXPECT_EQ(c.fleet["iterations"].get<int>(), 100);
+}
+
+}  // namespace
+}  // namespace pevsched::fleet_test
