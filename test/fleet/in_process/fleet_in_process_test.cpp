@@ -62,6 +62,9 @@ TEST(FleetInProcess, NoLossTrajectoryAndResultEqualTheSimulatorBitForBit) {
   o.record = true;
   const FleetRun r = RunFleet(fp, dir / "out", dir / "state", o);
   ExpectAllOk(r);
+  // No round went on at its timeout, at any agent: no edge was ever absent.
+  EXPECT_EQ(r.grid.negotiation.timed_out_rounds, 0);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(r.stations[i].negotiation.timed_out_rounds, 0) << "station " << i;
   const Simulated sim = Simulate(h);
 
   // Every agent's state in every iteration, as heard on the bus, is the simulator's.
@@ -195,8 +198,8 @@ TEST(FleetInProcess, HubLossOfGradientsFluxesAllocationsAndPlansStillCommitsEver
 }
 
 // Property 3: a station dies at iteration 20 (as SIGKILL: it writes nothing more). The grid
-// commits a balanced plan that hands the dead station's share to the grid agent, or commits
-// nothing and says why; the others finish; every state file is whole.
+// commits a balanced plan that hands the dead station's share to the grid agent; the others
+// finish; every state file is whole.
 TEST(FleetInProcess, CrashedStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
   const fs::path dir = Scratch("crash_station");
   const FleetProcess fp = LoadFleet(SmallFleet(60), dir / "state");
@@ -218,23 +221,21 @@ TEST(FleetInProcess, CrashedStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
   EXPECT_EQ(r.benchmark.exit, ServiceExit::kOk);
   const PlanResult& plan = r.grid.plan;
   const nlohmann::json plan_json = ReadJson(dir / "out" / "plan.json");
-  if (plan.committed) {
-    EXPECT_EQ(r.grid.exit, ServiceExit::kOk);
-    EXPECT_LE(BalanceOf(h, plan.x), 1e-12);
-    EXPECT_EQ(plan.missing, std::vector<int>{dead});
-    EXPECT_NE(plan.reason.find("station 5"), std::string::npos) << plan.reason;
-    for (int t = 0; t < h.problem.slots; ++t) EXPECT_EQ(plan.x(dead, t), 0.0);
-    for (const auto& v : plan_json["x_kw"][dead]) EXPECT_EQ(v.get<double>(), 0.0);
-    EXPECT_EQ(plan_json, ReadJson(dir / "state" / "grid.json"));
-  } else {
-    EXPECT_EQ(r.grid.exit, ServiceExit::kNotCommitted);
-    EXPECT_FALSE(plan.reason.empty());
-    EXPECT_FALSE(fs::exists(dir / "state" / "grid.json"));
-  }
+  // The dead station's share moves to the grid agent, so the plan always balances and commits
+  // (a plan that does not: ServiceExit.TheCommitCheckRefusesAnUnbalancedPlan).
+  ASSERT_TRUE(plan.committed) << plan.reason;
+  EXPECT_EQ(r.grid.exit, ServiceExit::kOk);
+  EXPECT_LE(BalanceOf(h, plan.x), 1e-12);
+  EXPECT_EQ(plan.missing, std::vector<int>{dead});
+  EXPECT_NE(plan.reason.find("station 5"), std::string::npos) << plan.reason;
+  for (int t = 0; t < h.problem.slots; ++t) EXPECT_EQ(plan.x(dead, t), 0.0);
+  for (const auto& v : plan_json["x_kw"][dead]) EXPECT_EQ(v.get<double>(), 0.0);
+  EXPECT_EQ(plan_json, ReadJson(dir / "state" / "grid.json"));
+  EXPECT_GT(r.grid.negotiation.timed_out_rounds, 0) << "the grid waited for the dead station";
   // The dead station wrote nothing; the others their slot; every file is whole.
   EXPECT_FALSE(fs::exists(dir / "state" / "station_5.json"));
   EXPECT_FALSE(fs::exists(dir / "out" / "station_5.json"));
-  EXPECT_EQ(ExpectValidStateFiles(dir / "state"), h.stations - 1 + (plan.committed ? 1 : 0));
+  EXPECT_EQ(ExpectValidStateFiles(dir / "state"), h.stations);  // the others and grid.json
 }
 
 // The grid dies at iteration 20 of horizon 65, after horizon 64 committed: the stations notice
