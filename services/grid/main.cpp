@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
       std::cout << nlohmann::json{{"stations", h.stations}, {"slots", h.problem.slots},
                                   {"horizon", h.horizon_id}, {"lcm_url", fp.lcm_url},
                                   {"edges", h.graph.edges.size()},
+                                  {"warm_started", h.warm_started},
+                                  {"max_iterations", h.termination.max_iterations},
+                                  {"dt", h.dynamics.dt},
+                                  {"round_timeout_ms", fp.negotiation.round_timeout_ms},
                                   {"datagrams_per_iteration", {{"minimum", d.minimum},
                                                                {"with_groups", d.with_groups},
                                                                {"without_groups", d.without_groups}}}}

@@ -48,11 +48,25 @@ Compared RunBoth(const fs::path& dir, int port, int k, const fs::path& state, co
   return c;
 }
 
+// What pev-grid resolves for horizon k on `state`, with `sets` (its --describe).
+nlohmann::json Describe(int k, const fs::path& state, const std::string& sets) {
+  const ShellRun r = Shell(BinDir() + "/pev-grid --config " + SourceDir() + "/config/fleet.yaml --describe --state " +
+                           state.string() + " --set fleet.horizon=" + std::to_string(k) + sets);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return nlohmann::json::parse(r.output.substr(r.output.find('{')));
+}
+
 TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults) {
   const fs::path dir = Scratch("modes");
   const fs::path state = dir / "state";
   const int k = 64;
   const int port = 25200;  // and port + 100, port + 200: one block of 100 per fleet
+  // The defaults the README states, as the grid resolves them for a cold horizon.
+  const nlohmann::json cold = Describe(k, state, kSmallTracking);
+  EXPECT_EQ(cold["max_iterations"], 3000);
+  EXPECT_EQ(cold["dt"], kDefaultDt);
+  EXPECT_EQ(cold["round_timeout_ms"], 2000);
+  EXPECT_EQ(cold["warm_started"], false);
   // 1. Spread termination inside the fleet: with tolerance 0.031 the neighbour-only consensus
   //    (pev-sim's, on this seed) fires at iteration 666, far from the first window and from
   //    the 3000 budget; its time is 666 default steps.
@@ -67,6 +81,9 @@ TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults
   EXPECT_GT(a.distance.moved_kw, 0.05);
 
   // 2. The next horizon starts warm from the plan just committed, and runs the warm budget.
+  const nlohmann::json warm = Describe(k + 1, state, kSmallTracking);
+  EXPECT_EQ(warm["warm_started"], true);
+  EXPECT_EQ(warm["max_iterations"], 600);
   const Compared b = RunBoth(dir / "warm", port + 100, k + 1, state, kSmallTracking);
   ASSERT_FALSE(b.fleet.is_null());
   EXPECT_TRUE(b.fleet["warm_started"].get<bool>());
