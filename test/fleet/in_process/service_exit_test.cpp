@@ -91,11 +91,8 @@ TEST(ServiceExit, TheCommitCheckRefusesAnUnbalancedPlan) {
   double error = -1.0;
   EXPECT_TRUE(PlanCanCommit(p, x, &error));
   EXPECT_LE(error, 1e-15);
-  int slot = 0;
-  while (slot < T && !p.IsActive(0, slot)) ++slot;
-  ASSERT_LT(slot, T) << "station 0 is never plugged in";
-  AgentMatrix off = x;
-  off(0, slot) += 2e-9 * scale / p.a[0];
+  AgentMatrix off = x;  // the grid agent is active in every slot
+  off(n, 0) += 2e-9 * scale / p.a[n];
   EXPECT_FALSE(PlanCanCommit(p, off, &error));
   EXPECT_NEAR(error, 2e-9, 1e-12);
   AgentMatrix nan = x;
