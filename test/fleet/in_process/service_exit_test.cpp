@@ -101,9 +101,9 @@ TEST(ServiceExit, TheCommitCheckRefusesAnUnbalancedPlan) {
 }
 
 // A station that hears the grid say "not committed" exits 4 and applies the plan in force
-// (here none: the fallback of a first horizon). The verdict is forged on the grid's behalf
-// (no fleet key in this run) the moment the grid's final gradient is seen, so the stations hear
-// it before the grid's own plan; what the station does with it is what is tested.
+// (here none: the fallback of a first horizon). The grid's own plan goes to a channel nobody
+// else listens to, and the verdict is forged on its behalf (no fleet key in this run) once its
+// final gradient is seen: what the station does with it is what is tested.
 TEST(ServiceExit, AStationToldNothingWasCommittedExitsFourAndFallsBack) {
   const fs::path dir = Scratch("exit4");
   const FleetProcess fp = LoadFleet(SmallFleet(30), dir / "state");
@@ -112,6 +112,7 @@ TEST(ServiceExit, AStationToldNothingWasCommittedExitsFourAndFallsBack) {
   // Told before they sent their allocations, the stations send none: the grid then waits only
   // 4 round timeouts + 1 s for them.
   o.negotiation.round_timeout_ms = 200;
+  o.tweak = [&](std::vector<FleetProcess>& copies) { copies[h.stations].channels.plan += "_ELSEWHERE"; };
   o.intruder = [&](InProcessHub&, InProcessBus& bus, const std::atomic<bool>& stop) {
     bool finished = false;
     bus.Subscribe("^" + fp.channels.gradient + "$", [&](const ReceivedMessage& m) {
