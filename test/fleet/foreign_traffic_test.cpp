@@ -136,6 +136,9 @@ TEST(FleetProperty5, ForeignTrafficIsDroppedCountedAndMovesNothing) {
   EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
   EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
   EXPECT_EQ(s["iterations"], clean["iterations"]);
+  // Neither run went on at a round timeout: no edge was absent, so bit equality is the claim.
+  EXPECT_EQ(clean["timed_out_rounds"].get<int64_t>(), 0);
+  EXPECT_EQ(s["timed_out_rounds"].get<int64_t>(), 0);
 }
 
 // The default: authenticated. The clean run is unauthenticated, so this also shows that
@@ -156,6 +159,9 @@ TEST(FleetProperty5, IntruderWithoutTheKeyForgingAndReplayingMovesNothing) {
   EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
   EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
   EXPECT_EQ(s["iterations"], clean["iterations"]);
+  // Neither run went on at a round timeout: no edge was absent, so bit equality is the claim.
+  EXPECT_EQ(clean["timed_out_rounds"].get<int64_t>(), 0);
+  EXPECT_EQ(s["timed_out_rounds"].get<int64_t>(), 0);
   // The stations applied the grid's plan, not the forged 11 kW everywhere.
   for (int i = 0; i < 40; ++i) {
     const nlohmann::json st = ReadJson(dir / "dirty" / ("station_" + std::to_string(i) + ".json"));
