@@ -97,6 +97,25 @@ target_include_directories(pev_msgs SYSTEM INTERFACE ${PEV_MSGS_DIR})
 target_link_libraries(pev_msgs INTERFACE lcm_system)
 add_dependencies(pev_msgs pev_msgs_gen)
 
+# The Python package of the types (README "Python"), rebuilt from scratch when a .lcm file
+# changes: lcm-gen -p only ever adds imports to an existing __init__.py, so a renamed type would
+# leave a stale one behind.
+set(PEV_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+set(PEV_PYTHON_SOURCES ${PEV_PYTHON_DIR}/pev/__init__.py)
+foreach(lcm_file ${PEV_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND PEV_PYTHON_SOURCES ${PEV_PYTHON_DIR}/pev/${type_name}.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${PEV_PYTHON_SOURCES}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${PEV_PYTHON_DIR}/pev
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PEV_PYTHON_DIR}
+  COMMAND ${LCM_GEN} --python --ppath ${PEV_PYTHON_DIR} ${PEV_LCM_FILES}
+  DEPENDS ${PEV_LCM_FILES}
+  COMMENT "lcm-gen --python msgs/*.lcm -> python/pev"
+  VERBATIM)
+add_custom_target(pev_python ALL DEPENDS ${PEV_PYTHON_SOURCES})
+
 # Java classes of the types, so the stock lcm-spy can decode our channels (see README).
 find_program(JAVAC_EXECUTABLE javac)
 find_program(JAR_EXECUTABLE jar)

@@ -8,7 +8,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java libjchart2d-java default-jdk-headless
   libeigen3-dev coinor-libipopt-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libsodium-dev
-  python3 python3-matplotlib iproute2
+  python3 python3-matplotlib python3-venv iproute2
   clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
@@ -31,4 +31,18 @@ fi
 # LCM's udpm transport needs a multicast route; a machine without a default route has none.
 if ! ip route show table all 2>/dev/null | grep -q '^multicast 224.0.0.0/4\|^224.0.0.0/4'; then
   as_root ip route add 224.0.0.0/4 dev lo 2>/dev/null || true
+fi
+
+# LCM's Python module (PyPI's, pinned in tools/python-requirements.txt) in a venv under the repo
+# that also sees Debian's numpy and matplotlib. Rebuilt only when missing, broken or re-pinned,
+# so a second run costs one import.
+here="$(cd "$(dirname "$0")/.." && pwd)"
+venv="$here/.venv"
+requirements="$here/tools/python-requirements.txt"
+if ! cmp -s "$requirements" "$venv/pinned.txt" || ! "$venv/bin/python" -c 'import lcm' 2>/dev/null; then
+  echo "setup: making $venv (lcm from PyPI, tools/python-requirements.txt)"
+  rm -rf "$venv"
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$requirements"
+  cp "$requirements" "$venv/pinned.txt"
 fi
