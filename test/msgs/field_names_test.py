@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Every field and constant name in msgs/*.lcm must be usable in every language lcm-gen
+"""Every package, type, field and constant name in msgs/*.lcm must be usable in every language lcm-gen
 targets: not a keyword of C, C++, Java, Python, C# or Lua (a field named `lambda` once made
 `import pev` a SyntaxError). Exit 1 naming each offender, file and line."""
 import keyword
@@ -18,9 +18,15 @@ FIELD = re.compile(r"^\s*(?:const\s+)?[A-Za-z_][A-Za-z0-9_.]*\s+([A-Za-z_][A-Za-
 CONST_NAMES = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*=")
 
 
+DECLARED = re.compile(r"^\s*(?:package|struct)\s+([A-Za-z_][A-Za-z0-9_]*)")
+
+
 def names(line):
     line = line.split("//")[0]
-    if not line.strip() or line.strip().startswith(("package", "struct", "{", "}")):
+    declared = DECLARED.match(line)
+    if declared:
+        return [declared.group(1)]
+    if not line.strip() or line.strip().startswith(("{", "}")):
         return []
     if line.strip().startswith("const"):
         return CONST_NAMES.findall(line)
@@ -41,7 +47,7 @@ def main(msgs_dir):
                 checked += 1
                 for language, words in RESERVED.items():
                     if name in words:
-                        bad.append(f"{path}:{number}: field '{name}' is a {language} keyword")
+                        bad.append(f"{path}:{number}: name '{name}' is a {language} keyword")
     for b in bad:
         print(b)
     print(f"{checked} names in {len(files)} files checked against C, C++, Java, Python, C# and Lua keywords: {len(bad)} clash")
