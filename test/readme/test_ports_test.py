@@ -29,7 +29,7 @@ opened = [r"UdpmUrl\((\d+)", r"--port (\d+)", r"RunHorizon\([^,]*, (\d+)", r"Day
 not_opened = re.compile(r"ParseUdpmUrl|FleetGroups::For|EXPECT_|ASSERT_|lcm\.url")
 used = {}
 for path in sorted((root / "test").rglob("*")):
-    if path.suffix not in (".cpp", ".hpp"):
+    if path.suffix not in (".cpp", ".hpp", ".py"):
         continue
     for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         for pattern in opened:
