@@ -1,5 +1,6 @@
 #include "spy/channel_stats.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -25,7 +26,15 @@ ChannelStats::Channel* ChannelStats::Find(const std::string& channel) {
 void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const void* data,
                        size_t size, int64_t wire_bytes) {
   Channel* c = Find(channel);
+  if (messages_ == 0) first_us_ = timestamp_us;
   ++messages_;
+  const auto index = static_cast<int64_t>(std::floor(MinusUs(timestamp_us, first_us_) * 1e-6));
+  if (c->msgs == 0 || index != c->window.index) {
+    c->window = Window{};
+    c->window.index = index;
+  }
+  ++c->window.msgs;
+  c->window.bytes += wire_bytes >= 0 ? wire_bytes : static_cast<int64_t>(size);
   if (c->msgs == 0) {
     c->first_us = timestamp_us;
   } else {
@@ -34,6 +43,10 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
     const double delta = dt - c->dt_mean;
     c->dt_mean += delta / n;
     c->dt_m2 += delta * (dt - c->dt_mean);
+    // lcm-spy measures the interval from the previous message even across a window's start.
+    c->window.min_us = std::min(c->window.min_us, dt);
+    c->window.max_us = std::max(c->window.max_us, dt);
+    c->window.has_interval = true;
   }
   c->last_us = timestamp_us;
   ++c->msgs;
@@ -44,13 +57,13 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
   PerHash* h = nullptr;
   for (PerHash& p : c->hashes)
     if (p.hash == hash) h = &p;
-  const bool known = !TypeNameForHash(hash).empty();
+  const bool known = !TypeNameForHash(hash, extra_).empty();
   if (h == nullptr) {
     // A log of random fingerprints must not grow this list (a linear scan per message): past
     // kMaxUnknownHashes, unknown ones are only counted, which is all the table needs of them
     // (they are undecodable unless one is the channel's commonest, tracked from the start).
     size_t unknown = 0;
-    for (const PerHash& p : c->hashes) unknown += TypeNameForHash(p.hash).empty() ? 1 : 0;
+    for (const PerHash& p : c->hashes) unknown += TypeNameForHash(p.hash, extra_).empty() ? 1 : 0;
     if (!known && unknown >= kMaxUnknownHashes) {
       ++c->unknown_untracked;
       return;
@@ -58,7 +71,7 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
     h = &c->hashes.emplace_back(PerHash{hash, 0, 0});
   }
   ++h->msgs;
-  if (known && wire_bytes < 0 && CheaplyDecodable(hash, data, size)) ++h->plausible;
+  if (known && wire_bytes < 0 && CheaplyDecodable(hash, data, size, extra_)) ++h->plausible;
 }
 
 size_t ChannelStats::tracked_fingerprints(const std::string& channel) const {
@@ -66,7 +79,7 @@ size_t ChannelStats::tracked_fingerprints(const std::string& channel) const {
   return it == channels_.end() ? 0 : it->second.hashes.size();
 }
 
-std::vector<ChannelRow> ChannelStats::Rows() const {
+std::vector<ChannelRow> ChannelStats::Rows(bool lcm_spy_columns) const {
   std::vector<ChannelRow> rows;
   for (const auto& [name, c] : channels_) {
     ChannelRow r;
@@ -76,16 +89,25 @@ std::vector<ChannelRow> ChannelStats::Rows() const {
     // few corrupt fingerprints do not relabel a channel; every other message is undecodable.
     const PerHash* best = nullptr;
     for (const PerHash& p : c.hashes) {
-      const bool known = !TypeNameForHash(p.hash).empty();
-      const bool best_known = best != nullptr && !TypeNameForHash(best->hash).empty();
+      const bool known = !TypeNameForHash(p.hash, extra_).empty();
+      const bool best_known = best != nullptr && !TypeNameForHash(best->hash, extra_).empty();
       if (best == nullptr || (known && !best_known) || (known == best_known && p.msgs > best->msgs))
         best = &p;
     }
     if (best != nullptr) {
-      const std::string_view type = TypeNameForHash(best->hash);
+      const std::string_view type = TypeNameForHash(best->hash, extra_);
       r.type = type.empty() ? UnknownTypeLabel(best->hash) : std::string(type);
-      // An unknown type cannot be checked: only its other fingerprints count as undecodable.
-      r.undecodable = c.msgs - (type.empty() ? best->msgs : best->plausible);
+      // As lcm-spy: a message of an unknown type is undecodable (it has no class to decode it).
+      r.undecodable = c.msgs - (type.empty() ? 0 : best->plausible);
+    }
+    if (lcm_spy_columns) {
+      const Window& w = c.window;  // a window lasts 1 s: counts per window are per second
+      r.hz = static_cast<double>(w.msgs);
+      r.period_ms = r.hz > 0 ? 1000.0 / r.hz : 0;
+      r.jitter_ms = w.has_interval ? (w.max_us - w.min_us) * 1e-3 : 0;
+      r.bandwidth_kbs = static_cast<double>(w.bytes) / 1024.0;
+      rows.push_back(std::move(r));
+      continue;
     }
     const double span_s = MinusUs(c.last_us, c.first_us) * 1e-6;
     if (c.msgs >= 2 && span_s > 0) {

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "transport/auth_envelope.hpp"
 #include "transport/codec.hpp"
 
 namespace pev {
@@ -113,9 +114,26 @@ bool DecodeAs(const void* data, size_t size, nlohmann::json* out, pev::header_t*
 
 }  // namespace
 
-std::string_view TypeNameForHash(int64_t hash) {
+// header_t's fields, from a run-time type's decoded `header` member, if it has them all.
+bool HeaderFromJson(const nlohmann::json& msg, pev::header_t* h) {
+  const auto it = msg.find("header");
+  if (it == msg.end() || !it->is_object()) return false;
+  const nlohmann::json& j = *it;
+  for (const char* k : {"fleet_id", "horizon_id", "sender_id", "iteration", "seq"})
+    if (!j.contains(k) || !j[k].is_number_integer()) return false;
+  h->fleet_id = j["fleet_id"].get<int64_t>();
+  h->horizon_id = j["horizon_id"].get<int64_t>();
+  h->sender_id = static_cast<int32_t>(j["sender_id"].get<int64_t>());
+  h->iteration = static_cast<int32_t>(j["iteration"].get<int64_t>());
+  h->seq = j["seq"].get<int64_t>();
+  return true;
+}
+
+std::string_view TypeNameForHash(int64_t hash, const LcmTypes* extra) {
   for (const KnownType& t : KnownTypes())
     if (t.hash == hash) return t.name;
+  if (extra != nullptr)
+    if (const LcmStruct* s = extra->FindByFingerprint(hash)) return s->full_name;
   return {};
 }
 
@@ -123,15 +141,28 @@ std::string UnknownTypeLabel(int64_t hash) {
   return fmt::format("?? {:016x}", static_cast<uint64_t>(hash));
 }
 
-bool CheaplyDecodable(int64_t hash, const void* data, size_t size) {
+bool CheaplyDecodable(int64_t hash, const void* data, size_t size, const LcmTypes* extra) {
   const std::string_view name = TypeNameForHash(hash);
-  return !name.empty() && size <= kMaxMessageBytes && LayoutPlausible(name, data, size);
+  if (name.empty()) return extra != nullptr && extra->Decode(data, size, nullptr);
+  if (size > kMaxMessageBytes) return false;
+  if (LayoutPlausible(name, data, size)) return true;
+  SealedView sealed;
+  return SplitSealed(data, size, &sealed) && LayoutPlausible(name, sealed.payload, sealed.payload_size);
 }
 
-bool DecodeToJson(const void* data, size_t size, nlohmann::json* out, pev::header_t* header) {
+bool DecodeToJson(const void* data, size_t size, nlohmann::json* out, pev::header_t* header,
+                  const LcmTypes* extra, bool* has_header) {
   int64_t hash = 0;
   if (!ReadFingerprint(data, size, &hash)) return false;
   const std::string_view name = TypeNameForHash(hash);
+  if (has_header != nullptr) *has_header = !name.empty();
+  if (name.empty()) {
+    if (extra == nullptr || !extra->Decode(data, size, out)) return false;
+    *header = pev::header_t{};
+    const bool found = HeaderFromJson(*out, header);
+    if (has_header != nullptr) *has_header = found;
+    return true;
+  }
   if (name == "header_t") return DecodeAs<pev::header_t>(data, size, out, header);
   if (name == "horizon_t") return DecodeAs<pev::horizon_t>(data, size, out, header);
   if (name == "agent_problem_t") return DecodeAs<pev::agent_problem_t>(data, size, out, header);

@@ -71,7 +71,7 @@ TEST(SpyHostile, ManyFingerprintLogReadsToTheEnd) {
   const nlohmann::json rows = ReadJson(d / "stdout");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0]["msgs"], 100000);
-  EXPECT_EQ(rows[0]["undecodable"], 100000 - 1);  // the row's own (unknown) type is not counted
+  EXPECT_EQ(rows[0]["undecodable"], 100000);  // as lcm-spy: a message of an unknown type is undecodable
   fs::remove_all(d);
 }
 

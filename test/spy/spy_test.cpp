@@ -184,6 +184,7 @@ TEST_F(SpyTest, TableCountsRatesTypesAndUndecodable) {
   const auto m = Row(rows, "MYSTERY");
   EXPECT_EQ(m["type"], "?? deadbeef00010203");
   EXPECT_EQ(m["msgs"], 4);
+  EXPECT_EQ(m["undecodable"], 4);  // as lcm-spy counts a type it has no class for
   EXPECT_NEAR(m["hz"].get<double>(), 4.0, 1e-9);
 }
 

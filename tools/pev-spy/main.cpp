@@ -44,7 +44,7 @@ struct DecodeFilter {
 // Decodes and prints one message if it passes the filter; counts what it could not decode.
 class Decoder {
  public:
-  explicit Decoder(DecodeFilter filter) : filter_(std::move(filter)) {}
+  Decoder(DecodeFilter filter, const LcmTypes* extra) : filter_(std::move(filter)), extra_(extra) {}
   bool done() const { return filter_.limit >= 0 && printed_ >= filter_.limit; }
   int64_t undecodable() const { return undecodable_; }
 
@@ -55,10 +55,14 @@ class Decoder {
         (filter_.time_max_s && t_s > *filter_.time_max_s))
       return;
     pev::header_t h;
-    if (!DecodeToJson(data, size, &msg_, &h)) {
+    bool has_header = false;
+    if (!DecodeToJson(data, size, &msg_, &h, extra_, &has_header)) {
       ++undecodable_;
       return;
     }
+    // A header filter passes only messages that have a header.
+    const bool header_filter = filter_.horizon || filter_.station || filter_.iteration_min || filter_.iteration_max;
+    if (header_filter && !has_header) return;
     if ((filter_.horizon && h.horizon_id != *filter_.horizon) ||
         (filter_.station && h.sender_id != *filter_.station) ||
         (filter_.iteration_min && h.iteration < *filter_.iteration_min) ||
@@ -66,7 +70,7 @@ class Decoder {
       return;
     int64_t hash = 0;
     ReadFingerprint(data, size, &hash);  // cannot fail: DecodeToJson read it
-    const nlohmann::json line = {{"channel", channel}, {"type", TypeNameForHash(hash)},
+    const nlohmann::json line = {{"channel", channel}, {"type", TypeNameForHash(hash, extra_)},
                                  {"timestamp_us", timestamp_us}, {"t_s", t_s}, {"msg", msg_}};
     std::cout << line.dump(-1, ' ', false, kReplaceBadUtf8) << '\n';
     ++printed_;
@@ -74,13 +78,22 @@ class Decoder {
 
  private:
   DecodeFilter filter_;
+  const LcmTypes* extra_;
   nlohmann::json msg_;
   int64_t printed_ = 0;
   int64_t undecodable_ = 0;
 };
 
-void PrintTable(const ChannelStats& stats, bool json) {
-  const auto rows = stats.Rows();
+// How the table is made, beside what it reads.
+struct TableOptions {
+  bool json = false;
+  bool lcm_spy_columns = false;
+  const LcmTypes* extra = nullptr;  // --types
+};
+
+void PrintTable(const ChannelStats& stats, const TableOptions& opt) {
+  const auto rows = stats.Rows(opt.lcm_spy_columns);
+  const bool json = opt.json;
   if (json) {
     std::cout << RowsToJson(rows).dump(2, ' ', false, kReplaceBadUtf8) << '\n';
   } else {
@@ -89,15 +102,15 @@ void PrintTable(const ChannelStats& stats, bool json) {
   std::cout.flush();
 }
 
-int RunLog(const std::string& path, bool resync, bool json, const std::string& decode_channel,
+int RunLog(const std::string& path, bool resync, const TableOptions& opt, const std::string& decode_channel,
            const DecodeFilter& filter) {
   LogReader reader(path, LogReaderOptions{resync});
   if (!reader.good()) {
     std::cerr << "pev-spy: " << reader.error() << '\n';
     return kExitUsage;
   }
-  ChannelStats stats;
-  Decoder decoder(filter);
+  ChannelStats stats(opt.extra);
+  Decoder decoder(filter, opt.extra);
   LogRecord rec;  // reused: its string and vector keep their capacity between events
   int64_t first_us = 0;
   bool have_first = false;
@@ -127,7 +140,7 @@ int RunLog(const std::string& path, bool resync, bool json, const std::string& d
       if (decoder.done()) break;
     }
   }
-  if (decode_channel.empty()) PrintTable(stats, json);
+  if (decode_channel.empty()) PrintTable(stats, opt);
   if (decoder.undecodable() > 0)
     std::cerr << fmt::format("pev-spy: {} undecodable messages on {}\n", decoder.undecodable(),
                              decode_channel);
@@ -144,15 +157,15 @@ int RunLog(const std::string& path, bool resync, bool json, const std::string& d
   return kExitOk;
 }
 
-int RunFollow(const std::string& url, bool json, const std::string& decode_channel,
+int RunFollow(const std::string& url, const TableOptions& opt, const std::string& decode_channel,
               const DecodeFilter& filter, double duration_s) {
   LcmBus bus(url);
   if (!bus.good()) {
     std::cerr << "pev-spy: cannot open LCM at '" << bus.url() << "'\n";
     return kExitUsage;
   }
-  ChannelStats stats;
-  Decoder decoder(filter);
+  ChannelStats stats(opt.extra);
+  Decoder decoder(filter, opt.extra);
   const auto start = std::chrono::steady_clock::now();
   int64_t first_us = -1;
   bus.Subscribe(decode_channel.empty() ? ".*" : decode_channel, [&](const ReceivedMessage& m) {
@@ -165,7 +178,7 @@ int RunFollow(const std::string& url, bool json, const std::string& decode_chann
       std::cout.flush();  // one line at a time for pipes
     }
   });
-  const bool tty = isatty(STDOUT_FILENO) != 0 && !json;
+  const bool tty = isatty(STDOUT_FILENO) != 0 && !opt.json;
   auto next_refresh = start + std::chrono::seconds(1);
   while (!g_stop && !decoder.done()) {
     const auto now = std::chrono::steady_clock::now();
@@ -176,11 +189,11 @@ int RunFollow(const std::string& url, bool json, const std::string& decode_chann
     }
     if (tty && decode_channel.empty() && now >= next_refresh) {
       std::cout << "\033[H\033[2J";  // clear the terminal, as lcm-spy redraws its table
-      PrintTable(stats, false);
+      PrintTable(stats, TableOptions{false, opt.lcm_spy_columns, opt.extra});
       next_refresh += std::chrono::seconds(1);
     }
   }
-  if (decode_channel.empty()) PrintTable(stats, json);
+  if (decode_channel.empty()) PrintTable(stats, opt);
   return kExitOk;
 }
 
@@ -190,12 +203,16 @@ int RunFollow(const std::string& url, bool json, const std::string& decode_chann
 int main(int argc, char** argv) {
   using namespace pevsched;
   CLI::App app{"pev-spy: lcm-spy style inspector of pevsched LCM event logs"};
-  std::string log_path, decode_channel, lcm_url;
-  bool json = false, resync = false, follow = false;
+  std::string log_path, decode_channel, lcm_url, types_dir;
+  bool resync = false, follow = false;
+  TableOptions table;
   double duration_s = 0;
   DecodeFilter filter;
   app.add_option("LOG", log_path, "LCM event log (e.g. OUT/horizon_K.lcmlog)");
-  app.add_flag("--json", json, "print the table as JSON");
+  app.add_flag("--json", table.json, "print the table as JSON");
+  app.add_flag("--lcm-spy-columns", table.lcm_spy_columns,
+               "Hz, 1/Hz, jitter (max - min interval) and bandwidth over lcm-spy's 1 s windows");
+  app.add_option("--types", types_dir, "also decode the types of every .lcm file in DIR (read at run time)");
   app.add_flag("--resync", resync, "skip past damage to the next well-framed event");
   app.add_option("--decode", decode_channel, "print each message on CHANNEL as a JSON line");
   app.add_option("--horizon", filter.horizon, "--decode: header.horizon_id");
@@ -222,13 +239,22 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;  // one code for every argument error, whatever CLI11's own numbering
   }
+  LcmTypes extra;
+  if (!types_dir.empty()) {
+    std::string error;
+    if (!extra.LoadDirectory(types_dir, &error)) {
+      std::cerr << "pev-spy: --types: " << error << '\n';
+      return kExitUsage;
+    }
+    table.extra = &extra;
+  }
   try {
     if (follow) {
       std::signal(SIGINT, OnSignal);
       std::signal(SIGTERM, OnSignal);
-      return RunFollow(lcm_url, json, decode_channel, filter, duration_s);
+      return RunFollow(lcm_url, table, decode_channel, filter, duration_s);
     }
-    return RunLog(log_path, resync, json, decode_channel, filter);
+    return RunLog(log_path, resync, table, decode_channel, filter);
   } catch (const std::exception& e) {
     // Never a crash: e.g. an LCM regex error or bad_alloc ends with a message and code 2.
     std::cerr << "pev-spy: " << e.what() << '\n';
