@@ -2,6 +2,7 @@
 // (msgs/*.lcm and another project's test/spy/types/*.lcm), the generic decode against lcm-gen's
 // encoder and decoder, bad files refused naming file and line, and lcm-spy's columns.
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -175,6 +176,33 @@ TEST(LcmTypes, SpyDecodesAnotherProjectsChannelWithTypes) {
   EXPECT_EQ(m["mode"], 3);
   EXPECT_EQ(m["labels"], nlohmann::json({"a", "", "ünïcode"}));
   fs::remove_all(d);
+}
+
+// Corrupt bytes of a known fingerprint never crash the generic decoder; a length the bytes
+// cannot back is refused, and every strict prefix of a good message fails.
+TEST(LcmTypes, CorruptBytesAreRefusedNotTrusted) {
+  const LcmTypes types = Load(kForeignTypes);
+  const robot::pose_t pose = Pose();
+  std::vector<uint8_t> good(static_cast<size_t>(pose.getEncodedSize()));
+  ASSERT_GT(pose.encode(good.data(), 0, static_cast<int>(good.size())), 0);
+  for (size_t n = 0; n < good.size(); ++n) EXPECT_FALSE(types.Decode(good.data(), n, nullptr)) << n;
+  std::vector<uint8_t> huge = good;
+  const size_t num_ranges_at = 8 + 8 + 24 + 4 + 1 + 1;  // fingerprint, utime, position, yaw, ok, tag
+  huge[num_ranges_at] = 0x7f;
+  huge[num_ranges_at + 1] = 0xff;
+  EXPECT_FALSE(types.Decode(huge.data(), huge.size(), nullptr));
+  std::mt19937_64 rng(11);
+  int decoded = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<uint8_t> bytes = good;
+    for (int k = 0; k < 1 + trial % 4; ++k) bytes[8 + rng() % (bytes.size() - 8)] = static_cast<uint8_t>(rng());
+    nlohmann::json out;
+    if (types.Decode(bytes.data(), bytes.size(), &out)) {
+      ++decoded;
+      (void)out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    }
+  }
+  EXPECT_GT(decoded, 0);  // flipped doubles still decode: the walk is not just refusing everything
 }
 
 // Each bad file exits 2 naming the file, the line and what was expected; nothing on stdout.

@@ -94,11 +94,11 @@ def print_plan(h, plan):
     print(f"committed plan of horizon {plan.header.horizon_id}: {plan.stations} stations "
           f"({len(charging)} charging), {plan.slots} slots of {slot_h} h, "
           f"balance error {plan.balance_error_rel:.3g}")
-    print(" station  energy (kWh)  peak (kW)  first slot")
+    print(" station  energy (kWh)  peak (kW)  slots charging")
     for i in charging:
         x = plan.x[i]
-        print(f" {i:7d}  {sum(x) * slot_h:12.3f}  {max(x):9.3f}  {next(t for t, v in enumerate(x) if v > 0):10d}")
-    print(f" unallocated s: {sum(plan.s) * slot_h:.3f} kWh")
+        print(f" {i:7d}  {sum(x) * slot_h:12.3f}  {max(x):9.3f}  {sum(v > 0 for v in x):14d}")
+    print(f" grid agent's s (P - Σ a x): {sum(plan.s) * slot_h:.3f} kWh")
 
 
 def plot_z(h, station, png):
