@@ -256,6 +256,7 @@ TEST_F(SpyTest, BadArgumentsAndMissingFileExit2) {
   EXPECT_EQ(Spy("--no-such-flag x").code, 2);
   EXPECT_EQ(Spy((dir_ / "missing.lcmlog").string()).code, 2);
   EXPECT_EQ(Spy(WriteLog("a.lcmlog") + " --follow").code, 2);
+  EXPECT_EQ(Spy(WriteLog("b.lcmlog") + " --decode GRADIENT --lcm-spy-columns").code, 2);
   EXPECT_EQ(Spy("--help").code, 0);
 }
 

@@ -189,7 +189,7 @@ int RunFollow(const std::string& url, const TableOptions& opt, const std::string
     }
     if (tty && decode_channel.empty() && now >= next_refresh) {
       std::cout << "\033[H\033[2J";  // clear the terminal, as lcm-spy redraws its table
-      PrintTable(stats, TableOptions{false, opt.lcm_spy_columns, opt.extra});
+      PrintTable(stats, opt);  // not --json: tty says so
       next_refresh += std::chrono::seconds(1);
     }
   }
@@ -233,6 +233,8 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("give either LOG or --follow (not both)");
     if (!follow && (!lcm_url.empty() || duration_s > 0))
       throw CLI::ValidationError("--lcm-url and --duration-s need --follow");
+    if (table.lcm_spy_columns && !decode_channel.empty())
+      throw CLI::ValidationError("--lcm-spy-columns is for the table, not --decode");
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help
   } catch (const CLI::ParseError& e) {
