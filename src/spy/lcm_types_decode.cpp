@@ -127,10 +127,11 @@ bool DecodeExact(const LcmTypes& types, const uint8_t* data, size_t size, nlohma
 }  // namespace
 
 bool LcmTypes::Decode(const void* data, size_t size, nlohmann::json* out, const LcmStruct** type) const {
-  const auto* p = static_cast<const uint8_t*>(data);
-  if (DecodeExact(*this, p, size, out, type)) return true;
+  // Sealed first when the trailer's magic is there (most of a fleet log): one walk per message.
   SealedView sealed;
-  return SplitSealed(data, size, &sealed) && DecodeExact(*this, sealed.payload, sealed.payload_size, out, type);
+  if (SplitSealed(data, size, &sealed) && DecodeExact(*this, sealed.payload, sealed.payload_size, out, type))
+    return true;
+  return DecodeExact(*this, static_cast<const uint8_t*>(data), size, out, type);
 }
 
 }  // namespace pevsched

@@ -145,9 +145,11 @@ bool CheaplyDecodable(int64_t hash, const void* data, size_t size, const LcmType
   const std::string_view name = TypeNameForHash(hash);
   if (name.empty()) return extra != nullptr && extra->Decode(data, size, nullptr);
   if (size > kMaxMessageBytes) return false;
-  if (LayoutPlausible(name, data, size)) return true;
+  // A fleet log is mostly sealed: the trailer's magic (a 4-byte compare) says which walk to try
+  // first, so each message is walked once.
   SealedView sealed;
-  return SplitSealed(data, size, &sealed) && LayoutPlausible(name, sealed.payload, sealed.payload_size);
+  if (SplitSealed(data, size, &sealed) && LayoutPlausible(name, sealed.payload, sealed.payload_size)) return true;
+  return LayoutPlausible(name, data, size);
 }
 
 bool DecodeToJson(const void* data, size_t size, nlohmann::json* out, pev::header_t* header,
