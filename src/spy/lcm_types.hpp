@@ -48,6 +48,7 @@ class LcmTypes {
   const LcmStruct* Find(std::string_view full_name) const;
   const LcmStruct* FindByFingerprint(int64_t fingerprint) const;
   size_t size() const { return structs_.size(); }
+  const std::map<std::string, LcmStruct, std::less<>>& structs() const { return structs_; }
 
   // Decodes one message (fingerprint first) into *out, or only checks it when out is null.
   // The bytes must hold exactly the type, or the type followed by the fleet's auth trailer

@@ -67,6 +67,8 @@ pev_fuzz_copy_seeds(scenario ${PROJECT_SOURCE_DIR}/config/data/default_sessions.
 file(GLOB PEV_DATA_CSVS ${PROJECT_SOURCE_DIR}/config/data/*.csv)
 list(FILTER PEV_DATA_CSVS EXCLUDE REGEX "residential_loads")  # 600 KB: too big a seed
 pev_fuzz_copy_seeds(data_csv ${PEV_DATA_CSVS})
+file(GLOB PEV_LCM_SEEDS ${PROJECT_SOURCE_DIR}/msgs/*.lcm ${PROJECT_SOURCE_DIR}/test/spy/types/*.lcm)
+pev_fuzz_copy_seeds(lcm_types ${PEV_LCM_SEEDS})
 
 foreach(type header_t horizon_t agent_problem_t gradient_t flux_t allocation_t plan_t benchmark_t)
   pev_fuzzer(fuzz_decode_${type} SOURCES fuzz_message.cpp LIBS pevsched_transport
@@ -77,6 +79,7 @@ pev_fuzzer(fuzz_inbox RUNS_SCALE 20 SOURCES fuzz_inbox.cpp LIBS pevsched_fleet S
 pev_fuzzer(fuzz_event_log RUNS_SCALE 20 SOURCES fuzz_event_log.cpp LIBS pevsched_transport SEEDS logs)
 pev_fuzzer(fuzz_gap_log RUNS_SCALE 20 SOURCES fuzz_gap_log.cpp LIBS pevsched_gap SEEDS logs)
 pev_fuzzer(fuzz_spy_log RUNS_SCALE 20 SOURCES fuzz_spy_log.cpp LIBS pevsched_spy SEEDS logs)
+pev_fuzzer(fuzz_lcm_types SOURCES fuzz_lcm_types.cpp LIBS pevsched_spy SEEDS lcm_types)
 pev_fuzzer(fuzz_config RUNS_SCALE 20 SOURCES fuzz_config.cpp LIBS pevsched_sim pevsched_pev
            DEFINES PEV_FUZZ_FLEET_CONFIG="${PROJECT_SOURCE_DIR}/config/fleet.yaml" SEEDS config)
 pev_fuzzer(fuzz_scenario_csv RUNS_SCALE 20 SOURCES fuzz_scenario_csv.cpp LIBS pevsched_pev SEEDS scenario)
