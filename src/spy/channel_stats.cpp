@@ -61,7 +61,7 @@ void ChannelStats::Add(const std::string& channel, int64_t timestamp_us, const v
   if (h == nullptr) {
     // A log of random fingerprints must not grow this list (a linear scan per message): past
     // kMaxUnknownHashes, unknown ones are only counted, which is all the table needs of them
-    // (they are undecodable unless one is the channel's commonest, tracked from the start).
+    // (every message of an unknown type is undecodable; only the row's label needs the list).
     size_t unknown = 0;
     for (const PerHash& p : c->hashes) unknown += TypeNameForHash(p.hash, extra_).empty() ? 1 : 0;
     if (!known && unknown >= kMaxUnknownHashes) {
