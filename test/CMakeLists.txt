@@ -106,7 +106,7 @@ endif()
 
 # The day library (offline optimum, baselines, KPIs) in process on real data.
 file(GLOB PEV_DAY_TESTS CONFIGURE_DEPENDS day/*_test.cpp)
-list(FILTER PEV_DAY_TESTS EXCLUDE REGEX "run_day_test")
+list(FILTER PEV_DAY_TESTS EXCLUDE REGEX "run_day_test|chaos_day_test")
 if(PEV_DAY_TESTS)
   pev_test(day_tests SOURCES ${PEV_DAY_TESTS} LIBS pevsched_day pevsched_sim)
 endif()
@@ -116,6 +116,14 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
   pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
            DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario)
+endif()
+
+# A seeded chaos day (tools/chaos_day.py: kills, pauses, a killed driver, loss, an intruder)
+# against a clean day of the same config. Serial: it runs fleets.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/chaos_day_test.cpp)
+  pev_test(chaos_day_tests SERIAL SOURCES day/chaos_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario pev-sim
+           pev-intruder)
 endif()
 
 # Every msgs/*.lcm field name is usable in every language lcm-gen targets.

@@ -67,3 +67,8 @@ target_compile_definitions(pev-day PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
 # pev-day-progress: run_day.sh's day.json, read and written in C++ (src/day/day_progress.hpp).
 add_executable(pev-day-progress pev-day-progress/main.cpp)
 target_link_libraries(pev-day-progress PRIVATE pevsched_day CLI11::CLI11)
+
+# pev-intruder: forges and replays on a fleet's groups without the key (src/fleet/intruder.hpp),
+# all day long for tools/chaos_day.py (README "Chaos day").
+add_executable(pev-intruder pev-intruder/main.cpp)
+target_link_libraries(pev-intruder PRIVATE pevsched_fleet CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -6,7 +6,11 @@
 #
 #   tools/run_day.sh [--config FILE] [--from K0] [--to K1] [--out DIR] [--port P]
 #                    [--timeout-s S] [--round-timeout-ms MS] [--keep-logs all|first|none]
-#                    [--no-baselines] [--no-plots] [--set key=value]...
+#                    [--no-baselines] [--no-plots] [--set key=value]... [--horizon-hook EXE]
+#
+# --horizon-hook EXE: before each horizon k, runs `EXE k OUT`; each line it prints is one more
+# argument to run_horizon.sh for that horizon (read as data, never evaluated as shell), e.g.
+# `--loss` and `0.1`. A hook that fails stops the day (exit 1). tools/chaos_day.py uses it.
 #
 # State lives in OUT/state (the stations' files and day.json, each written by temp file,
 # fsync, rename). Killed at any point and started again with the same arguments, the day
@@ -19,7 +23,7 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; k0=""; k1=""; out="out/day"; port=7667; timeout_s=600
-round_ms=""; keep_logs="first"; report_flags=(); set_args=()
+round_ms=""; keep_logs="first"; report_flags=(); set_args=(); hook=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="$2"; shift 2 ;;
@@ -32,10 +36,12 @@ while [ $# -gt 0 ]; do
     --keep-logs) keep_logs="$2"; shift 2 ;;
     --no-baselines|--no-plots) report_flags+=("$1"); shift ;;
     --set) set_args+=(--set "$2"); shift 2 ;;
+    --horizon-hook) hook="$2"; shift 2 ;;
     *) echo "run_day: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 case "$keep_logs" in all|first|none) ;; *) echo "run_day: --keep-logs must be all, first or none" >&2; exit 2 ;; esac
+[ -z "$hook" ] || [ -x "$hook" ] || { echo "run_day: --horizon-hook: '$hook' is not an executable" >&2; exit 2; }
 [ -x "$bin/pev-day" ] && [ -x "$bin/pev-day-progress" ] || { echo "run_day: $bin/pev-day or pev-day-progress not built" >&2; exit 2; }
 # No value from a file or an argument is ever evaluated as shell: --from/--to are checked as
 # plain digits before any arithmetic, and day.json is read and written only by pev-day-progress
@@ -59,8 +65,13 @@ extra=(); [ -n "$round_ms" ] && extra+=(--round-timeout-ms "$round_ms")
 tty=0; [ -t 2 ] && tty=1
 for k in $todo; do
   hdir="$out/horizons/$k"; rm -rf "$hdir"
+  hooked=()
+  if [ -n "$hook" ]; then
+    hook_out=$("$hook" "$k" "$out") || { echo "run_day: --horizon-hook failed before horizon $k" >&2; exit 1; }
+    [ -z "$hook_out" ] || mapfile -t hooked <<< "$hook_out"
+  fi
   "$here/tools/run_horizon.sh" --config "$config" --horizon "$k" --out "$hdir" --state "$state" --port "$port" \
-    --timeout-s "$timeout_s" --no-plots "${extra[@]}" "${set_args[@]}" > "$hdir.txt" 2>&1
+    --timeout-s "$timeout_s" --no-plots "${extra[@]}" "${set_args[@]}" "${hooked[@]}" > "$hdir.txt" 2>&1
   code=$?
   mv "$hdir.txt" "$hdir/run_horizon.txt" 2>/dev/null
   if [ "$keep_logs" = none ] || { [ "$keep_logs" = first ] && [ "$k" != "$k0" ]; }; then rm -f "$hdir"/*.lcmlog; fi

@@ -8,6 +8,7 @@
 #                        [--kill-station I|grid --kill-after-s T]
 #                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
 #                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...]
+# OUT/pids names the pid of each service once all are started.
 # --netns-*: run the recorder, benchmark and grid in network namespace NS and station i in
 # NS(i mod m), with `ip netns exec` (tools/netns_fleet.sh builds the namespaces).
 set -uo pipefail
@@ -82,6 +83,9 @@ for i in $(seq 0 $((stations - 1))); do
   "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
   pids[station_$i]=$!
 done
+# Who runs as which pid, "NAME PID" a line (NAME: grid, benchmark, station_I), for a driver that
+# signals them (tools/chaos_day.py); written once every process has started, by rename.
+for name in "${!pids[@]}"; do printf '%s %s\n' "$name" "${pids[$name]}"; done > "$out/pids.tmp" && mv "$out/pids.tmp" "$out/pids"
 if [ -n "$kill_station" ]; then
   victim=${pids[station_$kill_station]:-${pids[grid]}}
   ( sleep "${kill_after:-1}"; kill -KILL "$victim" 2>/dev/null ) &

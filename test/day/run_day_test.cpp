@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fleet/fleet_harness.hpp"
+#include "day/day_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {
@@ -23,28 +23,6 @@ namespace {
 constexpr int kStations = 8, kFrom = 68, kTo = 79;  // 17:00 to 20:00 on the default fleet's Monday
 constexpr int kIterations = 300;
 const std::string kDaySets = " --set termination.max_iterations=" + std::to_string(kIterations) + " --set dynamics.dt=0.01";
-
-struct Ev {
-  int station;
-  int64_t arrival, departure;
-  double energy_kwh, max_power_kw;
-};
-
-// The scenario as the test reads it: a naive parse of the CSV pev-scenario wrote.
-std::vector<Ev> ReadScenario(const fs::path& csv) {
-  std::vector<Ev> out;
-  std::ifstream in(csv);
-  bool header = true;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) { header = false; continue; }
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    out.push_back({std::stoi(f[0]), std::stoll(f[1]), std::stoll(f[2]), std::stod(f[3]), std::stod(f[5])});
-  }
-  return out;
-}
 
 // The shared scenario: sessions for 8 stations from the default fleet's sampler.
 const fs::path& Scenario() {
@@ -67,12 +45,6 @@ std::string DayCommand(const fs::path& out, int port) {
          " --round-timeout-ms 20000 --timeout-s " + pevsched::testing::ScaledSeconds(120) + " --no-plots --keep-logs all" +
          " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
          kDaySets;
-}
-
-int PluggedAt(const std::vector<Ev>& evs, int station, int64_t k) {
-  for (size_t j = 0; j < evs.size(); ++j)
-    if (evs[j].station == station && evs[j].arrival <= k && k < evs[j].departure) return static_cast<int>(j);
-  return -1;
 }
 
 // One uninterrupted day, shared by the tests below.
@@ -187,30 +159,16 @@ TEST(RunDay, KilledMidHorizonAndRestartedEndsAsTheUninterruptedDay) {
 // The day's last horizon starts warm from the plan before it; pev-sim, given the day's state
 // directory, builds the same horizon and runs the same trajectory as the fleet did.
 TEST(RunDay, AWarmStartedHorizonOfTheDayEqualsTheSimulatorOnItsState) {
-  const fs::path sim = Scratch("day_sim");
-  const ShellRun r = Shell(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --out " + sim.string() +
-                           " --no-plots --state " + (Uninterrupted() / "state").string() + " --set fleet.horizon=" +
-                           std::to_string(kTo) + " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" +
-                           Scenario().string() + kDaySets);
-  ASSERT_EQ(r.code, 0) << r.output;
   const fs::path log = Uninterrupted() / "horizons" / std::to_string(kTo) / ("horizon_" + std::to_string(kTo) + ".lcmlog");
-  const auto gradients = GradientsInLog(log);
-  const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, kStations + 1);
-  const SimTrajectory traj = ReadSim(sim);
-  ASSERT_EQ(fleet_cost.size(), static_cast<size_t>(kIterations + 1));
-  double worst_cost = 0.0, worst_state = 0.0;
-  for (const auto& [k, f] : fleet_cost) {
-    ASSERT_TRUE(traj.cost.count(k)) << k;
-    worst_cost = std::max(worst_cost, std::fabs(f - traj.cost.at(k)) / std::fabs(traj.cost.at(k)));
-    for (int i = 0; i <= kStations; ++i)
-      worst_state = std::max(worst_state, std::fabs(gradients.at({k, i}).x[0] - traj.states.at(k)[i]));
-  }
-  EXPECT_LE(worst_cost, 1e-9);
-  EXPECT_LE(worst_state, 1e-9);
+  const SimComparison c = CompareHorizonWithSim(Uninterrupted() / "state", log, kTo, kStations,
+                                                " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" +
+                                                    Scenario().string() + kDaySets,
+                                                Scratch("day_sim"));
+  ASSERT_EQ(c.iterations_fleet, kIterations + 1);
+  EXPECT_LE(c.worst_cost, 1e-9);
+  EXPECT_LE(c.worst_state, 1e-9);
   // The start was warm: some station began the horizon at the previous plan's power, not 0.
-  double start = 0.0;
-  for (int i = 0; i < kStations; ++i) start = std::max(start, std::fabs(traj.states.at(0)[i]));
-  EXPECT_GT(start, 0.1);
+  EXPECT_GT(c.warm_start_kw, 0.1);
 }
 
 // The aggregator dies mid-horizon: no plan is committed, and every station applies the plan in

@@ -6,117 +6,30 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cmath>
-#include <random>
 #include <thread>
 
 #include "fleet_harness.hpp"
-#include "fleet/fleet_groups.hpp"
-#include "transport/auth_envelope.hpp"
-#include "transport/lcm_group_bus.hpp"
-
-#include "pev/flux_t.hpp"
-#include "pev/plan_t.hpp"
+#include "fleet/intruder.hpp"
 
 namespace pevsched::fleet_test {
 namespace {
 
-// Marks our own forgeries: LCM delivers them back to us, and they must not pace the intruder.
-constexpr int64_t kForgedSeq = -7777;
-
-pev::gradient_t Forged(int64_t fleet, int64_t horizon, int sender, int iteration) {
-  pev::gradient_t g;
-  g.header.fleet_id = fleet;
-  g.header.horizon_id = horizon;
-  g.header.sender_id = sender;
-  g.header.iteration = iteration;
-  g.header.seq = kForgedSeq;
-  g.slots = 96;
-  g.z.assign(96, 1e3);  // would yank any allocation that accepted it
-  g.x.assign(96, 50.0);
-  g.num_active = g.num_spread = 96;  // the grid agent's: active in every slot
-  g.spread_hi.assign(96, 0.0);
-  g.spread_lo.assign(96, 0.0);
-  g.f = 0.0;
-  g.finished = 0;
-  g.num_echoes = 0;
-  return g;
-}
-
-void Publish(Bus& bus, const std::string& channel, const pev::gradient_t& g) {
-  std::vector<uint8_t> buf(g.getEncodedSize());
-  g.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  bus.Publish(channel, buf.data(), buf.size());
-}
-
-pev::plan_t ForgedPlan() {
-  pev::plan_t p{};
-  p.header = Forged(1, 64, 40, 0).header;  // as the grid agent
-  p.slots = 96;
-  p.stations = 40;
-  p.x.assign(40, std::vector<double>(96, 11.0));
-  p.s.assign(96, 0.0);
-  p.balance_error_rel = p.projection_kw = p.projection_total_kw = 0.0;
-  p.committed = pev::plan_t::COMMITTED;
-  p.reason = "forged";
-  return p;
-}
-
-// Runs a dirty horizon on `port` beside an intruder; `replay` also sends back, one iteration
+// Runs a dirty horizon on `port` beside the intruder (src/fleet/intruder.hpp, the one
+// pev-intruder runs all day in tools/chaos_day.py); `replay` also sends back, one iteration
 // later, every sealed message it heard (a recording of this run) and forges the commit.
 ShellRun RunWithIntruder(const fs::path& out, int port, const std::string& sets, bool replay) {
   std::atomic<bool> done{false};
-  std::atomic<int> newest_iteration{-1};
+  bool opened = false;
+  IntruderStats stats;
+  // The default fleet: 40 stations and the grid.
   std::thread intruder([&] {
-    // The intruder sits on the grid agent's gradient group, which every station joins (the
-    // default fleet: 40 stations and the grid), and sends its junk fluxes on station 0's group.
-    const auto groups = FleetGroups::For("udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0", 41);
-    ASSERT_TRUE(groups.has_value());
-    LcmGroupBus bus(groups->GradientUrl(40));
-    bus.Route("PEV_FLUX", groups->FluxUrl(0));
-    std::vector<std::vector<uint8_t>> heard, to_replay;
-    bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
-      pev::gradient_t g;
-      if (Decode(m, &g) && g.header.seq != kForgedSeq) {
-        newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
-        SealedView v;
-        const auto* p = static_cast<const uint8_t*>(m.data);
-        if (replay && SplitSealed(m.data, m.size, &v)) heard.emplace_back(p, p + m.size);
-      }
-    });
-    std::mt19937 rng(5);
-    int last_burst = -1;
-    while (!done) {
-      bus.Handle(5);
-      // One burst per fleet iteration: foreign traffic, not a flood that overruns the kernel's
-      // socket buffers (that would be real loss, which property 2 covers).
-      const int k = newest_iteration;
-      if (k <= last_burst) continue;
-      last_burst = k;
-      Publish(bus, "PEV_GRADIENT", Forged(99, 64, 3, k));      // another fleet
-      Publish(bus, "PEV_GRADIENT", Forged(1, 65, 3, k));       // another horizon
-      Publish(bus, "PEV_GRADIENT", Forged(1, 64, 999, k));     // unknown sender
-      // Stale iteration: the fleet runs in lock step, so when anyone is at 10 nobody is at 2.
-      if (k >= 10) Publish(bus, "PEV_GRADIENT", Forged(1, 64, 3, 1));
-      pev::gradient_t nan = Forged(1, 64, 7, k + 1);
-      nan.z[10] = std::nan("");
-      Publish(bus, "PEV_GRADIENT", nan);                        // non-finite payload
-      std::vector<uint8_t> junk(200 + rng() % 3000);
-      for (auto& b : junk) b = static_cast<uint8_t>(rng());
-      bus.Publish("PEV_GRADIENT", junk.data(), junk.size());   // undecodable bytes
-      bus.Publish("PEV_FLUX", junk.data(), junk.size() / 2);
-      if (!replay) continue;
-      // Only authentication stops these: without it, the screen would take them.
-      Publish(bus, "PEV_GRADIENT", Forged(1, 64, 40, k + 1));  // the grid's next decision, early
-      for (const auto& m : to_replay) bus.Publish("PEV_GRADIENT", m.data(), m.size());
-      to_replay.swap(heard);
-      heard.clear();
-      if (k % 20 == 5) PublishMessage(bus, "PEV_PLAN", ForgedPlan());  // on the home group
-    }
+    opened = RunIntruder({"udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0", 40, replay}, done, &stats);
   });
   const ShellRun dirty = RunHorizon(out, port, sets);
   done = true;
   intruder.join();
+  EXPECT_TRUE(opened);
+  EXPECT_GT(stats.bursts, 0) << "the intruder heard no iteration: it tested nothing";
   return dirty;
 }
 
@@ -156,10 +69,11 @@ TEST(FleetProperty5, IntruderWithoutTheKeyForgingAndReplayingMovesNothing) {
   EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
   EXPECT_EQ(s["f_final"].get<double>(), clean["f_final"].get<double>());
   EXPECT_EQ(s["iterations"], clean["iterations"]);
-  // The stations applied the grid's plan, not the forged 11 kW everywhere.
+  // The stations applied the grid's plan, not the forged kIntruderPlanKw everywhere.
   for (int i = 0; i < 40; ++i) {
     const nlohmann::json st = ReadJson(dir / "dirty" / ("station_" + std::to_string(i) + ".json"));
     EXPECT_EQ(st["planned_kw"], ReadJson(dir / "dirty" / "plan.json")["x_kw"][i][0]) << i;
+    EXPECT_NE(st["planned_kw"].get<double>(), kIntruderPlanKw) << i;
   }
 }
 
