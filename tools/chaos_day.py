@@ -2,8 +2,9 @@
 """A chaos day (README "Chaos day"): draws a seeded schedule of faults over a day of horizons,
 writes it to OUT/chaos_schedule.json, and runs the day through tools/run_day.sh applying it:
 
-  - SIGKILL, or SIGSTOP then SIGCONT, of a random station or of the grid, at a random time
-    inside a horizon (the pids come from the horizon's OUT/horizons/K/pids, run_horizon.sh);
+  - SIGKILL, or SIGSTOP then SIGCONT, of a random station or of the grid, at a random point
+    of a horizon: once its LCM recording has grown to a drawn size (the pids come from the
+    horizon's OUT/horizons/K/pids, written by run_horizon.sh);
   - SIGKILL of the driver itself (run_day.sh's whole process group) mid-horizon, then run_day.sh
     again with the same arguments (it resumes at the unfinished horizon);
   - 10 % seeded loss on some horizons (through run_day.sh's --horizon-hook, tools/chaos_hook.py,
@@ -44,7 +45,9 @@ def draw_schedule(seed, k0, k1, stations, faults):
         elif kind in ("kill_grid", "stop_grid"):
             f["target"] = "grid"
         if kind != "loss":
-            f["after_s"] = round(rng.uniform(0.2, 1.2), 3)
+            # When: once the horizon's recording has grown to this many kB (a clean horizon of
+            # this size logs about 800 kB), i.e. at a random point of the negotiation.
+            f["at_log_kb"] = rng.randrange(10, 600)
         if kind.startswith("stop"):
             f["for_s"] = round(rng.uniform(1.0, 6.0), 3)
         if kind == "loss":
@@ -67,6 +70,13 @@ def alive_as(pid, binary, horizon):
     if state == "Z" or not argv or not argv[0].endswith(binary.encode()):
         return False
     return any(a == b"--horizon" and b == str(horizon).encode() for a, b in zip(argv, argv[1:]))
+
+
+def size_kb(path):
+    try:
+        return os.path.getsize(path) / 1000
+    except OSError:
+        return 0
 
 
 def read_pids(path):
@@ -141,15 +151,18 @@ def main():
             entry["note"] = f"run_day.sh ended (exit {day.returncode}) before horizon {k}"
             log.append(entry)
             break
-        time.sleep(f["after_s"])
+        target = f.get("target", "grid")
+        pid = read_pids(pids_file)[target]
+        binary = "pev-grid" if target == "grid" else "pev-station"
+        lcmlog = os.path.join(a.out, "horizons", str(k), f"horizon_{k}.lcmlog")
+        while alive_as(pid, binary, k) and size_kb(lcmlog) < f["at_log_kb"]:
+            time.sleep(0.002)
         if f["kind"] == "kill_driver":
             os.killpg(day.pid, signal.SIGKILL)
             day.wait()
             entry.update(applied=True, driver_exit=day.returncode)
             day = start_day()  # the same arguments: it resumes at horizon k
         else:
-            pid = read_pids(pids_file)[f["target"]]
-            binary = "pev-grid" if f["target"] == "grid" else "pev-station"
             entry["pid"] = pid
             if alive_as(pid, binary, k):
                 if f["kind"].startswith("kill"):

@@ -129,8 +129,8 @@ TEST(ChaosDay, TheScheduleComesFromTheSeedAndHasEveryKindOfFault) {
 }
 
 // Σ_i x_i + s = P in every plan a horizon committed, recomputed from plan.json's rows; and
-// every station that applied slot k applied what the grid did: the plan when it committed one,
-// the plan in force when it did not.
+// every station that applied slot k applied what the grid decided: the plan when it committed
+// one, the plan in force when it did not.
 TEST(ChaosDay, EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied) {
   int committed = 0, fallback_horizons = 0;
   for (int k = kFrom; k <= kTo; ++k) {
@@ -146,7 +146,9 @@ TEST(ChaosDay, EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied) {
     }
     for (int i = 0; i < kStations; ++i) {
       const nlohmann::json& c = Station(ChaosDay(), i)["committed"][std::to_string(k)];
-      if (c.is_null()) continue;  // this station never applied slot k (it was killed)
+      // Never applied: the station was killed. Without plan.json the grid died, before or after
+      // it published the commit, so either source is right.
+      if (c.is_null() || !has_plan) continue;
       EXPECT_EQ(c["source"].get<std::string>(), was_committed ? "plan" : "fallback") << "station " << i << " slot " << k;
       if (was_committed) EXPECT_LE(c["power_kw"].get<double>(), plan["x_kw"][i][0].get<double>() + 1e-12);
     }
