@@ -137,7 +137,21 @@ def main():
     def start_day():
         return subprocess.Popen(day_cmd, stdout=day_log, stderr=subprocess.STDOUT, start_new_session=True)
 
-    day = start_day()
+    procs = {"day": start_day()}
+    # run_day.sh is in a session of its own (so that killing it spares us): take it and the
+    # intruder down with us if we are stopped.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
+    try:
+        return drive(a, schedule, procs, start_day, intruder)
+    finally:
+        if procs["day"].poll() is None:
+            os.killpg(procs["day"].pid, signal.SIGKILL)
+        if intruder.poll() is None:
+            intruder.kill()
+
+
+def drive(a, schedule, procs, start_day, intruder):
+    day = procs["day"]
     log = []
     for f in schedule["faults"]:
         if f["kind"] == "loss":
@@ -161,7 +175,7 @@ def main():
             os.killpg(day.pid, signal.SIGKILL)
             day.wait()
             entry.update(applied=True, driver_exit=day.returncode)
-            day = start_day()  # the same arguments: it resumes at horizon k
+            day = procs["day"] = start_day()  # the same arguments: it resumes at horizon k
         else:
             entry["pid"] = pid
             if alive_as(pid, binary, k):

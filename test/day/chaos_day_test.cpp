@@ -131,7 +131,7 @@ TEST(ChaosDay, TheScheduleComesFromTheSeedAndHasEveryKindOfFault) {
 // Σ_i x_i + s = P in every plan a horizon committed, recomputed from plan.json's rows; and
 // every station that applied slot k applied what the grid decided: the plan when it committed
 // one, the plan in force when it did not.
-TEST(ChaosDay, EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied) {
+void EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied() {
   int committed = 0, fallback_horizons = 0;
   for (int k = kFrom; k <= kTo; ++k) {
     const fs::path plan_file = ChaosDay() / "horizons" / std::to_string(k) / "plan.json";
@@ -160,7 +160,7 @@ TEST(ChaosDay, EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied) {
 // Nothing applied twice: each slot of the day appears once in day.csv and once in each station
 // file, and each session's delivered energy in the final state (sessions.csv, from pev-day's
 // loader) is η·Δ·Σ of day.csv's powers over the slots it was plugged in, also per state entry.
-TEST(ChaosDay, NothingIsAppliedTwice) {
+void NothingIsAppliedTwice() {
   const std::vector<Ev> evs = ReadScenario(Scenario());
   const auto day = ReadCsv(ChaosDay() / "day.csv");
   ASSERT_EQ(day.at("slot").size(), static_cast<size_t>(kTo - kFrom + 1));
@@ -212,7 +212,7 @@ TEST(ChaosDay, NothingIsAppliedTwice) {
 
 // Every state file stays valid: the day's pev-day read them all (the day exited 0), pev-sim's
 // loader reads the final state, pev-day-progress finds the day finished, nothing half-written.
-TEST(ChaosDay, EveryStateFileStaysValid) {
+void EveryStateFileStaysValid() {
   ASSERT_TRUE(fs::exists(ChaosDay() / "summary.json"));
   const ShellRun again = Shell(BinDir() + "/pev-day --config " + SourceDir() + "/config/fleet.yaml" + Range() +
                                " --state " + (ChaosDay() / "state").string() + " --out " +
@@ -234,7 +234,7 @@ TEST(ChaosDay, EveryStateFileStaysValid) {
 
 // The intruder sent forgeries and replays all day; every process dropped them before the screen
 // (bad_mac, replayed, unknown_run), none reached a plan or a charger.
-TEST(ChaosDay, TheForgeriesMoveNothing) {
+void TheForgeriesMoveNothing() {
   const nlohmann::json intruder = ReadJson(ChaosDay() / "intruder.json");
   EXPECT_GT(intruder["forged"].get<int>(), 0);
   EXPECT_GT(intruder["plans_forged"].get<int>(), 0);
@@ -268,7 +268,7 @@ TEST(ChaosDay, TheForgeriesMoveNothing) {
 }
 
 // Before the first fault the chaos day is the clean day bit for bit, intruder and all.
-TEST(ChaosDay, UntilTheFirstFaultTheDayIsTheCleanDay) {
+void UntilTheFirstFaultTheDayIsTheCleanDay() {
   const int first = *HitHorizons().begin();
   ASSERT_GT(first, kFrom);
   for (int k = kFrom; k < first; ++k) {
@@ -289,7 +289,7 @@ TEST(ChaosDay, UntilTheFirstFaultTheDayIsTheCleanDay) {
 
 // A horizon no fault hit, after one did: the fleet ran the trajectory pev-sim runs on the state
 // that horizon started from (OUT/snapshots/K, taken by the hook before it ran).
-TEST(ChaosDay, AFaultFreeHorizonAfterAFaultEqualsTheSimulatorOnItsState) {
+void AFaultFreeHorizonAfterAFaultEqualsTheSimulatorOnItsState() {
   const std::set<int> hit = HitHorizons();
   int checked = 0;
   for (int k = *hit.begin() + 1; k <= kTo; ++k) {
@@ -306,6 +306,38 @@ TEST(ChaosDay, AFaultFreeHorizonAfterAFaultEqualsTheSimulatorOnItsState) {
   }
   EXPECT_GE(checked, 5);
   std::cout << "[chaos] " << checked << " fault-free horizons after a fault equal pev-sim\n";
+}
+
+
+// One chaos day and one clean day for all the checks: ctest runs each TEST in a process of its
+// own, and a day is minutes.
+TEST(ChaosDay, ASeededChaosDayKeepsEveryInvariant) {
+  ASSERT_TRUE(fs::exists(ChaosDay() / "summary.json"));
+  ASSERT_TRUE(fs::exists(CleanDay() / "summary.json"));
+  {
+    SCOPED_TRACE("EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied");
+    EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied();
+  }
+  {
+    SCOPED_TRACE("NothingIsAppliedTwice");
+    NothingIsAppliedTwice();
+  }
+  {
+    SCOPED_TRACE("EveryStateFileStaysValid");
+    EveryStateFileStaysValid();
+  }
+  {
+    SCOPED_TRACE("TheForgeriesMoveNothing");
+    TheForgeriesMoveNothing();
+  }
+  {
+    SCOPED_TRACE("UntilTheFirstFaultTheDayIsTheCleanDay");
+    UntilTheFirstFaultTheDayIsTheCleanDay();
+  }
+  {
+    SCOPED_TRACE("AFaultFreeHorizonAfterAFaultEqualsTheSimulatorOnItsState");
+    AFaultFreeHorizonAfterAFaultEqualsTheSimulatorOnItsState();
+  }
 }
 
 }  // namespace
