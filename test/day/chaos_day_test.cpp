@@ -80,7 +80,8 @@ nlohmann::json Schedule() { return ReadJson(ChaosDay() / "chaos_schedule.json");
 // lands in whichever horizon runs after the delay).
 std::set<int> HitHorizons() {
   std::set<int> hit;
-  for (const auto& f : Schedule()["faults"]) {
+  const nlohmann::json schedule = Schedule();  // not a temporary: the loop holds a reference into it
+  for (const auto& f : schedule["faults"]) {
     const int k = f["horizon"].get<int>();
     hit.insert(k);
     if (f["kind"] == "kill_driver") hit.insert(k + 1);
@@ -150,7 +151,9 @@ void EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied() {
       // it published the commit, so either source is right.
       if (c.is_null() || !has_plan) continue;
       EXPECT_EQ(c["source"].get<std::string>(), was_committed ? "plan" : "fallback") << "station " << i << " slot " << k;
-      if (was_committed) EXPECT_LE(c["power_kw"].get<double>(), plan["x_kw"][i][0].get<double>() + 1e-12);
+      if (was_committed) {
+        EXPECT_LE(c["power_kw"].get<double>(), plan["x_kw"][i][0].get<double>() + 1e-12);
+      }
     }
   }
   EXPECT_GT(committed, kTo - kFrom + 1 - 8) << "most horizons commit";
@@ -171,8 +174,11 @@ void NothingIsAppliedTwice() {
     for (int i = 0; i < kStations; ++i) {
       const int j = PluggedAt(evs, i, k);
       const double p = std::stod(day.at("station_" + std::to_string(i) + "_kw")[r]);
-      if (j < 0) EXPECT_EQ(p, 0.0) << "station " << i << " slot " << k;
-      else from_csv[j] += kEtaSlotH * p;
+      if (j < 0) {
+        EXPECT_EQ(p, 0.0) << "station " << i << " slot " << k;
+      } else {
+        from_csv[j] += kEtaSlotH * p;
+      }
     }
   }
   for (int i = 0; i < kStations; ++i) {
