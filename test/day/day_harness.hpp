@@ -55,7 +55,7 @@ inline SimComparison CompareHorizonWithSim(const fs::path& state, const fs::path
                            " --no-plots --state " + state.string() + " --set fleet.horizon=" + std::to_string(horizon) + sets);
   EXPECT_EQ(r.code, 0) << r.output;
   if (r.code != 0) return c;
-  const auto gradients = GradientsInLog(log);
+  const auto gradients = GradientsInLog(log, horizon);
   const std::map<int, double> fleet_cost = FleetCostByIteration(gradients, stations + 1);
   const SimTrajectory traj = ReadSim(scratch);
   c.iterations_fleet = static_cast<int>(fleet_cost.size());

@@ -19,6 +19,7 @@
 #include "time_scale.hpp"
 
 #include "transport/active_slots.hpp"
+#include "transport/auth_envelope.hpp"
 #include "transport/codec.hpp"
 #include "transport/event_log.hpp"
 
@@ -97,7 +98,9 @@ inline double PlanBalanceError(const nlohmann::json& plan) {
 // sender's agent_problem_t. The problems are read first, from the whole log: a recorder joined
 // to several groups writes events in the order it serves its sockets, so a gradient that
 // arrived after its sender's problem can stand before it in the log.
-inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::path& log) {
+// With `sealed_horizon` >= 0, only sealed messages of that horizon count: a log recorded beside an
+// intruder also holds its forgeries (no trailer) and its replays of earlier horizons.
+inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::path& log, int64_t sealed_horizon = -1) {
   std::map<std::pair<int, int>, pev::gradient_t> out;
   std::map<int, pev::agent_problem_t> problems;
   std::vector<LogRecord> gradients;
@@ -115,6 +118,10 @@ inline std::map<std::pair<int, int>, pev::gradient_t> GradientsInLog(const fs::p
   for (const LogRecord& r : gradients) {
     pev::gradient_t g;
     if (!Decode(r.data.data(), r.data.size(), &g)) continue;
+    SealedView sealed;
+    if (sealed_horizon >= 0 &&
+        (!SplitSealed(r.data.data(), r.data.size(), &sealed) || g.header.horizon_id != sealed_horizon))
+      continue;
     const auto p = problems.find(g.header.sender_id);
     EXPECT_NE(p, problems.end()) << "gradient of sender " << g.header.sender_id << " and no problem of it";
     if (p == problems.end()) continue;
