@@ -81,6 +81,7 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
   RunTracker run;
   int newest_iteration = -1, last_burst = -1;
   std::vector<std::vector<uint8_t>> heard, to_replay;
+  std::set<std::pair<int32_t, int64_t>> run_copies;  // (sender, seq) of this run's sealed messages recorded
   std::deque<std::pair<RunNonce, std::vector<uint8_t>>> archive;  // sealed, of any run
   bus.Subscribe("PEV_GRADIENT", [&](const ReceivedMessage& m) {
     pev::gradient_t g;
@@ -98,11 +99,14 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
       newest_iteration = last_burst = -1;
       heard.clear();
       to_replay.clear();
+      run_copies.clear();
       ++stats->runs_heard;
     }
     if (sealed ? v.fields.nonce != run.current : g.header.horizon_id != run.horizon) return;
     newest_iteration = std::max<int>(newest_iteration, g.header.iteration);
-    if (o.replay && sealed) {
+    // Record each genuine message once: not our replays heard back, which would make every
+    // burst resend all the ones before it.
+    if (o.replay && sealed && run_copies.insert({v.fields.sender, v.fields.seq}).second) {
       const auto* p = static_cast<const uint8_t*>(m.data);
       heard.emplace_back(p, p + m.size);
       archive.emplace_back(v.fields.nonce, heard.back());
