@@ -146,7 +146,7 @@ void EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied() {
       ++fallback_horizons;
     }
     for (int i = 0; i < kStations; ++i) {
-      const nlohmann::json& c = Station(ChaosDay(), i)["committed"][std::to_string(k)];
+      const nlohmann::json c = Station(ChaosDay(), i)["committed"][std::to_string(k)];  // a copy: Station() is a temporary
       // Never applied: the station was killed. Without plan.json the grid died, before or after
       // it published the commit, so either source is right.
       if (c.is_null() || !has_plan) continue;
@@ -160,8 +160,8 @@ void EveryCommittedPlanBalancesAndIsTheOneTheStationsApplied() {
   std::cout << "[chaos] " << committed << " horizons committed, " << fallback_horizons << " fell back\n";
 }
 
-// Nothing applied twice: each slot of the day appears once in day.csv and once in each station
-// file, and each session's delivered energy in the final state (sessions.csv, from pev-day's
+// Nothing applied twice: each slot of the day appears once in day.csv and at most once in each
+// station file (missing only where the station was killed), and each session's delivered energy in the final state (sessions.csv, from pev-day's
 // loader) is η·Δ·Σ of day.csv's powers over the slots it was plugged in, also per state entry.
 void NothingIsAppliedTwice() {
   const std::vector<Ev> evs = ReadScenario(Scenario());
@@ -195,6 +195,19 @@ void NothingIsAppliedTwice() {
       EXPECT_NEAR(c["energy_kwh"].get<double>(), kEtaSlotH * c["power_kw"].get<double>(), 1e-12);
       if (j >= 0) from_state[j] += c["energy_kwh"].get<double>();
     }
+  }
+  // Nor lost: a station has every slot of the day but those of a horizon in which it was killed.
+  std::set<std::pair<int, int>> may_miss;
+  const nlohmann::json schedule = Schedule();
+  for (const auto& f : schedule["faults"])
+    if (f["kind"] == "kill_station")
+      may_miss.insert({std::stoi(f["target"].get<std::string>().substr(8)), f["horizon"].get<int>()});
+  for (int i = 0; i < kStations; ++i) {
+    const nlohmann::json st = Station(ChaosDay(), i);
+    for (int k = kFrom; k <= kTo; ++k)
+      if (!may_miss.count({i, k})) {
+        EXPECT_TRUE(st["committed"].contains(std::to_string(k))) << "station " << i << " slot " << k;
+      }
   }
   std::ifstream sessions(ChaosDay() / "sessions.csv");
   ASSERT_TRUE(sessions.good());
@@ -268,9 +281,11 @@ void TheForgeriesMoveNothing() {
     for (const auto& row : plan["x_kw"])
       for (const auto& x : row) EXPECT_NE(x.get<double>(), kIntruderPlanKw) << "horizon " << k;
   }
-  for (int i = 0; i < kStations; ++i)
-    for (const auto& [key, c] : Station(ChaosDay(), i)["committed"].items())
+  for (int i = 0; i < kStations; ++i) {
+    const nlohmann::json st = Station(ChaosDay(), i);  // not a temporary: the loop holds a reference into it
+    for (const auto& [key, c] : st["committed"].items())
       EXPECT_NE(c["power_kw"].get<double>(), kIntruderPlanKw) << "station " << i << " slot " << key;
+  }
 }
 
 // Before the first fault the chaos day is the clean day bit for bit, intruder and all.
