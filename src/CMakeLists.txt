@@ -64,7 +64,7 @@ target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_transport pevs
 # sequence gaps (README "pev-logger").
 file(GLOB PEV_LOGGER_SOURCES CONFIGURE_DEPENDS logger/*.cpp)
 add_library(pevsched_logger STATIC ${PEV_LOGGER_SOURCES})
-target_link_libraries(pevsched_logger PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(pevsched_logger PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11)
 
 # A day of receding-horizon charging: the fleet's day from its state files, the whole-day
 # problem (offline optimum), the baselines and the KPIs (README "A day of charging").

@@ -49,7 +49,7 @@ endif()
 
 file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
 if(PEV_TRANSPORT_TESTS)
-  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-record)
+  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-logger)
 endif()
 
 # PEV model: data loading, tariffs, P(t), sessions, fleet config, horizon builder, pev-sim and
@@ -65,7 +65,7 @@ endif()
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
 if(PEV_FLEET_TESTS)
   pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_fleet pevsched_transport nlohmann_json::nlohmann_json
-           DEPENDS pev-station pev-grid pev-benchmark pev-record pev-sim)
+           DEPENDS pev-station pev-grid pev-benchmark pev-logger pev-sim)
 endif()
 
 # The same properties in one process: the grid's, the benchmark's and the stations' sessions on
@@ -89,7 +89,7 @@ file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
 list(FILTER PEV_GAP_TESTS EXCLUDE REGEX "hostile_log_test")
 if(PEV_GAP_TESTS)
   pev_test(gap_tests SERIAL SOURCES ${PEV_GAP_TESTS} LIBS pevsched_gap nlohmann_json::nlohmann_json
-           DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
+           DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-logger pev-sim)
 endif()
 
 # pev-gap on hostile logs written in the test (no fleet, no udpm): not serial.
@@ -101,7 +101,7 @@ pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_transp
 file(GLOB PEV_LOGGER_TESTS CONFIGURE_DEPENDS logger/*_test.cpp)
 if(PEV_LOGGER_TESTS)
   pev_test(logger_tests SERIAL SOURCES ${PEV_LOGGER_TESTS} LIBS pevsched_logger nlohmann_json::nlohmann_json
-           DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-record)
+           DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-gap)
 endif()
 
 # The day library (offline optimum, baselines, KPIs) in process on real data.
@@ -115,7 +115,7 @@ endif()
 # Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
   pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
-           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario)
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-scenario)
 endif()
 
 # Every msgs/*.lcm field name is usable in every language lcm-gen targets.

@@ -21,10 +21,6 @@ if(TARGET auth_bench)
   target_link_libraries(auth_bench PRIVATE pevsched_transport)
 endif()
 
-# pev-record: minimal LCM recorder (standard event logs), see README "LCM transport".
-add_executable(pev-record pev-record/main.cpp)
-target_link_libraries(pev-record PRIVATE pevsched_fleet pevsched_transport CLI11::CLI11 Threads::Threads)
-
 # pev-keygen: writes the fleet secret for authenticated messages (README "Security").
 add_executable(pev-keygen pev-keygen/main.cpp)
 target_link_libraries(pev-keygen PRIVATE pevsched_transport CLI11::CLI11)
@@ -50,10 +46,10 @@ target_compile_definitions(pev-gap PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
 add_executable(spy_make_log bench/make_log.cpp)
 target_link_libraries(spy_make_log PRIVATE pevsched_transport)
 
-# pev-logger: the full recorder (filters, rotation, run summary with sequence gaps), README
-# "pev-logger"; publish_flood feeds it in tools/bench/logger_bench.sh.
+# pev-logger: the one recorder, with lcm-logger's flags (filters, splits, lean logs, run summary
+# with sequence gaps), README "pev-logger"; publish_flood feeds it in tools/bench/logger_bench.sh.
 add_executable(pev-logger pev-logger/main.cpp)
-target_link_libraries(pev-logger PRIVATE pevsched_logger pevsched_fleet CLI11::CLI11 Threads::Threads)
+target_link_libraries(pev-logger PRIVATE pevsched_logger pevsched_fleet Threads::Threads)
 add_executable(publish_flood bench/publish_flood.cpp)
 target_link_libraries(publish_flood PRIVATE pevsched_transport CLI11::CLI11)
 

@@ -6,8 +6,11 @@
 #
 #   tools/run_day.sh [--config FILE] [--from K0] [--to K1] [--out DIR] [--port P]
 #                    [--timeout-s S] [--round-timeout-ms MS] [--keep-logs all|first|none]
-#                    [--no-baselines] [--no-plots] [--set key=value]...
+#                    [--no-baselines] [--no-plots] [--log lean|full] [--set key=value]...
 #
+# --log: each horizon's LCM log, lean (default) or full (tools/run_horizon.sh --log).
+# Progress: one line per finished horizon (k, committed, iterations, gap, wall time), on stdout
+# when it is not a terminal; on a terminal, one line on stderr rewritten in place.
 # State lives in OUT/state (the stations' files and day.json, each written by temp file,
 # fsync, rename). Killed at any point and started again with the same arguments, the day
 # resumes at the first horizon day.json has not recorded as finished, and ends exactly as an
@@ -19,7 +22,7 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; k0=""; k1=""; out="out/day"; port=7667; timeout_s=600
-round_ms=""; keep_logs="first"; report_flags=(); set_args=()
+round_ms=""; keep_logs="first"; report_flags=(); set_args=(); log_mode=lean
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="$2"; shift 2 ;;
@@ -30,12 +33,14 @@ while [ $# -gt 0 ]; do
     --timeout-s) timeout_s="$2"; shift 2 ;;
     --round-timeout-ms) round_ms="$2"; shift 2 ;;
     --keep-logs) keep_logs="$2"; shift 2 ;;
+    --log) log_mode="$2"; shift 2 ;;
     --no-baselines|--no-plots) report_flags+=("$1"); shift ;;
     --set) set_args+=(--set "$2"); shift 2 ;;
     *) echo "run_day: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 case "$keep_logs" in all|first|none) ;; *) echo "run_day: --keep-logs must be all, first or none" >&2; exit 2 ;; esac
+case "$log_mode" in lean|full) ;; *) echo "run_day: --log: expected lean or full, got '$log_mode'" >&2; exit 2 ;; esac
 [ -x "$bin/pev-day" ] && [ -x "$bin/pev-day-progress" ] || { echo "run_day: $bin/pev-day or pev-day-progress not built" >&2; exit 2; }
 # No value from a file or an argument is ever evaluated as shell: --from/--to are checked as
 # plain digits before any arithmetic, and day.json is read and written only by pev-day-progress
@@ -56,17 +61,34 @@ progress="$state/day.json"
 todo=$("$bin/pev-day-progress" start --progress "$progress" --config "$config" --from "$k0" --to "$k1" "${set_args[@]}") || exit 2
 
 extra=(); [ -n "$round_ms" ] && extra+=(--round-timeout-ms "$round_ms")
-tty=0; [ -t 2 ] && tty=1
+tty=0; [ -t 1 ] && [ -t 2 ] && tty=1
 for k in $todo; do
   hdir="$out/horizons/$k"; rm -rf "$hdir"
   "$here/tools/run_horizon.sh" --config "$config" --horizon "$k" --out "$hdir" --state "$state" --port "$port" \
-    --timeout-s "$timeout_s" --no-plots "${extra[@]}" "${set_args[@]}" > "$hdir.txt" 2>&1
+    --timeout-s "$timeout_s" --no-plots --log "$log_mode" "${extra[@]}" "${set_args[@]}" > "$hdir.txt" 2>&1
   code=$?
   mv "$hdir.txt" "$hdir/run_horizon.txt" 2>/dev/null
   if [ "$keep_logs" = none ] || { [ "$keep_logs" = first ] && [ "$k" != "$k0" ]; }; then rm -f "$hdir"/*.lcmlog; fi
   "$bin/pev-day-progress" record --progress "$progress" --horizon "$k" --exit "$code" --summary "$hdir/summary.json" || exit 1
+  # The horizon's figures, read from its summary.json (a JSON reader, never the shell).
+  line=$(python3 - "$hdir/summary.json" "$k" "$code" <<'PY'
+import json, sys
+path, k, code = sys.argv[1], sys.argv[2], sys.argv[3]
+try:
+    with open(path) as f: s = json.load(f)
+except (OSError, ValueError):
+    s = {}
+gap = s.get("relative_gap")
+wall = s.get("wall_s")
+print(f"horizon {k}: committed {'yes' if s.get('committed') else 'no'}, {s.get('iterations')} iterations, "
+      f"gap {'-' if gap is None else format(gap, '.2e')}, "
+      f"{'-' if wall is None else format(wall, '.1f')} s, run_horizon exit {code}")
+PY
+)
   if [ "$tty" = 1 ]; then
-    printf '\rrun_day: horizon %s of %s..%s, run_horizon exit %s   ' "$k" "$k0" "$k1" "$code" >&2
+    printf '\rrun_day: %s (%s..%s)   ' "$line" "$k0" "$k1" >&2
+  else
+    printf 'run_day: %s\n' "$line"
   fi
 done
 [ "$tty" = 1 ] && printf '\n' >&2

@@ -7,7 +7,10 @@
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
 #                        [--kill-station I|grid --kill-after-s T]
 #                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
-#                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...]
+#                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...] [--log lean|full]
+# --log: the horizon's LCM log (recorded by pev-logger) is lean by default: every 20th iteration
+# of the per-iteration traffic and the last 3 in full, everything else whole, which is all
+# pev-gap needs (README "pev-logger"); full keeps every message.
 # --netns-*: run the recorder, benchmark and grid in network namespace NS and station i in
 # NS(i mod m), with `ip netns exec` (tools/netns_fleet.sh builds the namespaces).
 set -uo pipefail
@@ -15,7 +18,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
 timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; sets=(); plots=1
-ttl=0; netns_grid=""; netns_stations=()
+ttl=0; netns_grid=""; netns_stations=(); log_mode=lean
 pause_station=""; pause_after=""; pause_for=
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -38,9 +41,12 @@ while [ $# -gt 0 ]; do
     --ttl) ttl="$2"; shift 2 ;;
     --netns-grid) netns_grid="$2"; shift 2 ;;
     --netns-stations) IFS=, read -r -a netns_stations <<< "$2"; shift 2 ;;
+    --log) log_mode="$2"; shift 2 ;;
     *) echo "run_horizon: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
+case "$log_mode" in lean) lean=(--lean 20 --lean-tail 3) ;; full) lean=() ;;
+  *) echo "run_horizon: --log: expected lean or full, got '$log_mode'" >&2; exit 2 ;; esac
 [ -x "$bin/pev-grid" ] || { echo "run_horizon: $bin/pev-grid not built" >&2; exit 2; }
 mkdir -p "$out"
 state="${state:-$out/state}"
@@ -68,7 +74,8 @@ extra=()
 
 start_ns=$(date +%s%N)
 log="$out/horizon_${horizon}.lcmlog"
-"${on_grid[@]}" "$bin/pev-record" --url "$url" --fleet-agents $((stations + 1)) --out "$log" > "$out/record.txt" 2> "$out/record.err" &
+# -f: this launcher owns OUT, and a rerun of a horizon replaces its log.
+"${on_grid[@]}" "$bin/pev-logger" -f -l "$url" --fleet-agents $((stations + 1)) "${lean[@]}" "$log" > "$out/record.txt" 2> "$out/record.err" &
 rec=$!
 for _ in $(seq 100); do grep -q recording "$out/record.err" 2>/dev/null && break; sleep 0.05; done
 

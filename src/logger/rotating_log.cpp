@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <utility>
 
-#include "logger/path_pattern.hpp"
 
 namespace pevsched::logger {
 namespace {
@@ -12,23 +11,22 @@ namespace {
 constexpr int64_t kEventHeaderBytes = 4 + 8 + 8 + 4 + 4;
 }  // namespace
 
-RotatingLog::RotatingLog(std::string pattern, int64_t rotate_bytes)
-    : pattern_(std::move(pattern)), rotate_bytes_(rotate_bytes) {}
+RotatingLog::RotatingLog(LogNamer namer, int64_t split_bytes)
+    : namer_(std::move(namer)), split_bytes_(split_bytes) {}
 
 bool RotatingLog::Open() { return OpenNext(); }
 
 bool RotatingLog::OpenNext() {
-  const int n = static_cast<int>(files_.size());
-  const std::string path = ExpandPathPattern(pattern_, std::time(nullptr), n);
-  if (path.empty()) {
-    error_ = "--out pattern '" + pattern_ + "' expands to nothing";
-    return false;
-  }
-  // A pattern with a time field may name a new directory (logs/%Y%m%d/...).
+  const std::optional<std::string> named = namer_.Next(std::time(nullptr), &error_);
+  naming_failed_ = !named;
+  if (!named) return false;
+  const std::string& path = *named;
+  // As lcm-logger: FILE may name a new directory (with -s, logs/%Y%m%d/...).
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  writer_ = std::make_unique<LogWriter>(path);
+  writer_ = std::make_unique<LogWriter>(
+      path, namer_.append() ? LogWriter::Mode::kAppend : LogWriter::Mode::kTruncate);
   if (!writer_->good()) {
     error_ = writer_->error();
     writer_.reset();
@@ -42,7 +40,7 @@ bool RotatingLog::OpenNext() {
 bool RotatingLog::Write(const std::string& channel, int64_t utime, const void* data,
                         size_t size) {
   // Rotate lazily, on the first event past the limit, so a run never ends with an empty file.
-  if (writer_ && rotate_bytes_ > 0 && bytes_ >= rotate_bytes_) {
+  if (writer_ && split_bytes_ > 0 && bytes_ >= split_bytes_) {
     if (!writer_->Close()) {
       error_ = writer_->error();
       return false;
@@ -56,6 +54,11 @@ bool RotatingLog::Write(const std::string& channel, int64_t utime, const void* d
   }
   bytes_ += kEventHeaderBytes + static_cast<int64_t>(channel.size() + size);
   return true;
+}
+
+std::string RotatingLog::directory() const {
+  const std::filesystem::path p = files_.empty() ? std::filesystem::path() : std::filesystem::path(files_.back());
+  return p.has_parent_path() ? p.parent_path().string() : ".";
 }
 
 bool RotatingLog::Flush() {

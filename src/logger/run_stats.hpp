@@ -9,15 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pev/header_t.hpp"
+#include "logger/message_header.hpp"
 #include "transport/message_checks.hpp"
 
 namespace pevsched::logger {
-
-// The header of one of our pev types (found by the 8-byte fingerprint), read at its fixed
-// offset: every type's first field is header_t, encoded right after the fingerprint. Reading
-// 40 bytes instead of decoding the whole message keeps the writer thread cheap at full rate.
-std::optional<pev::header_t> PeekHeader(const void* data, size_t size);
 
 struct ChannelStats {
   int64_t messages = 0;

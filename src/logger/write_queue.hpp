@@ -1,7 +1,8 @@
 #pragma once
 // The bounded hand-off between pev-logger's receive thread and its writer thread. The receive
 // thread must never block (a blocked LCM handle loop lets the kernel buffer overflow, losing
-// messages silently), so a full queue drops the message and counts it instead.
+// messages silently), so a full queue drops the message and counts it instead. The bound is in
+// bytes of unwritten messages, as lcm-logger's -m/--max-unwritten-mb.
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -21,16 +22,22 @@ struct Item {
 
 class WriteQueue {
  public:
-  explicit WriteQueue(size_t capacity) : capacity_(capacity) {}
+  explicit WriteQueue(int64_t max_bytes) : max_bytes_(max_bytes) {}
+
+  static int64_t Bytes(const Item& item) {
+    return static_cast<int64_t>(sizeof(Item) + item.channel.size() + item.data.size());
+  }
 
   // False (and counted) if the queue is full.
   bool Push(Item item) {
+    const int64_t bytes = Bytes(item);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (items_.size() >= capacity_) {
+      if (bytes_ + bytes > max_bytes_) {
         ++drops_;
         return false;
       }
+      bytes_ += bytes;
       items_.push_back(std::move(item));
       max_depth_ = std::max(max_depth_, items_.size());
     }
@@ -53,6 +60,7 @@ class WriteQueue {
     cv_.wait_for(lock, wait, [&] { return !items_.empty() || done_; });
     batch->clear();
     batch->swap(items_);
+    for (const Item& item : *batch) bytes_ -= Bytes(item);
     *finished = done_ && batch->empty();
   }
 
@@ -66,7 +74,8 @@ class WriteQueue {
   }
 
  private:
-  const size_t capacity_;
+  const int64_t max_bytes_;
+  int64_t bytes_ = 0;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Item> items_;

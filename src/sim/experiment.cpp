@@ -54,7 +54,7 @@ RunResult RunOne(const SimConfig& config, const ExperimentResult& ex, const Edge
 }  // namespace
 
 bool RunExperiment(const SimConfig& config, const ProgressFn& progress, ExperimentResult* ex,
-                   std::string* error) {
+                   std::string* error, const RunDoneFn& run_done) {
   // A PEV horizon comes built (its own graph with the grid hub, schedule and feasible x0:
   // s = P, x = 0); the paper's instances start from the equal share.
   EdgeSchedule schedule;
@@ -91,8 +91,10 @@ bool RunExperiment(const SimConfig& config, const ProgressFn& progress, Experime
     return false;
   }
   ex->runs.clear();
-  for (size_t r = 0; r < config.runs.size(); ++r)
+  for (size_t r = 0; r < config.runs.size(); ++r) {
     ex->runs.push_back(RunOne(config, *ex, schedule, noise, x0, r, progress));
+    if (run_done) run_done(*ex, r);
+  }
   return true;
 }
 

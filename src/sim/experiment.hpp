@@ -50,9 +50,13 @@ struct ExperimentResult {
 // Called with (run index, iteration) now and then, for progress displays.
 using ProgressFn = std::function<void(size_t run, int64_t iteration)>;
 
+// Called once each run has finished, with everything so far (the optimum, and runs 0..index),
+// so a long experiment reports as it goes.
+using RunDoneFn = std::function<void(const ExperimentResult& so_far, size_t index)>;
+
 // Builds the instance and network, solves with Ipopt, then runs each dynamics. Returns false
 // with *error when the pieces do not fit (bad graph, invalid options).
 bool RunExperiment(const SimConfig& config, const ProgressFn& progress, ExperimentResult* result,
-                   std::string* error);
+                   std::string* error, const RunDoneFn& run_done = {});
 
 }  // namespace pevsched

@@ -165,8 +165,8 @@ bool LogReader::Next(LogRecord* out) {
   return false;
 }
 
-LogWriter::LogWriter(const std::string& path) : path_(path) {
-  log_ = std::make_unique<lcm::LogFile>(path, "w");
+LogWriter::LogWriter(const std::string& path, Mode mode) : path_(path) {
+  log_ = std::make_unique<lcm::LogFile>(path, mode == Mode::kAppend ? "a" : "w");
   if (!log_->good()) {
     error_ = path + ": " + std::strerror(errno);
     log_.reset();

@@ -85,7 +85,8 @@ class LogReader {
 
 class LogWriter {
  public:
-  explicit LogWriter(const std::string& path);  // creates or truncates
+  enum class Mode { kTruncate, kAppend };
+  explicit LogWriter(const std::string& path, Mode mode = Mode::kTruncate);  // creates if missing
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;

@@ -64,7 +64,7 @@ std::string DayCommand(const fs::path& out, int port) {
   return BinEnv() + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
          "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
          out.string() + " --port " + std::to_string(port) +
-         " --round-timeout-ms 20000 --timeout-s " + pevsched::testing::ScaledSeconds(120) + " --no-plots --keep-logs all" +
+         " --round-timeout-ms 20000 --timeout-s " + pevsched::testing::ScaledSeconds(120) + " --no-plots --keep-logs all --log full" +
          " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
          kDaySets;
 }

@@ -67,8 +67,9 @@ inline std::string CommonSets(int iterations) {
   return " --set termination.max_iterations=" + std::to_string(iterations);
 }
 
+// --log full: the tests read every iteration's gradients back from the log.
 inline ShellRun RunHorizon(const fs::path& out, int port, const std::string& extra) {
-  return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
+  return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --log full --config " +
                SourceDir() + "/config/fleet.yaml --out " + out.string() + " --port " +
                std::to_string(port) + " --timeout-s " + pevsched::testing::ScaledSeconds(240) + " " + extra);
 }

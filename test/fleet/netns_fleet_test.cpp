@@ -22,7 +22,7 @@ const std::string kNetem = "delay 2ms 1ms loss 5% duplicate 1% reorder 25% 50%";
 ShellRun NetnsFleet(const fs::path& out, int port, const std::string& extra) {
   return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/netns_fleet.sh --config " + SourceDir() +
                "/config/fleet.yaml --out " + out.string() + " --port " + std::to_string(port) +
-               " --timeout-s 480 " + extra);
+               " --timeout-s 480 --log full " + extra);  // every iteration is read back
 }
 
 // Every station ran on a station host and the grid on the grid host: the grid heard all of

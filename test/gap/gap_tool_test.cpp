@@ -124,7 +124,7 @@ class GapTool : public ::testing::Test {
     fleet_code_ = Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
                             SourceDir() + "/config/fleet.yaml --out " + (dir_ / "fleet").string() +
                             " --port 26100 --timeout-s " + pevsched::testing::ScaledSeconds(240) + " --set termination.max_iterations=100"
-                            " --round-timeout-ms 20000",
+                            " --round-timeout-ms 20000 --log full",  // the cut tests need every iteration
                         &out);
     for (const auto& e : fs::directory_iterator(dir_ / "fleet"))
       if (e.path().extension() == ".lcmlog") log_ = e.path();

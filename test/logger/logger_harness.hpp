@@ -4,6 +4,9 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <cstdio>
+#include <map>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -50,12 +53,32 @@ inline EventCount CountEvents(const std::string& path) {
   return c;
 }
 
-// Events in every *.lcmlog under dir.
+// Events in every file under dir.
 inline int64_t CountEventsIn(const fs::path& dir) {
   int64_t n = 0;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".lcmlog") n += CountEvents(e.path().string()).events;
+    if (e.is_regular_file()) n += CountEvents(e.path().string()).events;
   return n;
+}
+
+// Events per channel of a log, which must read undamaged.
+inline std::map<std::string, int64_t> ChannelCounts(const std::string& path) {
+  std::map<std::string, int64_t> n;
+  LogReader r(path);
+  EXPECT_TRUE(r.good()) << r.error();
+  LogRecord rec;
+  while (r.Next(&rec)) ++n[rec.channel];
+  EXPECT_FALSE(r.damaged()) << path << ": " << r.error();
+  return n;
+}
+
+// A shell command with its stdout and stderr; its exit code.
+inline int Shell(const std::string& cmd, std::string* output) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) output->append(buf, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // Kills the logger if a test ends (a failed ASSERT) without stopping it, so no recorder is left
@@ -76,7 +99,7 @@ struct LoggerRun {
 
 inline LoggerRun StartLogger(const std::vector<std::string>& args, const fs::path& summary) {
   std::vector<std::string> argv = {PevLogger(), "--summary", summary.string(),
-                                   "--flush-interval-ms", "20"};
+                                   "--flush-interval", "20"};
   argv.insert(argv.end(), args.begin(), args.end());
   const Child child = Spawn(argv);
   std::string err;

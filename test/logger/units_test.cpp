@@ -3,7 +3,9 @@
 
 #include <filesystem>
 
-#include "logger/path_pattern.hpp"
+#include <fmt/format.h>
+
+#include "logger/log_naming.hpp"
 #include "logger/rotating_log.hpp"
 #include "logger/run_stats.hpp"
 #include "transport/event_log.hpp"
@@ -15,7 +17,7 @@ namespace {
 
 using namespace pevsched::testing;
 
-TEST(PathPattern, ExpandsStrftimeAndIndex) {
+TEST(Strftime, FormatsLocalTime) {
   std::tm tm{};
   tm.tm_year = 126;
   tm.tm_mon = 11;
@@ -25,12 +27,9 @@ TEST(PathPattern, ExpandsStrftimeAndIndex) {
   tm.tm_sec = 9;
   tm.tm_isdst = -1;
   const std::time_t t = std::mktime(&tm);
-  EXPECT_EQ(ExpandPathPattern("logs/pev-%Y%m%d-%H%M%S-{n}.lcmlog", t, 3),
-            "logs/pev-20261213-230509-3.lcmlog");
-  EXPECT_EQ(ExpandPathPattern("plain.lcmlog", t, 0), "plain.lcmlog");
-  EXPECT_EQ(ExpandPathPattern("", t, 0), "");
-  EXPECT_TRUE(HasRotationIndex("a-{n}.lcmlog"));
-  EXPECT_FALSE(HasRotationIndex("a-n.lcmlog"));
+  EXPECT_EQ(Strftime("logs/pev-%Y%m%d-%H%M%S.lcmlog", t), "logs/pev-20261213-230509.lcmlog");
+  EXPECT_EQ(Strftime("plain.lcmlog", t), "plain.lcmlog");
+  EXPECT_EQ(Strftime("", t), "");
 }
 
 TEST(PeekHeader, ReadsTheHeaderOfEveryTypeAndNothingElse) {
@@ -75,7 +74,10 @@ TEST(RunStats, CountsGapsPerChannelAndSender) {
 
 TEST(RotatingLog, EveryFileIsACompleteLog) {
   const ScratchDir dir("rotating_log");
-  RotatingLog log((dir / "r-{n}.lcmlog").string(), 10000);
+  NamingOptions naming;
+  naming.file = (dir / "r.lcmlog").string();
+  naming.increment = true;
+  RotatingLog log(LogNamer(naming), 10000);
   ASSERT_TRUE(log.Open()) << log.error();
   const auto b = Encode(MakeGradient());
   for (int i = 0; i < 100; ++i) ASSERT_TRUE(log.Write("G", i, b.data(), b.size())) << log.error();
@@ -90,6 +92,9 @@ TEST(RotatingLog, EveryFileIsACompleteLog) {
     EXPECT_LE(std::filesystem::file_size(f), 10000 + b.size() + 64) << f;
   }
   EXPECT_EQ(total, 100);
+  // lcm-logger's split names: FILE.00, FILE.01, ... in order.
+  for (size_t i = 0; i < log.files().size(); ++i)
+    EXPECT_EQ(log.files()[i], (dir / fmt::format("r.lcmlog.{:02d}", i)).string());
 }
 
 }  // namespace

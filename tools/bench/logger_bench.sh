@@ -12,9 +12,9 @@ url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 rate=0  # 0: as fast as possible
 for attempt in $(seq 12); do
-  rm -f "$work"/*.lcmlog
-  "$bin/pev-logger" --lcm-url "$url" --channel BENCH_GRADIENT --out "$work/bench-{n}.lcmlog" \
-    --rotate-mb 256 --summary "$work/summary.json" > "$work/logger.out" 2> "$work/logger.err" &
+  rm -f "$work"/bench.lcmlog.*
+  "$bin/pev-logger" --lcm-url "$url" --channel BENCH_GRADIENT -i "$work/bench.lcmlog" \
+    --split-mb 256 --summary "$work/summary.json" > "$work/logger.out" 2> "$work/logger.err" &
   logger=$!
   for _ in $(seq 100); do grep -q recording "$work/logger.err" 2>/dev/null && break; sleep 0.05; done
   pub=$("$bin/publish_flood" --lcm-url "$url" --channel BENCH_GRADIENT --count "$count" --rate "$rate") || exit 1

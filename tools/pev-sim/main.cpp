@@ -180,7 +180,20 @@ int main(int argc, char** argv) {
   Progress progress(config.runs.size(), config.termination.max_iterations);
   pevsched::ExperimentResult result;
   std::string error;
-  if (!pevsched::RunExperiment(config, std::ref(progress), &result, &error)) {
+  // One line per run as it finishes (flushed, so a pipe sees it too), after the optimum's.
+  const auto run_done = [&progress](const pevsched::ExperimentResult& so_far, size_t index) {
+    progress.Done();
+    if (index == 0)
+      std::cout << fmt::format("F* = {:.10g} (Ipopt {}, {:.3f} s)\n", so_far.optimum.f_star,
+                               pevsched::ToString(so_far.optimum.status), so_far.optimum.solve_s);
+    const pevsched::RunResult& run = so_far.runs[index];
+    std::cout << fmt::format("{:<22} {:<17} k={:<6} rel.residual={:.3e} balance={:.1e} ({:.1f} s)\n",
+                             run.spec.label, pevsched::ToString(run.summary.criterion),
+                             run.summary.result_iteration, run.final_relative_residual,
+                             run.summary.max_balance_error, run.wall_s)
+              << std::flush;
+  };
+  if (!pevsched::RunExperiment(config, std::ref(progress), &result, &error, run_done)) {
     progress.Done();
     std::cerr << "pev-sim: " << error << "\n";
     return Exit(ExitCode::kFailure);
@@ -198,13 +211,6 @@ int main(int argc, char** argv) {
     return Exit(ExitCode::kFailure);
   }
 
-  std::cout << fmt::format("F* = {:.10g} (Ipopt {}, {:.3f} s)\n", result.optimum.f_star,
-                           pevsched::ToString(result.optimum.status), result.optimum.solve_s);
-  for (const auto& run : result.runs)
-    std::cout << fmt::format("{:<22} {:<17} k={:<6} rel.residual={:.3e} balance={:.1e}\n",
-                             run.spec.label, pevsched::ToString(run.summary.criterion),
-                             run.summary.result_iteration, run.final_relative_residual,
-                             run.summary.max_balance_error);
   std::cout << "wrote " << out_dir << "/summary.json\n";
   return Exit(ExitCode::kOk);
 }
