@@ -125,3 +125,10 @@ add_test(NAME MsgFieldNames.NoKeywordOfAnyLcmLanguage
 # README.md's test-port table names every udpm port a test opens, and no stale row.
 add_test(NAME ReadmeTestPorts.EveryOpenedPortIsInTheTable
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/test_ports_test.py ${PROJECT_SOURCE_DIR})
+
+# Progress lines of the main job on a pipe: run_day.sh per horizon, pev-sim per run. Serial: a
+# short day of fleets.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/progress/progress_lines_test.cpp)
+  pev_test(progress_tests SERIAL SOURCES progress/progress_lines_test.cpp LIBS nlohmann_json::nlohmann_json
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-sim)
+endif()

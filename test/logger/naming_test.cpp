@@ -71,7 +71,7 @@ TEST(LogNamer, StrftimeOnlyWithS) {
   n.strftime = true;
   std::tm tm{};
   localtime_r(&t, &tm);
-  EXPECT_EQ(LogNamer(n).Next(t, &error), (dir / ("log-" + std::to_string(1900 + tm.tm_year))).string());
+  EXPECT_EQ(LogNamer(n).Next(t, &error), (dir / ("log-" + std::to_string(tm.tm_year + 1900))).string());
 }
 
 TEST(LoggerCli, NoFileMeansADatedNameWithStrftimeAndIncrement) {

@@ -171,7 +171,7 @@ TEST(PevLogger, RotatesIntoCompleteLogs) {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
   localtime_r(&now, &tm);
-  const std::string year = std::to_string(1900 + tm.tm_year);
+  const std::string year = std::to_string(tm.tm_year + 1900);
   for (size_t i = 0; i < j["files"].size(); ++i)
     EXPECT_EQ(j["files"][i], (logs / fmt::format("rot-{}.lcmlog.{:02d}", year, i)).string());
   EXPECT_EQ(j["messages"], kN);

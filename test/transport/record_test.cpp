@@ -1,5 +1,6 @@
-// pev-record and the stock LCM tools as real processes on udpm: pev-record's log read back by
-// LogBus, and a log replayed by /usr/bin/lcm-logplayer to a subscriber.
+// pev-logger and the stock LCM tools as real processes on udpm: pev-logger's log read back by
+// LogBus, and a log replayed by /usr/bin/lcm-logplayer to a subscriber. (pev-logger's own
+// behaviour is tested in test/logger.)
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -31,20 +32,20 @@ int64_t CountEvents(const std::string& path) {
   return n;
 }
 
-std::string PevRecord() { return BinDir() + "/pev-record"; }
+std::string PevLogger() { return BinDir() + "/pev-logger"; }
 
-TEST(PevRecord, RecordsWhatIsPublishedAndLogBusReadsItBack) {
+TEST(PevLoggerLog, RecordsWhatIsPublishedAndLogBusReadsItBack) {
   ASSERT_TRUE(HasMulticastRoute()) << kRouteHint;
   ASSERT_FALSE(BinDir().empty()) << "PEV_BIN_DIR is not set";
-  ASSERT_TRUE(std::filesystem::exists(PevRecord())) << PevRecord();
+  ASSERT_TRUE(std::filesystem::exists(PevLogger())) << PevLogger();
   const auto dir = ScratchDir("pev_record");
   const std::string log = (dir / "rec.lcmlog").string();
   const std::string url = UdpmUrl(7742);
   const std::string prefix = Unique("REC");
-  Child rec = Spawn({PevRecord(), "--url", url, "--channel", prefix + "_.*", "--out", log});
+  Child rec = Spawn({PevLogger(), "-l", url, "-c", prefix + "_.*", log});
   ASSERT_GT(rec.pid, 0);
   std::string err;
-  ASSERT_TRUE(WaitForLine(rec.err_fd, "recording", 10000, &err)) << "pev-record said: " << err;
+  ASSERT_TRUE(WaitForLine(rec.err_fd, "recording", 10000, &err)) << "pev-logger said: " << err;
 
   LcmBus bus(url);
   ASSERT_TRUE(bus.good()) << kRouteHint;
@@ -82,23 +83,6 @@ TEST(PevRecord, RecordsWhatIsPublishedAndLogBusReadsItBack) {
   EXPECT_FALSE(replay.damaged()) << replay.error();
   ASSERT_EQ(got.size(), sent.size()) << "a lost packet on loopback multicast? " << kRouteHint;
   EXPECT_TRUE(got == sent);
-}
-
-TEST(PevRecord, BadArgumentsExitWithTwo) {
-  ASSERT_TRUE(std::filesystem::exists(PevRecord())) << PevRecord();
-  const auto dir = ScratchDir("pev_record_args");
-  Child no_out = Spawn({PevRecord(), "--url", "memq://"});
-  EXPECT_EQ(WaitExit(no_out.pid, 10000), 2);
-  Child bad_regex =
-      Spawn({PevRecord(), "--url", "memq://", "-c", "([", "-o", (dir / "x").string()});
-  EXPECT_EQ(WaitExit(bad_regex.pid, 10000), 2);
-  EXPECT_NE(pevsched::testing::ReadAll(bad_regex.err_fd).find("--channel"), std::string::npos);
-  Child bad_dir = Spawn({PevRecord(), "--url", "memq://", "-o", (dir / "no" / "x").string()});
-  EXPECT_EQ(WaitExit(bad_dir.pid, 10000), 1);
-  Child timed = Spawn({PevRecord(), "--url", "memq://", "--duration-s", "0.2", "-o",
-                       (dir / "t.lcmlog").string()});
-  EXPECT_EQ(WaitExit(timed.pid, 10000), 0);
-  EXPECT_NE(pevsched::testing::ReadAll(timed.out_fd).find("0 messages"), std::string::npos);
 }
 
 TEST(LcmLogplayer, ReplaysOurLogToASubscriberIntact) {

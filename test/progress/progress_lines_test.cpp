@@ -1,0 +1,118 @@
+// A main job that talks: with stdout a pipe (not a terminal), tools/run_day.sh prints one line
+// per finished horizon and pev-sim one line per finished run, each as it happens, not at the
+// end. "As it happens" is checked by what does not exist yet when the line is read: the day's
+// summary.json (pev-day runs after every horizon), pev-sim's summary.json (written after every
+// run).
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "time_scale.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string SourceDir() {
+  const char* s = std::getenv("PEV_SOURCE_DIR");
+  return s ? s : PEV_SOURCE_DIR_DEFAULT;
+}
+std::string BinDir() {
+  const char* b = std::getenv("PEV_BIN_DIR");
+  return b ? b : PEV_BIN_DIR_DEFAULT;
+}
+
+struct Line {
+  std::string text;
+  bool file_existed;  // the watched file, when the line was read
+};
+
+// Runs `cmd` with stdout a pipe, reading it line by line as it comes.
+int ReadLines(const std::string& cmd, const fs::path& watched, std::vector<Line>* lines) {
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[8192];
+  while (std::fgets(buf, sizeof buf, pipe)) lines->push_back({buf, fs::exists(watched)});
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+struct Scratch {
+  fs::path path = fs::temp_directory_path() / ("pev_progress_" + std::to_string(::getpid()));
+  Scratch() { fs::remove_all(path); fs::create_directories(path); }
+  ~Scratch() { std::error_code ec; fs::remove_all(path, ec); }
+};
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << p;
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json();
+}
+
+TEST(ProgressLines, RunDayPrintsEachHorizonAsItFinishes) {
+  const Scratch dir;
+  const fs::path out = dir.path / "day";
+  constexpr int kFrom = 64, kTo = 66;
+  std::vector<Line> lines;
+  const int code = ReadLines(
+      "PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_day.sh --config " + SourceDir() +
+          "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
+          out.string() + " --port 27200 --round-timeout-ms 20000 --timeout-s " + pevsched::testing::ScaledSeconds(120) +
+          " --no-plots --no-baselines --set fleet.stations=8 --set 'fleet.sessions_file=\"\"'"
+          " --set termination.max_iterations=100 2>" + (dir.path / "stderr.txt").string(),
+      out / "summary.json", &lines);
+  ASSERT_EQ(code, 0);
+  const std::regex progress(R"(^run_day: horizon (\d+): committed (yes|no), (\d+) iterations, gap (\S+), ([0-9.]+) s, run_horizon exit (\d+)\n$)");
+  int next = kFrom;
+  for (const Line& l : lines) {
+    std::smatch m;
+    if (!std::regex_match(l.text, m, progress)) continue;
+    ASSERT_EQ(std::stoi(m[1]), next) << l.text;  // one line per horizon, in order
+    EXPECT_FALSE(l.file_existed) << "read only after the day had ended: " << l.text;
+    // The figures are the horizon's own, from its summary.json.
+    const nlohmann::json s = ReadJson(out / "horizons" / std::to_string(next) / "summary.json");
+    EXPECT_EQ(m[2] == "yes", s["committed"].get<bool>()) << l.text;
+    EXPECT_EQ(std::stoi(m[3]), s["iterations"].get<int>()) << l.text;
+    EXPECT_NEAR(std::stod(m[4]), s["relative_gap"].get<double>(), 0.006 * std::fabs(s["relative_gap"].get<double>()));
+    EXPECT_NEAR(std::stod(m[5]), s["wall_s"].get<double>(), 0.051);
+    EXPECT_EQ(m[6], "0");
+    ++next;
+  }
+  EXPECT_EQ(next, kTo + 1) << "horizons with a progress line: " << next - kFrom;
+}
+
+TEST(ProgressLines, PevSimPrintsEachRunAsItFinishes) {
+  const Scratch dir;
+  const fs::path out = dir.path / "sim";
+  std::vector<Line> lines;
+  // The embedded default: the paper's Fig. 1, six runs.
+  const int code = ReadLines(BinDir() + "/pev-sim --no-plots --out " + out.string(), out / "summary.json", &lines);
+  ASSERT_EQ(code, 0);
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  ASSERT_TRUE(summary.contains("runs")) << summary.dump(1).substr(0, 400);
+  const auto& runs = summary["runs"];
+  ASSERT_GT(runs.size(), 1u);
+  size_t seen = 0;
+  for (const Line& l : lines) {
+    if (seen < runs.size() && l.text.rfind(runs[seen]["label"].get<std::string>() + " ", 0) == 0) {
+      EXPECT_NE(l.text.find("rel.residual="), std::string::npos) << l.text;
+      // Every run's line but the last comes while later runs are still to go.
+      if (seen + 1 < runs.size()) EXPECT_FALSE(l.file_existed) << l.text;
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, runs.size());
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front().text.rfind("F* = ", 0), 0u) << lines.front().text;
+}
+
+}  // namespace
