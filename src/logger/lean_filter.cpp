@@ -22,35 +22,47 @@ void LeanFilter::Offer(Item item, std::vector<Item>* out) {
   Release(out);
 }
 
+bool LeanFilter::Sampled(const Held& h) const {
+  // A negative iteration is no fleet's; it is kept, so nothing odd is lost silently.
+  return !h.iteration || h.iteration->second < 0 || h.iteration->second % options_.every == 0;
+}
+
+bool LeanFilter::Settled(const Held& h) const {
+  const auto& [run, k] = *h.iteration;
+  return static_cast<int64_t>(latest_.at(run)) - k >= options_.tail;
+}
+
+void LeanFilter::Pop(bool keep, std::vector<Item>* out) {
+  Held& front = held_.front();
+  held_bytes_ -= static_cast<int64_t>(front.item.data.size());
+  if (keep) {
+    out->push_back(std::move(front.item));
+  } else {
+    ++dropped_;
+  }
+  held_.pop_front();
+}
+
 void LeanFilter::Release(std::vector<Item>* out) {
   while (!held_.empty()) {
-    Held& front = held_.front();
-    bool keep = true;
-    if (front.iteration) {
-      const auto& [run, k] = *front.iteration;
-      // A negative iteration is no fleet's; it is kept, so nothing odd is lost silently.
-      const bool sampled = k < 0 || k % options_.every == 0;
-      const bool settled = static_cast<int64_t>(latest_.at(run)) - k >= options_.tail;
-      if (!sampled && !settled) {
-        if (held_bytes_ <= options_.max_held_bytes) return;  // may still be among the last
-        ++forced_;
-      }
-      keep = sampled || !settled;
-    }
-    held_bytes_ -= static_cast<int64_t>(front.item.data.size());
-    if (keep) {
-      out->push_back(std::move(front.item));
+    const Held& front = held_.front();
+    if (Sampled(front)) {
+      Pop(true, out);
+    } else if (Settled(front)) {
+      Pop(false, out);
+    } else if (held_bytes_ > options_.max_held_bytes) {
+      ++forced_;
+      Pop(true, out);
     } else {
-      ++dropped_;
+      return;  // may still be among the last iterations
     }
-    held_.pop_front();
   }
 }
 
 void LeanFilter::Finish(std::vector<Item>* out) {
-  for (Held& h : held_) out->push_back(std::move(h.item));
-  held_.clear();
-  held_bytes_ = 0;
+  // What is left is the end of each horizon; only what has since fallen out of its horizon's
+  // last iterations (held behind a message that had not) is dropped.
+  while (!held_.empty()) Pop(Sampled(held_.front()) || !Settled(held_.front()), out);
 }
 
 }  // namespace pevsched::logger

@@ -41,6 +41,9 @@ class LeanFilter {
     Item item;
     std::optional<std::pair<Run, int32_t>> iteration;  // per-iteration traffic only
   };
+  bool Sampled(const Held& h) const;  // not per-iteration, or an iteration divisible by K
+  bool Settled(const Held& h) const;  // per-iteration, and no longer among the last
+  void Pop(bool keep, std::vector<Item>* out);
   void Release(std::vector<Item>* out);
   LeanOptions options_;
   std::deque<Held> held_;

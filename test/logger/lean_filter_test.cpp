@@ -122,6 +122,17 @@ TEST(LeanFilter, ALateRepeatOfAnUnsampledIterationIsDropped) {
   for (const Item& i : out) EXPECT_NE(i.utime, 9999);
 }
 
+TEST(LeanFilter, AtTheEndALateOlderIterationBehindTheLastIsDropped) {
+  // Sender 1 lags: its gradient(7) arrives after sender 0's gradient(9), behind messages still
+  // among the last two iterations when the recording ends.
+  std::vector<Sent> sent;
+  for (int k = 0; k < 10; ++k) sent.push_back({ItemOf("PEV_GRADIENT", Encode(MakeGradient(0, k, k)), k), true, k});
+  sent.push_back({ItemOf("PEV_GRADIENT", Encode(MakeGradient(1, 7, 7)), 100), true, 7});
+  sent.push_back({ItemOf("PEV_GRADIENT", Encode(MakeGradient(1, 9, 9)), 101), true, 9});
+  const auto out = RunFilter(sent, LeanOptions{100, 2});
+  EXPECT_EQ(Times(out), (std::vector<int64_t>{0, 8, 9, 101}));
+}
+
 TEST(LeanFilter, PastTheMemoryBoundItWritesRatherThanDrops) {
   const auto sent = AHorizon(40);
   LeanFilter filter(LeanOptions{10, 40, 1});  // the whole run is "the last 40", held in 1 byte

@@ -108,8 +108,10 @@ TEST(PevLogger, InvertedChannelsAndNoSelfTestByDefault) {
   // A second recorder at once, keeping LCM_SELF_TEST: it is on the bus, just left out above.
   LoggerRun with_self = StartLogger({"-l", url, "-c", "LCM_SELF_TEST", "--self-test", self},
                                     dir / "self.json");
-  LcmBus bus(url);  // publishes LCM_SELF_TEST once, as every LCM instance does
+  LcmBus bus(url);
   ASSERT_TRUE(bus.good()) << kRouteHint;
+  // LCM's udpm sends LCM_SELF_TEST when an instance first subscribes (every fleet process does).
+  bus.Subscribe(Unique("NOTHING"), [](const ReceivedMessage&) {});
   const Bytes g = Encode(MakeGradient()), f = Encode(MakeFlux()), p = Encode(MakePlan());
   for (int i = 0; i < 50; ++i) {
     Publish(bus, prefix + "_GRADIENT", g, i);

@@ -106,7 +106,9 @@ TEST(ProgressLines, PevSimPrintsEachRunAsItFinishes) {
     if (seen < runs.size() && l.text.rfind(runs[seen]["label"].get<std::string>() + " ", 0) == 0) {
       EXPECT_NE(l.text.find("rel.residual="), std::string::npos) << l.text;
       // Every run's line but the last comes while later runs are still to go.
-      if (seen + 1 < runs.size()) EXPECT_FALSE(l.file_existed) << l.text;
+      if (seen + 1 < runs.size()) {
+        EXPECT_FALSE(l.file_existed) << l.text;
+      }
       ++seen;
     }
   }
