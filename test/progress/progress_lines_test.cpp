@@ -94,13 +94,17 @@ TEST(ProgressLines, PevSimPrintsEachRunAsItFinishes) {
   const Scratch dir;
   const fs::path out = dir.path / "sim";
   std::vector<Line> lines;
-  // The embedded default: the paper's Fig. 1, six runs.
-  const int code = ReadLines(BinDir() + "/pev-sim --no-plots --out " + out.string(), out / "summary.json", &lines);
+  // The embedded default (the paper's Fig. 1) cut to two runs, each long enough (about a second)
+  // that a line printed after the first run is read well before the second has finished.
+  const int code = ReadLines(BinDir() + "/pev-sim --no-plots --out " + out.string() +
+                                 " --set termination.max_iterations=200000 --set output.record_every=2000"
+                                 " --set 'runs=[{dynamics: sign, mode: node, dt: 0.1}, {dynamics: linear, mode: node, dt: 0.2}]'",
+                             out / "summary.json", &lines);
   ASSERT_EQ(code, 0);
   const nlohmann::json summary = ReadJson(out / "summary.json");
   ASSERT_TRUE(summary.contains("runs")) << summary.dump(1).substr(0, 400);
   const auto& runs = summary["runs"];
-  ASSERT_GT(runs.size(), 1u);
+  ASSERT_EQ(runs.size(), 2u);
   size_t seen = 0;
   for (const Line& l : lines) {
     if (seen < runs.size() && l.text.rfind(runs[seen]["label"].get<std::string>() + " ", 0) == 0) {
