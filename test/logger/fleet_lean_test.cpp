@@ -18,7 +18,7 @@ namespace {
 // The launcher's default (tools/run_horizon.sh): every 20th iteration and the last 3.
 constexpr int kEvery = 20, kTail = 3;
 const std::string kFleetSets = " --set fleet.stations=8 --set 'fleet.sessions_file=\"\"'";
-const std::string kSmallFleet = kFleetSets + " --set termination.max_iterations=200 --no-plots";
+const std::string kSmallFleet = kFleetSets + " --set termination.max_iterations=207 --no-plots";  // 207: the end is no multiple of 20
 
 // Iterations of the gradients in a log, and how many events are not per-iteration traffic.
 struct Shape {
