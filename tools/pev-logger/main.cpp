@@ -77,12 +77,12 @@ struct Writer {
         r->stats.Add(item.channel, item.data.data(), item.data.size());
         if (lean) {
           lean->Offer(std::move(item), &ready);
-          Write(ready);
-          ready.clear();
-        } else if (r->ok && !log->Write(item.channel, item.utime, item.data.data(), item.data.size())) {
-          Fail(log->error());
+        } else {
+          ready.push_back(std::move(item));
         }
       }
+      Write(ready);
+      ready.clear();
       if (r->ok && Clock::now() - last_flush >= interval) {
         if (!log->Flush()) Fail(log->error());
         last_flush = Clock::now();
