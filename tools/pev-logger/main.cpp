@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
     bus.Subscribe(o.invert ? ".*" : o.channel, [&](const pevsched::ReceivedMessage& m) {
       auto it = wanted.find(m.channel);
       if (it == wanted.end()) {
-        // Every LCM instance publishes LCM_SELF_TEST once at start-up: noise in a fleet log.
+        // Every LCM instance publishes LCM_SELF_TEST when it first subscribes: noise in a fleet log.
         bool want = o.self_test || m.channel != "LCM_SELF_TEST";
         if (want && o.invert) want = !std::regex_match(m.channel, inverted);
         it = wanted.emplace(m.channel, want).first;
