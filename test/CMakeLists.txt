@@ -49,7 +49,7 @@ endif()
 
 file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
 if(PEV_TRANSPORT_TESTS)
-  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-record)
+  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-logger)
 endif()
 
 # PEV model: data loading, tariffs, P(t), sessions, fleet config, horizon builder, pev-sim and
@@ -65,7 +65,7 @@ endif()
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
 if(PEV_FLEET_TESTS)
   pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_fleet pevsched_transport nlohmann_json::nlohmann_json
-           DEPENDS pev-station pev-grid pev-benchmark pev-record pev-sim)
+           DEPENDS pev-station pev-grid pev-benchmark pev-logger pev-sim)
 endif()
 
 # The same properties in one process: the grid's, the benchmark's and the stations' sessions on
@@ -106,7 +106,7 @@ file(GLOB PEV_GAP_TESTS CONFIGURE_DEPENDS gap/*_test.cpp)
 list(FILTER PEV_GAP_TESTS EXCLUDE REGEX "hostile_log_test")
 if(PEV_GAP_TESTS)
   pev_test(gap_tests SERIAL SOURCES ${PEV_GAP_TESTS} LIBS pevsched_gap nlohmann_json::nlohmann_json
-           DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-record pev-sim)
+           DEPENDS pev-gap pev-station pev-grid pev-benchmark pev-logger pev-sim)
 endif()
 
 # pev-gap on hostile logs written in the test (no fleet, no udpm): not serial.
@@ -118,7 +118,7 @@ pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_transp
 file(GLOB PEV_LOGGER_TESTS CONFIGURE_DEPENDS logger/*_test.cpp)
 if(PEV_LOGGER_TESTS)
   pev_test(logger_tests SERIAL SOURCES ${PEV_LOGGER_TESTS} LIBS pevsched_logger nlohmann_json::nlohmann_json
-           DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-record)
+           DEPENDS pev-logger pev-station pev-grid pev-benchmark pev-gap)
 endif()
 
 # The day library (offline optimum, baselines, KPIs) in process on real data.
@@ -132,14 +132,14 @@ endif()
 # Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
   pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
-           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario)
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-scenario)
 endif()
 
 # A seeded chaos day (tools/chaos_day.py: kills, pauses, a killed driver, loss, an intruder)
 # against a clean day of the same config. Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/chaos_day_test.cpp)
   pev_test(chaos_day_tests SERIAL SOURCES day/chaos_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
-           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-record pev-scenario pev-sim
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-scenario pev-sim
            pev-intruder)
 endif()
 
@@ -157,3 +157,10 @@ set_tests_properties(PythonLcm.GeneratedPackageDecodesAFleetLog PROPERTIES RUN_S
 # README.md's test-port table names every udpm port a test opens, and no stale row.
 add_test(NAME ReadmeTestPorts.EveryOpenedPortIsInTheTable
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/test_ports_test.py ${PROJECT_SOURCE_DIR})
+
+# Progress lines of the main job on a pipe: run_day.sh per horizon, pev-sim per run. Serial: a
+# short day of fleets.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/progress/progress_lines_test.cpp)
+  pev_test(progress_tests SERIAL SOURCES progress/progress_lines_test.cpp LIBS nlohmann_json::nlohmann_json
+           DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-sim)
+endif()

@@ -131,7 +131,8 @@ def main():
                                 stdout=subprocess.DEVNULL, stderr=open(os.path.join(a.out, "intruder.log"), "w"))
     day_cmd = [os.path.join(HERE, "run_day.sh"), "--config", a.config, "--from", str(a.k0), "--to", str(a.k1),
                "--out", a.out, "--port", str(a.port), "--horizon-hook", os.path.join(HERE, "chaos_hook.py"),
-               *sets, *a.rest]
+               # Full logs: the faults land at drawn sizes of the recording, measured on full logs.
+               "--log", "full", *sets, *a.rest]
     day_log = open(os.path.join(a.out, "run_day.log"), "a")
 
     def start_day():

@@ -40,10 +40,11 @@ std::string Sets() {
 }
 
 // run_day.sh's arguments both days share. A 1 s round timeout: a silent process is given up
-// after 3 s, so a fault costs seconds, not minutes.
+// after 3 s, so a fault costs seconds, not minutes. Full logs: the faults land at drawn log
+// sizes, and the pev-sim comparisons read every iteration back.
 std::string DayArgs() {
   return " --round-timeout-ms 1000 --timeout-s " + pevsched::testing::ScaledSeconds(120) +
-         " --no-plots --no-baselines --keep-logs all";
+         " --no-plots --no-baselines --keep-logs all --log full";
 }
 
 std::string Range() { return " --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo); }
