@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The libFuzzer harnesses' short runs (README "Fuzzing and sanitizers"): builds build-fuzz
+# (clang 14, -DPEV_FUZZ=ON, ASan + UBSan) and runs its ctest suite, each harness for a fixed
+# number of executions (PEV_FUZZ_RUNS, 10000; a twentieth for the text and file harnesses).
+# .ci/run calls it after the sanitizer suite; tools/fuzz.sh runs the same harnesses long.
+#   tools/run_fuzz_tests.sh [BUILD_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-fuzz}
+tools/setup.sh
+cmake -S . -B "$build" -DPEV_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build "$build" -j2
+ctest --test-dir "$build" --output-on-failure -j2 --timeout 900
