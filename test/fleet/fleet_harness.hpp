@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "test_paths.hpp"
 #include "time_scale.hpp"
 
 #include "transport/active_slots.hpp"
@@ -30,16 +32,8 @@ namespace pevsched::fleet_test {
 
 namespace fs = std::filesystem;
 
-// ctest passes only the first ENVIRONMENT entry through gtest_discover_tests, so the paths
-// are compiled in; the environment still wins when set.
-inline std::string SourceDir() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s ? s : PEV_SOURCE_DIR_DEFAULT;
-}
-inline std::string BinDir() {
-  const char* b = std::getenv("PEV_BIN_DIR");
-  return b ? b : PEV_BIN_DIR_DEFAULT;
-}
+using pevsched::testing::BinDir;
+using pevsched::testing::SourceDir;
 
 inline fs::path Scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("pev_fleet_" + name + "_" + std::to_string(::getpid()));

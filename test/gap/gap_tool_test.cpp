@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "test_paths.hpp"
 #include "time_scale.hpp"
 
 #include "pev/benchmark_t.hpp"
@@ -27,15 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ctest passes only the first ENVIRONMENT entry, so the paths are compiled in too.
-std::string SourceDir() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s ? s : PEV_SOURCE_DIR_DEFAULT;
-}
-std::string BinDir() {
-  const char* b = std::getenv("PEV_BIN_DIR");
-  return b ? b : PEV_BIN_DIR_DEFAULT;
-}
+using pevsched::testing::BinDir;
+using pevsched::testing::SourceDir;
 
 int Shell(const std::string& cmd, std::string* output = nullptr) {
   FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");

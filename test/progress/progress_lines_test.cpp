@@ -17,20 +17,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "test_paths.hpp"
 #include "time_scale.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string SourceDir() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s ? s : PEV_SOURCE_DIR_DEFAULT;
-}
-std::string BinDir() {
-  const char* b = std::getenv("PEV_BIN_DIR");
-  return b ? b : PEV_BIN_DIR_DEFAULT;
-}
+using pevsched::testing::BinDir;
+using pevsched::testing::SourceDir;
 
 struct Line {
   std::string text;
