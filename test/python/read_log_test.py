@@ -38,6 +38,7 @@ try:
     run = subprocess.run(
         [str(source / "tools" / "run_horizon.sh"), "--config", str(source / "config" / "fleet.yaml"),
          "--out", str(out), "--port", str(port), "--timeout-s", str(240 * scale), "--no-plots",
+         "--log", "full",  # every iteration: the test checks each one
          "--round-timeout-ms", "20000", "--set", "fleet.stations=8", "--set", "fleet.sessions_file=\"\"",
          "--set", "termination.max_iterations=80"],
         env=dict(os.environ, PEV_BIN_DIR=str(bin_dir)), capture_output=True, text=True)
