@@ -1,6 +1,10 @@
 // pev-gap on hostile logs (issue 11 §5): one message's claim (a sender id, n, T, a payload
 // length) must not size the tool's work. Each test bounds what the tool may produce or hold by
 // sizes and counts (output bytes, peak RSS, exit code), never by seconds.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -99,13 +103,22 @@ TEST_F(GapHostile, AllowedHugeHorizonStaysLinearInTheLog) {
 TEST_F(GapHostile, MemoryDoesNotGrowWithTheLog) {
   auto run = [&](int iterations, uintmax_t* log_bytes) {
     fs::remove(log());
-    {
+    // Written by a child that exits: a child's peak RSS counts the image it was forked from,
+    // so this process must not grow with the log it writes (under ASan its freed memory
+    // would stay resident in the quarantine).
+    const pid_t writer = ::fork();
+    if (writer == 0) {
       LogWriter w(log().string());
-      EXPECT_TRUE(WriteMessage(w, "PEV_HORIZON", 1000, HostileHorizon(3, 500)));
+      bool ok = WriteMessage(w, "PEV_HORIZON", 1000, HostileHorizon(3, 500));
       for (int k = 0; k < iterations; ++k)
         for (int i = 0; i < 4; ++i)
-          EXPECT_TRUE(WriteMessage(w, "PEV_GRADIENT", 2000 + 4 * k + i, HostileGradient(i, k, 500, 500)));
+          ok = WriteMessage(w, "PEV_GRADIENT", 2000 + 4 * k + i, HostileGradient(i, k, 500, 500)) && ok;
+      ok = w.Close() && ok;
+      ::_exit(ok ? 0 : 1);
     }
+    int status = -1;
+    EXPECT_EQ(::waitpid(writer, &status, 0), writer);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the log writer failed";
     *log_bytes = SizeOr0(log());
     const ToolRun r = Gap();
     EXPECT_EQ(r.signal, 0) << Stderr();
@@ -114,9 +127,20 @@ TEST_F(GapHostile, MemoryDoesNotGrowWithTheLog) {
     EXPECT_EQ(s["horizons"][0]["iterations"], iterations);
     return r.max_rss_kb;
   };
+  // Under AddressSanitizer (tools/run_sanitized_tests.sh) freed memory is held in a quarantine
+  // of up to 256 MB, so the peak RSS grows with what was ever allocated, not with what is
+  // live: the tool's children run without it. (Without ASan the variable is not read.)
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string saved = asan ? asan : "";
+  ::setenv("ASAN_OPTIONS", (saved + ":quarantine_size_mb=0:thread_local_quarantine_size_kb=0").c_str(), 1);
   uintmax_t small_log = 0, big_log = 0;
   const long small_rss = run(600, &small_log);
   const long big_rss = run(2400, &big_log);
+  if (asan) {
+    ::setenv("ASAN_OPTIONS", saved.c_str(), 1);
+  } else {
+    ::unsetenv("ASAN_OPTIONS");
+  }
   ASSERT_GT(big_log, small_log + 50'000'000u);
   EXPECT_LT(big_rss - small_rss, static_cast<long>((big_log - small_log) / 1024 / 8))
       << "peak RSS " << small_rss << " kB on " << small_log << " B, " << big_rss << " kB on " << big_log << " B";
