@@ -25,52 +25,61 @@ add_library(pevsched_sim STATIC ${PEV_SIM_SOURCES})
 target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
 
-# PEV model: data/ (loaders), scenario/ (clock, tariffs, P(t), sessions), config/ (the fleet
-# config), horizon/ (the horizon builder, pure maths), state/ (charger model, MPC state files).
-file(GLOB_RECURSE PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
-add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
-target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
+# The charging model (the PEVs, stations, tariffs and feeder), floor by floor: model/ (the plain
+# types: sessions, stations, plan rows, FleetData, the scenario clock), data/ (the strict CSV
+# reader and the loaders of config/data), scenario/ (tariffs, P(t), the session sampler and
+# file), config/ (the fleet config), state/ (the charger model, station state files),
+# horizon/ (FleetHorizon and its builder, the top). A floor includes only floors below it.
+file(GLOB_RECURSE PEV_CHARGING_SOURCES CONFIGURE_DEPENDS charging/*.cpp)
+add_library(pevsched_charging STATIC ${PEV_CHARGING_SOURCES})
+target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
-target_link_libraries(pevsched_sim PUBLIC pevsched_pev)
+target_link_libraries(pevsched_sim PUBLIC pevsched_charging)
 
-# Transport: the Bus over LCM (udpm/memq) and over LCM event logs, message codec and checks,
-# and authentication as a Bus layer (AuthBus, the fleet key).
+# Transport, type-agnostic: the Bus over LCM (udpm/memq), over LCM event logs and in process,
+# and authentication as a Bus layer (AuthBus, the fleet key). It knows no message type.
 file(GLOB PEV_TRANSPORT_SOURCES CONFIGURE_DEPENDS transport/*.cpp)
 add_library(pevsched_transport STATIC ${PEV_TRANSPORT_SOURCES})
 target_include_directories(pevsched_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pevsched_transport PUBLIC pev_msgs lcm_system PRIVATE PkgConfig::SODIUM)
+target_link_libraries(pevsched_transport PUBLIC lcm_system PRIVATE PkgConfig::SODIUM)
+
+# The fleet protocol: channel names, the per-type checks and layout, the typed codec (Screen),
+# lean messages' active slots, and agent problems as messages. Above transport and core.
+file(GLOB PEV_PROTOCOL_SOURCES CONFIGURE_DEPENDS protocol/*.cpp)
+add_library(pevsched_protocol STATIC ${PEV_PROTOCOL_SOURCES})
+target_link_libraries(pevsched_protocol PUBLIC pevsched_transport pevsched_core pev_msgs)
 
 # The fleet: one agent's side of the negotiation over a Bus, the plan, states, services' common
 # start-up, and each service's whole horizon as a session on a Bus (grid, station, benchmark:
 # the last one solves with Ipopt). Above the maths library, the PEV model and the transport.
 file(GLOB PEV_FLEET_SOURCES CONFIGURE_DEPENDS fleet/*.cpp)
 add_library(pevsched_fleet STATIC ${PEV_FLEET_SOURCES})
-target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_pev pevsched_transport pevsched_io
+target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_charging pevsched_protocol pevsched_transport pevsched_io
                       pevsched_centralised nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-spy's library: the lcm-spy table and JSON decoding of our types (docs/logging.md "pev-spy").
 file(GLOB PEV_SPY_SOURCES CONFIGURE_DEPENDS spy/*.cpp)
 add_library(pevsched_spy STATIC ${PEV_SPY_SOURCES})
-target_link_libraries(pevsched_spy PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(pevsched_spy PUBLIC pevsched_protocol nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-gap's library: optimality-gap analysis of a recorded fleet log (docs/gap.md "pev-gap").
 file(GLOB PEV_GAP_SOURCES CONFIGURE_DEPENDS gap/*.cpp)
 add_library(pevsched_gap STATIC ${PEV_GAP_SOURCES})
-target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_transport pevsched_io
+target_link_libraries(pevsched_gap PUBLIC pevsched_fleet pevsched_protocol pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-logger's library: rotated event logs, the receive/writer queue, the run summary with
 # sequence gaps (docs/logging.md "pev-logger").
 file(GLOB PEV_LOGGER_SOURCES CONFIGURE_DEPENDS logger/*.cpp)
 add_library(pevsched_logger STATIC ${PEV_LOGGER_SOURCES})
-target_link_libraries(pevsched_logger PUBLIC pevsched_transport nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11)
+target_link_libraries(pevsched_logger PUBLIC pevsched_protocol nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11)
 
 # A day of receding-horizon charging: the fleet's day from its state files, the whole-day
 # problem (offline optimum), the baselines and the KPIs (docs/day.md "A day of charging").
 file(GLOB PEV_DAY_SOURCES CONFIGURE_DEPENDS day/*.cpp)
 add_library(pevsched_day STATIC ${PEV_DAY_SOURCES})
-target_link_libraries(pevsched_day PUBLIC pevsched_fleet pevsched_pev pevsched_centralised pevsched_io
+target_link_libraries(pevsched_day PUBLIC pevsched_fleet pevsched_charging pevsched_centralised pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt)
 
 # OCPP-J framing, the charger link's first layer: frames to typed messages and back, the

@@ -49,14 +49,20 @@ endif()
 
 file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
 if(PEV_TRANSPORT_TESTS)
-  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_transport DEPENDS pev-logger)
+  pev_test(transport_tests SOURCES ${PEV_TRANSPORT_TESTS} LIBS pevsched_protocol DEPENDS pev-logger)
+endif()
+
+# The fleet protocol: per-type checks, the layout check before decoding, the typed codec.
+file(GLOB PEV_PROTOCOL_TESTS CONFIGURE_DEPENDS protocol/*_test.cpp)
+if(PEV_PROTOCOL_TESTS)
+  pev_test(protocol_tests SOURCES ${PEV_PROTOCOL_TESTS} LIBS pevsched_protocol)
 endif()
 
 # PEV model: data loading, tariffs, P(t), sessions, fleet config, horizon builder, pev-sim and
 # pev-scenario on config/fleet.yaml.
-file(GLOB PEV_PEV_TESTS CONFIGURE_DEPENDS pev/*_test.cpp)
-if(PEV_PEV_TESTS)
-  pev_test(pev_tests SOURCES ${PEV_PEV_TESTS} LIBS pevsched_pev pevsched_centralised nlohmann_json::nlohmann_json
+file(GLOB PEV_CHARGING_TESTS CONFIGURE_DEPENDS charging/*_test.cpp)
+if(PEV_CHARGING_TESTS)
+  pev_test(charging_tests SOURCES ${PEV_CHARGING_TESTS} LIBS pevsched_charging pevsched_centralised nlohmann_json::nlohmann_json
            DEPENDS pev-sim pev-scenario pev-station pev-grid)
 endif()
 
@@ -64,7 +70,7 @@ endif()
 # Serial: two 42-process fleets at once on two cores would time each other out.
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)
 if(PEV_FLEET_TESTS)
-  pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_fleet pevsched_transport nlohmann_json::nlohmann_json
+  pev_test(fleet_tests SERIAL SOURCES ${PEV_FLEET_TESTS} LIBS pevsched_fleet pevsched_protocol nlohmann_json::nlohmann_json
            DEPENDS pev-station pev-grid pev-benchmark pev-logger pev-sim)
 endif()
 
@@ -96,7 +102,7 @@ if(PEV_SPY_TESTS)
     COMMENT "lcm-gen --cpp test/spy/types/*.lcm"
     VERBATIM)
   add_custom_target(spy_foreign_msgs DEPENDS ${PEV_SPY_FOREIGN_HEADERS})
-  pev_test(spy_tests SOURCES ${PEV_SPY_TESTS} LIBS pevsched_spy pevsched_transport
+  pev_test(spy_tests SOURCES ${PEV_SPY_TESTS} LIBS pevsched_spy pevsched_protocol
            nlohmann_json::nlohmann_json DEPENDS pev-spy spy_foreign_msgs)
   target_include_directories(spy_tests SYSTEM PRIVATE ${PEV_SPY_FOREIGN_DIR})
 endif()
@@ -110,7 +116,7 @@ if(PEV_GAP_TESTS)
 endif()
 
 # pev-gap on hostile logs written in the test (no fleet, no udpm): not serial.
-pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_transport nlohmann_json::nlohmann_json
+pev_test(gap_hostile_tests SOURCES gap/hostile_log_test.cpp LIBS pevsched_protocol nlohmann_json::nlohmann_json
          DEPENDS pev-gap)
 
 # pev-logger as real processes on udpm, and recording a real fleet horizon (tools/run_horizon.sh).
@@ -136,14 +142,14 @@ pev_test(day_cli_tests SOURCES day/pev_day_cli_test.cpp LIBS nlohmann_json::nloh
 # A short day through the real shell-started fleet (tools/run_day.sh), killed and restarted.
 # Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/run_day_test.cpp)
-  pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
+  pev_test(run_day_tests SERIAL SOURCES day/run_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_protocol
            DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-scenario)
 endif()
 
 # A seeded chaos day (tools/chaos_day.py: kills, pauses, a killed driver, loss, an intruder)
 # against a clean day of the same config. Serial: it runs fleets.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/day/chaos_day_test.cpp)
-  pev_test(chaos_day_tests SERIAL SOURCES day/chaos_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_transport
+  pev_test(chaos_day_tests SERIAL SOURCES day/chaos_day_test.cpp LIBS nlohmann_json::nlohmann_json pevsched_protocol
            DEPENDS pev-day pev-day-progress pev-station pev-grid pev-benchmark pev-logger pev-scenario pev-sim
            pev-intruder)
 endif()

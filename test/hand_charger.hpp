@@ -1,7 +1,7 @@
 #pragma once
 // The charger of docs/day.md "A day of charging (receding horizon over LCM)", written out by hand for the tests that check what a station
 // applied (in-process fleet, run_day, chaos day): an independent oracle of
-// src/pev/state/charging.cpp, never a call to it. Nothing plugged in draws 0; otherwise the
+// src/charging/state/charging.cpp, never a call to it. Nothing plugged in draws 0; otherwise the
 // plan, never backwards, never above min(charger, EV), never more than the EV still needs.
 #include <algorithm>
 

@@ -19,7 +19,7 @@ foreach(src ${PEV_BENCHES})
   target_link_libraries(${name} PRIVATE pevsched_core pevsched_centralised benchmark::benchmark)
 endforeach()
 if(TARGET auth_bench)
-  target_link_libraries(auth_bench PRIVATE pevsched_transport)
+  target_link_libraries(auth_bench PRIVATE pevsched_protocol)
 endif()
 
 # pev-keygen: writes the fleet secret for authenticated messages (docs/security.md "Security").
@@ -29,12 +29,12 @@ target_link_libraries(pev-keygen PRIVATE pevsched_transport CLI11::CLI11)
 # pev-scenario: samples sessions from config/data into a scenario CSV.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pev-scenario/main.cpp)
   add_executable(pev-scenario pev-scenario/main.cpp)
-  target_link_libraries(pev-scenario PRIVATE pevsched_pev pevsched_io CLI11::CLI11)
+  target_link_libraries(pev-scenario PRIVATE pevsched_charging pevsched_io CLI11::CLI11)
 endif()
 
 # pev-spy: lcm-spy style inspector of our event logs and the live bus, see docs/logging.md "pev-spy".
 add_executable(pev-spy pev-spy/main.cpp)
-target_link_libraries(pev-spy PRIVATE pevsched_spy pevsched_transport CLI11::CLI11
+target_link_libraries(pev-spy PRIVATE pevsched_spy pevsched_protocol CLI11::CLI11
                       nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-gap: optimality-gap analysis of a recorded fleet log (docs/gap.md "pev-gap").
@@ -45,14 +45,14 @@ target_compile_definitions(pev-gap PRIVATE PEV_PLOT_PYTHON="${PEV_PLOT_PYTHON}"
 
 # spy_make_log: synthetic large log for tools/bench/spy_bench.sh.
 add_executable(spy_make_log bench/make_log.cpp)
-target_link_libraries(spy_make_log PRIVATE pevsched_transport)
+target_link_libraries(spy_make_log PRIVATE pevsched_protocol)
 
 # pev-logger: the one recorder, with lcm-logger's flags (filters, splits, lean logs, run summary
 # with sequence gaps), docs/logging.md "pev-logger"; publish_flood feeds it in tools/bench/logger_bench.sh.
 add_executable(pev-logger pev-logger/main.cpp)
 target_link_libraries(pev-logger PRIVATE pevsched_logger pevsched_fleet Threads::Threads)
 add_executable(publish_flood bench/publish_flood.cpp)
-target_link_libraries(publish_flood PRIVATE pevsched_transport CLI11::CLI11)
+target_link_libraries(publish_flood PRIVATE pevsched_protocol CLI11::CLI11)
 
 # pev-day: the KPIs of a day run by tools/run_day.sh, with the offline optimum and baselines
 # (docs/day.md "A day of charging").

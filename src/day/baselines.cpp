@@ -4,8 +4,8 @@
 #include <limits>
 
 #include "core/problem/hard_limits.hpp"
-#include "pev/state/charging.hpp"
-#include "pev/horizon/fleet_builder.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/horizon/fleet_builder.hpp"
 
 namespace pevsched {
 

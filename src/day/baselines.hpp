@@ -2,7 +2,7 @@
 // What the fleet's day is compared with, each applied through the same charger physics
 // (ApplyDay) and scored by the same KPIs:
 //   - uncontrolled: every EV charges as fast as it can from arrival until full, blind to P;
-//   - centralised MPC: the same receding horizons the fleet solves (pev/fleet_builder.hpp,
+//   - centralised MPC: the same receding horizons the fleet solves (charging/horizon/fleet_builder.hpp,
 //     the same information), each solved by Ipopt instead of negotiated and committed through
 //     the same projection onto the hard limits;
 //   - offline: the whole day solved once by Ipopt with perfect foresight (day/day_problem.hpp).
@@ -12,7 +12,7 @@
 #include "centralised/ipopt_solver.hpp"
 #include "day/day_problem.hpp"
 #include "day/day_schedule.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

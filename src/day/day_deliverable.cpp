@@ -7,8 +7,8 @@
 
 #include "centralised/qp_model.hpp"
 #include "day/day_kpis.hpp"
-#include "pev/state/charging.hpp"
-#include "pev/scenario/scenario_clock.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/model/scenario_clock.hpp"
 
 namespace pevsched {
 

@@ -38,7 +38,7 @@
 
 #include "centralised/ipopt_solver.hpp"
 #include "day/day_problem.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -6,8 +6,8 @@
 
 #include "day/day_deliverable.hpp"
 
-#include "pev/scenario/scenario_clock.hpp"
-#include "pev/scenario/tariff.hpp"
+#include "charging/model/scenario_clock.hpp"
+#include "charging/scenario/tariff.hpp"
 
 namespace pevsched {
 

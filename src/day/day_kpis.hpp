@@ -7,7 +7,7 @@
 
 #include "day/day_problem.hpp"
 #include "day/day_schedule.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

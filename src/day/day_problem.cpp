@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "pev/state/charging.hpp"
-#include "pev/scenario/grid_power.hpp"
-#include "pev/scenario/tariff.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/scenario/grid_power.hpp"
+#include "charging/scenario/tariff.hpp"
 
 namespace pevsched {
 

@@ -16,7 +16,7 @@
 
 #include "core/problem/problem.hpp"
 #include "day/day_schedule.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "pev/scenario/tariff.hpp"
+#include "charging/scenario/tariff.hpp"
 
 namespace pevsched {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "day/day_kpis.hpp"
 #include "day/day_schedule.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -1,6 +1,6 @@
 #include "day/day_schedule.hpp"
 
-#include "pev/state/charging.hpp"
+#include "charging/state/charging.hpp"
 
 namespace pevsched {
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 
@@ -31,7 +31,7 @@ struct DaySchedule {
 // Planned power per station for slot k, given what every session has received so far.
 using SlotPlanner = std::function<std::vector<double>(int64_t k, const std::vector<double>& delivered_kwh)>;
 
-// Runs k0..k1 applying each slot's plan through ApplyCharge (pev/charging.hpp): the same
+// Runs k0..k1 applying each slot's plan through ApplyCharge (charging/state/charging.hpp): the same
 // physics the stations apply to the fleet's plans.
 DaySchedule ApplyDay(const FleetInputs& in, int64_t k0, int64_t k1, const SlotPlanner& planner);
 

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "config/config_error.hpp"
-#include "pev/state/station_state.hpp"
-#include "pev/state/charging.hpp"
+#include "charging/state/station_state.hpp"
+#include "charging/state/charging.hpp"
 
 namespace pevsched {
 

@@ -1,11 +1,11 @@
 #pragma once
-// The fleet's day as the station state files recorded it (pev/station_state.hpp): slot k of
+// The fleet's day as the station state files recorded it (charging/state/station_state.hpp): slot k of
 // each station is whatever its pev-station applied for horizon k.
 #include <cstdint>
 #include <string>
 
 #include "day/day_schedule.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -8,8 +8,8 @@
 #include "config/config_error.hpp"
 #include "day/day_kpis.hpp"
 #include "day/day_report.hpp"
-#include "pev/data/csv_reader.hpp"
-#include "pev/scenario/scenario_clock.hpp"
+#include "charging/data/csv_reader.hpp"
+#include "charging/model/scenario_clock.hpp"
 
 namespace pevsched {
 namespace {

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "centralised/ipopt_solver.hpp"
-#include "fleet/problem_messages.hpp"
+#include "protocol/problem_messages.hpp"
 
 namespace pevsched {
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "fleet/fleet_channels.hpp"
+#include "protocol/fleet_channels.hpp"
 #include "transport/auth_bus.hpp"
 #include "transport/bus.hpp"
 

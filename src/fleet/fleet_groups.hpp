@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/graph/graph.hpp"
-#include "fleet/fleet_channels.hpp"
+#include "protocol/fleet_channels.hpp"
 #include "transport/bus.hpp"
 #include "transport/lcm_bus.hpp"
 #include "transport/udpm_url.hpp"

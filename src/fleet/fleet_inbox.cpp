@@ -3,8 +3,8 @@
 #include <limits>
 
 #include "core/noise/counter_rng.hpp"
-#include "transport/active_slots.hpp"
-#include "transport/codec.hpp"
+#include "protocol/active_slots.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched {
 namespace {

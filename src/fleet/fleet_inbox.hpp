@@ -13,10 +13,10 @@
 #include <utility>
 
 #include "core/dynamics/allocation_instance.hpp"
-#include "fleet/fleet_channels.hpp"
+#include "protocol/fleet_channels.hpp"
 #include "fleet/negotiation_options.hpp"
 #include "transport/bus.hpp"
-#include "transport/message_checks.hpp"
+#include "protocol/message_checks.hpp"
 
 #include "pev/agent_problem_t.hpp"
 #include "pev/allocation_t.hpp"

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "config/config_error.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/state/station_state.hpp"
 #include "io/output_dir.hpp"
-#include "pev/horizon/fleet_builder.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/horizon/fleet_builder.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -9,14 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fleet/fleet_channels.hpp"
+#include "protocol/fleet_channels.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/negotiation_options.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/horizon/fleet_horizon.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/horizon/fleet_horizon.hpp"
 #include "transport/auth_envelope.hpp"
 #include "transport/bus.hpp"
-#include "transport/codec.hpp"  // PublishMessage: the one checked publish path
+#include "protocol/codec.hpp"  // PublishMessage: the one checked publish path
 
 namespace pevsched {
 

@@ -9,7 +9,7 @@
 
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/problem/optimality_gap.hpp"
-#include "fleet/problem_messages.hpp"
+#include "protocol/problem_messages.hpp"
 #include "io/output_dir.hpp"
 
 namespace pevsched {

@@ -9,7 +9,7 @@
 
 #include "fleet/fleet_groups.hpp"
 #include "transport/auth_envelope.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/lcm_group_bus.hpp"
 
 #include "pev/flux_t.hpp"

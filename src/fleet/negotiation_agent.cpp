@@ -10,8 +10,8 @@
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"
 #include "core/termination/termination.hpp"
-#include "transport/active_slots.hpp"
-#include "transport/codec.hpp"
+#include "protocol/active_slots.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched {
 namespace {

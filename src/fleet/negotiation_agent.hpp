@@ -23,7 +23,7 @@
 #include "core/dynamics/link_nonlinearity.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/repeat_delay.hpp"
-#include "pev/horizon/fleet_horizon.hpp"
+#include "charging/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
 
 namespace pevsched {

@@ -6,7 +6,7 @@
 
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/negotiation_agent.hpp"
-#include "pev/horizon/fleet_horizon.hpp"
+#include "charging/horizon/fleet_horizon.hpp"
 
 namespace pevsched {
 

@@ -5,9 +5,9 @@
 
 #include <fmt/format.h>
 
-#include "fleet/problem_messages.hpp"
-#include "pev/state/charging.hpp"
-#include "pev/state/station_state.hpp"
+#include "protocol/problem_messages.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/state/station_state.hpp"
 
 namespace pevsched {
 

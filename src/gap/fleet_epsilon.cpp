@@ -2,8 +2,8 @@
 
 #include <exception>
 
-#include "pev/horizon/fleet_builder.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/horizon/fleet_builder.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

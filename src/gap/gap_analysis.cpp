@@ -11,8 +11,8 @@
 
 #include "core/problem/agent_cost.hpp"
 #include "core/problem/optimality_gap.hpp"
-#include "fleet/problem_messages.hpp"
-#include "transport/active_slots.hpp"
+#include "protocol/problem_messages.hpp"
+#include "protocol/active_slots.hpp"
 
 namespace pevsched {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <memory>
 
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 
 namespace pevsched {

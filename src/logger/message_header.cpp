@@ -9,7 +9,7 @@
 #include "pev/gradient_t.hpp"
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched::logger {
 namespace {

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "logger/message_header.hpp"
-#include "transport/message_checks.hpp"
+#include "protocol/message_checks.hpp"
 
 namespace pevsched::logger {
 

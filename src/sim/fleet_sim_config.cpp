@@ -1,8 +1,8 @@
 #include "sim/fleet_sim_config.hpp"
 
-#include "pev/horizon/fleet_builder.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/horizon/fleet_builder.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/state/station_state.hpp"
 
 namespace pevsched {
 

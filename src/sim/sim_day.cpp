@@ -10,8 +10,8 @@
 #include "centralised/ipopt_solver.hpp"
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/problem/hard_limits.hpp"
-#include "pev/horizon/fleet_builder.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/horizon/fleet_builder.hpp"
+#include "charging/state/station_state.hpp"
 
 namespace pevsched {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A day of receding horizons in one process (pev-sim --day): for every slot k of [k0, k1] the
-// same horizon the fleet builds from the same state files (pev/fleet_builder.hpp), run by the
+// same horizon the fleet builds from the same state files (charging/horizon/fleet_builder.hpp), run by the
 // simulator's solver (which the fleet reproduces bit for bit), projected onto the hard limits
 // as pev-grid commits it (core/problem/hard_limits.hpp), and applied by every station through
 // the same ApplyHorizonSlot pev-station calls. The state files it leaves are the fleet's format,
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 namespace pevsched {
 

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "spy/spy_types.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "spy/lcm_types.hpp"
 #include "transport/auth_envelope.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched {
 namespace {

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "transport/auth_envelope.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pev {
 // Field-by-field JSON for the generated types, in .lcm order. When a .lcm file gains a field,

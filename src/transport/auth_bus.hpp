@@ -27,7 +27,7 @@
 
 #include "transport/auth_envelope.hpp"
 #include "transport/bus.hpp"
-#include "transport/message_checks.hpp"
+#include "transport/drop_reason.hpp"
 
 namespace pevsched {
 

@@ -9,8 +9,8 @@
 
 #include "day/baselines.hpp"
 #include "day/day_kpis.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/pev_test_util.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/pev_test_util.hpp"
 
 namespace pevsched {
 namespace {

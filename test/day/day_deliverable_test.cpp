@@ -18,8 +18,8 @@
 #include "day/day_deliverable.hpp"
 #include "day/day_kpis.hpp"
 #include "day/day_report.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/pev_test_util.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/pev_test_util.hpp"
 
 namespace pevsched {
 namespace {

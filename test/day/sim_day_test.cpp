@@ -10,10 +10,10 @@
 
 #include "day/day_kpis.hpp"
 #include "day/fleet_day.hpp"
-#include "pev/state/charging.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/scenario/grid_power.hpp"
-#include "pev/pev_test_util.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/scenario/grid_power.hpp"
+#include "charging/pev_test_util.hpp"
 #include "sim/sim_day.hpp"
 
 namespace pevsched {

@@ -12,7 +12,7 @@
 
 #include "fleet/fleet_process.hpp"
 #include "hand_charger.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/state/station_state.hpp"
 
 namespace pevsched::testing {
 

@@ -20,9 +20,9 @@
 #include "test_paths.hpp"
 #include "time_scale.hpp"
 
-#include "transport/active_slots.hpp"
+#include "protocol/active_slots.hpp"
 #include "transport/auth_envelope.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 
 #include "pev/agent_problem_t.hpp"

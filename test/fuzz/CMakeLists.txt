@@ -13,7 +13,7 @@ add_custom_target(fuzz_all)
 
 # Real messages and logs as seeds (transport/messages.hpp's examples, a coherent horizon).
 add_executable(fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(fuzz_make_seeds PRIVATE pevsched_transport pevsched_pev)
+target_link_libraries(fuzz_make_seeds PRIVATE pevsched_protocol pevsched_charging)
 target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/test)
 add_custom_command(OUTPUT ${PEV_FUZZ_SEEDS}/.made
                    COMMAND fuzz_make_seeds ${PEV_FUZZ_SEEDS}
@@ -71,20 +71,20 @@ file(GLOB PEV_LCM_SEEDS ${PROJECT_SOURCE_DIR}/msgs/*.lcm ${PROJECT_SOURCE_DIR}/t
 pev_fuzz_copy_seeds(lcm_types ${PEV_LCM_SEEDS})
 
 foreach(type header_t horizon_t agent_problem_t gradient_t flux_t allocation_t plan_t benchmark_t)
-  pev_fuzzer(fuzz_decode_${type} SOURCES fuzz_message.cpp LIBS pevsched_transport
+  pev_fuzzer(fuzz_decode_${type} SOURCES fuzz_message.cpp LIBS pevsched_protocol
              DEFINES PEV_FUZZ_TYPE=${type} SEEDS messages/${type})
 endforeach()
-pev_fuzzer(fuzz_auth SOURCES fuzz_auth.cpp LIBS pevsched_transport SEEDS messages/gradient_t)
+pev_fuzzer(fuzz_auth SOURCES fuzz_auth.cpp LIBS pevsched_protocol SEEDS messages/gradient_t)
 pev_fuzzer(fuzz_inbox RUNS_SCALE 20 SOURCES fuzz_inbox.cpp LIBS pevsched_fleet SEEDS messages/inbox)
-pev_fuzzer(fuzz_event_log RUNS_SCALE 20 SOURCES fuzz_event_log.cpp LIBS pevsched_transport SEEDS logs)
+pev_fuzzer(fuzz_event_log RUNS_SCALE 20 SOURCES fuzz_event_log.cpp LIBS pevsched_protocol SEEDS logs)
 pev_fuzzer(fuzz_gap_log RUNS_SCALE 20 SOURCES fuzz_gap_log.cpp LIBS pevsched_gap SEEDS logs)
 pev_fuzzer(fuzz_spy_log RUNS_SCALE 20 SOURCES fuzz_spy_log.cpp LIBS pevsched_spy SEEDS logs)
 pev_fuzzer(fuzz_lcm_types SOURCES fuzz_lcm_types.cpp LIBS pevsched_spy SEEDS lcm_types)
-pev_fuzzer(fuzz_config RUNS_SCALE 20 SOURCES fuzz_config.cpp LIBS pevsched_sim pevsched_pev
+pev_fuzzer(fuzz_config RUNS_SCALE 20 SOURCES fuzz_config.cpp LIBS pevsched_sim pevsched_charging
            DEFINES PEV_FUZZ_FLEET_CONFIG="${PROJECT_SOURCE_DIR}/config/fleet.yaml" SEEDS config)
-pev_fuzzer(fuzz_scenario_csv RUNS_SCALE 20 SOURCES fuzz_scenario_csv.cpp LIBS pevsched_pev SEEDS scenario)
-pev_fuzzer(fuzz_data_csv RUNS_SCALE 20 SOURCES fuzz_data_csv.cpp LIBS pevsched_pev SEEDS data_csv)
-pev_fuzzer(fuzz_state_json RUNS_SCALE 20 SOURCES fuzz_state_json.cpp LIBS pevsched_pev SEEDS state)
+pev_fuzzer(fuzz_scenario_csv RUNS_SCALE 20 SOURCES fuzz_scenario_csv.cpp LIBS pevsched_charging SEEDS scenario)
+pev_fuzzer(fuzz_data_csv RUNS_SCALE 20 SOURCES fuzz_data_csv.cpp LIBS pevsched_charging SEEDS data_csv)
+pev_fuzzer(fuzz_state_json RUNS_SCALE 20 SOURCES fuzz_state_json.cpp LIBS pevsched_charging SEEDS state)
 # OCPP-J frames (src/ocpp): both versions on every input; seeds are the specs' examples and
 # malformed frames (test/fuzz/corpus/fuzz_ocpp_frame/).
 pev_fuzzer(fuzz_ocpp_frame SOURCES fuzz_ocpp_frame.cpp LIBS pevsched_ocpp)

@@ -8,7 +8,7 @@
 #include "config/config_node.hpp"
 #include "config/sim_config.hpp"
 #include "fuzz_util.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pevsched;

@@ -4,7 +4,7 @@
 
 #include "config/config_error.hpp"
 #include "fuzz_util.hpp"
-#include "pev/data/csv_reader.hpp"
+#include "charging/data/csv_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pevsched;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fuzz_util.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace {
 using Msg = pev::PEV_FUZZ_TYPE;

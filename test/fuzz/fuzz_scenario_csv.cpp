@@ -6,7 +6,7 @@
 
 #include "config/config_error.hpp"
 #include "fuzz_util.hpp"
-#include "pev/scenario/session_file.hpp"
+#include "charging/scenario/session_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pevsched;

@@ -6,7 +6,7 @@
 #include "config/config_error.hpp"
 #include "fuzz_util.hpp"
 #include "config/json_file.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/state/station_state.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace pevsched;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pev/state/station_state.hpp"
+#include "charging/state/station_state.hpp"
 #include "transport/event_log.hpp"
 #include "transport/messages.hpp"
 

@@ -23,7 +23,7 @@
 
 #include "pev/benchmark_t.hpp"
 #include "pev/gradient_t.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 #include "logger_harness.hpp"
 #include "pev/flux_t.hpp"
 #include "pev/gradient_t.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched::logger_test {
 namespace {

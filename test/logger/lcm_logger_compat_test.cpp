@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "logger_harness.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/lcm_bus.hpp"
 #include "transport/messages.hpp"
 

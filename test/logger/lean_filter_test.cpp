@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "logger/lean_filter.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/messages.hpp"
 
 namespace pevsched::logger {

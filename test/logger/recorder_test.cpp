@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "logger_harness.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/lcm_bus.hpp"
 #include "transport/messages.hpp"
 

@@ -19,9 +19,9 @@
 #include "day/baselines.hpp"
 #include "day/peer_schedule.hpp"
 #include "io/output_dir.hpp"
-#include "pev/data/csv_reader.hpp"
-#include "pev/pev_test_util.hpp"
-#include "pev/state/charging.hpp"
+#include "charging/data/csv_reader.hpp"
+#include "charging/pev_test_util.hpp"
+#include "charging/state/charging.hpp"
 
 namespace pevsched {
 namespace {

@@ -24,7 +24,7 @@
 #include "spy/lcm_types.hpp"
 #include "spy/spy_types.hpp"
 #include "transport/auth_envelope.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/hostile_logs.hpp"
 #include "transport/messages.hpp"

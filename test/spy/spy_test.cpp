@@ -19,7 +19,7 @@
 #include "pev/gradient_t.hpp"
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "messages.hpp"
 #include "transport/auth_bus.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/fleet_key.hpp"
 #include "transport/in_process_bus.hpp"
 

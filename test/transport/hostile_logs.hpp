@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 
 namespace pevsched::testing {

@@ -10,7 +10,7 @@
 
 #include "messages.hpp"
 #include "process.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/lcm_bus.hpp"
 
 namespace pevsched {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched::testing {
 

@@ -13,7 +13,7 @@
 
 #include "messages.hpp"
 #include "process.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
 #include "transport/log_bus.hpp"

@@ -6,7 +6,7 @@
 
 #include "pev/gradient_t.hpp"
 #include "pev/flux_t.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 
 int main(int argc, char** argv) {

@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/lcm_bus.hpp"
 
 int main(int argc, char** argv) {

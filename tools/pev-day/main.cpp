@@ -29,8 +29,8 @@
 #include "day/fleet_day.hpp"
 #include "day/peer_schedule.hpp"
 #include "io/output_dir.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/state/station_state.hpp"
 
 using namespace pevsched;
 namespace fs = std::filesystem;

@@ -9,9 +9,9 @@
 
 #include "config/config_error.hpp"
 #include "io/output_dir.hpp"
-#include "pev/config/fleet_config.hpp"
-#include "pev/scenario/session_file.hpp"
-#include "pev/scenario/session_sampler.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "charging/scenario/session_file.hpp"
+#include "charging/scenario/session_sampler.hpp"
 
 namespace {
 

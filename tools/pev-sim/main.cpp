@@ -22,7 +22,7 @@
 #include "sim/fleet_sim_config.hpp"
 #include "day/day_progress.hpp"
 #include "sim/sim_day.hpp"
-#include "pev/config/fleet_config.hpp"
+#include "charging/config/fleet_config.hpp"
 #include "io/output_dir.hpp"
 #include "sim/sim_outputs.hpp"
 

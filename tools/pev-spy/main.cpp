@@ -17,7 +17,7 @@
 
 #include "spy/channel_stats.hpp"
 #include "spy/spy_types.hpp"
-#include "transport/codec.hpp"
+#include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
 

@@ -85,7 +85,7 @@ def steps(day, ys):
 
 
 def currency(tariff):
-    """The unit a tariff's prices are in (src/pev/scenario/tariff.hpp): the NL day-ahead CSV is
+    """The unit a tariff's prices are in (src/charging/scenario/tariff.hpp): the NL day-ahead CSV is
     in EUR (its price_eur_per_mwh column), the TOU tariffs are US utilities' schedules, in $."""
     return "EUR" if tariff == "nl_day_ahead" else "$"
 

@@ -15,7 +15,7 @@
 #include "core/problem/optimality_gap.hpp"
 #include "fleet/applied_power.hpp"
 #include "in_process_fleet.hpp"
-#include "pev/state/station_state.hpp"
+#include "charging/state/station_state.hpp"
 
 #include "pev/plan_t.hpp"
 

@@ -29,8 +29,8 @@
 #include "fleet/fleet_process.hpp"
 #include "fleet/grid_session.hpp"
 #include "fleet/station_session.hpp"
-#include "transport/codec.hpp"
-#include "transport/active_slots.hpp"
+#include "protocol/codec.hpp"
+#include "protocol/active_slots.hpp"
 #include "transport/in_process_bus.hpp"
 
 #include "pev/gradient_t.hpp"

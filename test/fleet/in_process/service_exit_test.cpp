@@ -9,8 +9,8 @@
 #include "fleet/plan_builder.hpp"
 #include "in_process_fleet.hpp"
 #include "pev/plan_t.hpp"
-#include "pev/state/station_state.hpp"
-#include "transport/codec.hpp"
+#include "charging/state/station_state.hpp"
+#include "protocol/codec.hpp"
 
 namespace pevsched::in_process_test {
 namespace {

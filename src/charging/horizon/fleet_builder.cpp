@@ -1,0 +1,181 @@
+#include "charging/horizon/fleet_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/graph/generators.hpp"
+#include "config/seeds.hpp"
+#include "charging/state/charging.hpp"
+#include "charging/scenario/grid_power.hpp"
+#include "charging/scenario/tariff.hpp"
+
+namespace pevsched {
+namespace {
+
+bool Fail(std::string* error, const std::string& why) {
+  if (error) *error = why;
+  return false;
+}
+
+// The station's cost over the horizon and its row of the activity mask: one firm target per
+// session it knows of, over that session's plugged-in slots, with that EV's power limit.
+PevStationCost StationCost(const FleetConfig& config, const FleetData& data, const StationSpec& spec,
+                           const std::vector<Session>& sessions, const std::vector<int>& in_horizon,
+                           const FleetState& state, int64_t k, unsigned char* active) {
+  const int T = config.slots;
+  PevStationCost c;
+  c.price_per_kwh.resize(T);
+  for (int t = 0; t < T; ++t) c.price_per_kwh[t] = PricePerKwh(data, spec.tariff, config.clock, k + t);
+  c.slot_h = kSlotHours;
+  c.gamma = spec.gamma;
+  c.eta = spec.eta;
+  c.energy_weight = spec.energy_weight;
+  c.penalty = config.station_penalty;
+  for (int index : in_horizon) {
+    const Session& s = sessions[index];
+    EnergyTarget target;
+    target.from_slot = static_cast<int>(std::max<int64_t>(s.arrival_slot - k, 0));
+    target.to_slot = static_cast<int>(std::min<int64_t>(s.departure_slot - k, T));
+    const double delivered = state.delivered_kwh.empty() ? 0.0 : state.delivered_kwh[index];
+    target.energy_kwh = std::max(s.energy_kwh - delivered, 0.0);
+    target.p_max_kw = SessionPowerLimitKw(s, spec);
+    target.value_per_kwh = SessionValuePerKwh(spec, target.to_slot, T);
+    for (int t = target.from_slot; t < target.to_slot; ++t) active[t] = 1;
+    c.targets.push_back(target);
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k, int slots,
+                                   ArrivalInfo arrivals) {
+  std::vector<int> out;
+  for (size_t s = 0; s < sessions.size(); ++s) {
+    const Session& session = sessions[s];
+    if (session.station != station || session.departure_slot <= k || session.arrival_slot >= k + slots) continue;
+    if (arrivals == ArrivalInfo::kPluggedIn && session.arrival_slot > k) continue;  // not here yet
+    out.push_back(static_cast<int>(s));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [&](int a, int b) { return sessions[a].arrival_slot < sessions[b].arrival_slot; });
+  return out;
+}
+
+bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                       const FleetState& state, int64_t k, FleetHorizon* h, std::string* error) {
+  if (!config.IsValid(error)) return false;
+  const int n = config.stations;
+  const int T = config.slots;
+  if (!state.delivered_kwh.empty() && state.delivered_kwh.size() != sessions.size())
+    return Fail(error, fmt::format("fleet state has {} delivered energies for {} sessions",
+                                   state.delivered_kwh.size(), sessions.size()));
+  for (const Session& s : sessions)
+    if (s.station < 0 || s.station >= n) return Fail(error, fmt::format("a session names station {} of {}", s.station, n));
+  for (const StationSpec& spec : config.station_specs)
+    if (!data.HasTariff(spec.tariff)) return Fail(error, "no data for tariff '" + spec.tariff + "'");
+  if (config.supply.households > 0 && data.house_loads.houses.empty()) return Fail(error, "no house loads");
+  if (data.day_ahead.index.empty()) return Fail(error, "no day-ahead prices");
+
+  FleetHorizon out;
+  out.fleet_id = config.fleet_id;
+  out.horizon_id = k;
+  out.stations = n;
+  Problem& p = out.problem;
+  p.slots = T;
+  p.a = Eigen::VectorXd::Ones(n + 1);
+  p.b.resize(T);
+  for (int t = 0; t < T; ++t) p.b[t] = AvailablePowerKw(config.supply, data.house_loads, config.clock, k + t);
+  p.active.assign(static_cast<size_t>(n + 1) * T, 0);
+  out.session_of_station.assign(n, -1);
+  out.target_sessions.assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T, config.arrivals);
+    p.costs.push_back(StationCost(config, data, config.station_specs[i], sessions, in_horizon, state, k,
+                                  p.active.data() + static_cast<size_t>(i) * T));
+    out.target_sessions[i] = in_horizon;
+    out.session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, pev/charging
+  }
+  GridAgentCost grid = config.grid;
+  grid.SetCapFloor(p.b);
+  p.costs.push_back(grid);
+  std::fill(p.active.begin() + static_cast<ptrdiff_t>(n) * T, p.active.end(), 1);
+  for (int i = 0; i < n; ++i) {
+    const auto& price = std::get<PevStationCost>(p.costs[i]).price_per_kwh;
+    if (!price.allFinite()) return Fail(error, fmt::format("station {}: tariff gives no price in the horizon", i));
+  }
+  if (!p.IsValid(error)) return false;
+
+  // x0: each station's row of the last plan committed before k, shifted to k and zero where it
+  // takes no part (warm start), or x = 0; the grid agent holds the rest, s = P - sum x, so the
+  // start balances exactly whatever the plans were.
+  out.x0 = AgentMatrix::Zero(n + 1, T);
+  if (config.warm_start && !state.plan_before.empty()) {
+    if (state.plan_before.size() != static_cast<size_t>(n))
+      return Fail(error, fmt::format("fleet state has {} plan rows for {} stations", state.plan_before.size(), n));
+    for (int i = 0; i < n; ++i) {
+      out.warm_started |= state.plan_before[i].horizon >= 0;
+      for (int t = 0; t < T; ++t)
+        if (p.IsActive(i, t)) out.x0(i, t) = state.plan_before[i].PowerAt(k + t);
+    }
+  }
+  // A session no plan provided for (a cold start, or an EV that arrived since) starts spread
+  // evenly over its window at the power that would fill it, within its EV's limit: the
+  // dynamics then only have to move energy along the prices and the cap, instead of carrying
+  // all of it from the grid agent one sign step at a time.
+  bool new_session = false;  // a session no plan covered: the warm start knows nothing of it
+  if (config.fill_start)
+    for (int i = 0; i < n; ++i) {
+      const auto& cost = std::get<PevStationCost>(p.costs[i]);
+      for (const EnergyTarget& target : cost.targets) {
+        int slots = 0;
+        double planned = 0.0;
+        for (int t = target.from_slot; t < target.to_slot; ++t)
+          if (p.IsActive(i, t)) ++slots, planned += out.x0(i, t);
+        if (slots == 0 || planned > 0.0) continue;
+        new_session = new_session || target.energy_kwh > 0.0;
+        const double fill = std::min(target.p_max_kw, target.energy_kwh / (cost.eta * cost.slot_h * slots));
+        for (int t = target.from_slot; t < target.to_slot; ++t)
+          if (p.IsActive(i, t)) out.x0(i, t) = fill;
+      }
+    }
+  for (int t = 0; t < T; ++t) out.x0(n, t) = p.b[t] - out.x0.col(t).head(n).sum();
+
+  GraphOptions graph = config.graph;
+  graph.nodes = n;
+  if (!MakeGraph(graph, &out.graph, error)) return false;
+  AddHub(&out.graph, config.hub_weight);
+  out.schedule = EdgeSchedule(out.graph, config.schedule);
+
+  out.noise = config.noise;
+  out.noise.seed = HorizonNoiseSeed(config.noise.seed, k);
+  out.dynamics = config.dynamics;
+  out.termination = config.termination;
+  // A warm start is usually within the noise floor of the optimum already: a shorter budget
+  // only has to absorb what changed (an arrival, a new slot at the end).
+  // An EV that arrived since that plan has to find its place: it gets arrival_max_iterations.
+  if (out.warm_started && config.warm_max_iterations > 0) {
+    const int64_t budget = new_session && config.arrival_max_iterations > 0 ? config.arrival_max_iterations
+                                                                             : config.warm_max_iterations;
+    out.termination.max_iterations = std::min(out.termination.max_iterations, budget);
+  }
+  out.seed = HorizonSeed(config.seed, k);
+  out.config_hash = config.config_hash;
+  *h = std::move(out);
+  return true;
+}
+
+FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                               const FleetState& state, int64_t k) {
+  FleetHorizon h;
+  std::string error;
+  if (!BuildFleetHorizon(config, data, sessions, state, k, &h, &error))
+    throw std::invalid_argument("BuildFleetHorizon: " + error);
+  return h;
+}
+
+}  // namespace pevsched

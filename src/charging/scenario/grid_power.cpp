@@ -1,0 +1,45 @@
+#include "charging/scenario/grid_power.hpp"
+
+#include <cmath>
+
+namespace pevsched {
+
+bool GridSupplyOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(transformer_kw > 0.0) || !std::isfinite(transformer_kw))
+    return fail("grid: transformer_kw must be a finite number > 0");
+  if (households < 0) return fail("grid: households must be >= 0");
+  return true;
+}
+
+int64_t HouseLoadKey(const HouseLoads& loads, const LocalTime& t) {
+  using namespace std::chrono;
+  const year_month_day ymd = t.Ymd();
+  const year y{loads.year};
+  day d = ymd.day();
+  if (ymd.month() == February && d == day{29} && !y.is_leap()) d = day{28};
+  const int64_t doy = (sys_days{y / ymd.month() / d} - sys_days{y / January / 1}).count();
+  return doy * kSlotsPerDay + t.SlotOfDay();
+}
+
+double BaseLoadKw(const HouseLoads& loads, int households, const ScenarioClock& clock, int64_t slot) {
+  const int64_t key = HouseLoadKey(loads, clock.At(slot));
+  const size_t columns = loads.houses.size();
+  double sum = 0.0;
+  for (int h = 0; h < households; ++h) {
+    const int64_t shift_days = h / static_cast<int64_t>(columns);
+    const size_t row = loads.index.RowOf(key - shift_days * kSlotsPerDay);
+    sum += loads.At(row, static_cast<size_t>(h) % columns);
+  }
+  return sum;
+}
+
+double AvailablePowerKw(const GridSupplyOptions& grid, const HouseLoads& loads,
+                        const ScenarioClock& clock, int64_t slot) {
+  return grid.transformer_kw - BaseLoadKw(loads, grid.households, clock, slot);
+}
+
+}  // namespace pevsched

@@ -1,0 +1,38 @@
+#include "charging/state/charging.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "charging/model/scenario_clock.hpp"
+
+namespace pevsched {
+
+double SessionPowerLimitKw(const Session& session, const StationSpec& spec) {
+  return std::min(spec.p_max_kw, session.max_power_kw);
+}
+
+AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64_t slot,
+                          double planned_kw, double delivered_kwh) {
+  AppliedCharge out;
+  if (session == nullptr || slot < session->arrival_slot || slot >= session->departure_slot) return out;
+  if (std::isnan(planned_kw) || planned_kw <= 0.0) return out;  // +inf: as fast as it can
+  const double per_kw = spec.eta * kSlotHours;  // kWh stored per kW drawn over the slot
+  const double room = std::max(session->energy_kwh - delivered_kwh, 0.0);
+  out.power_kw = std::min({planned_kw, SessionPowerLimitKw(*session, spec), room / per_kw});
+  out.energy_kwh = per_kw * out.power_kw;
+  return out;
+}
+
+double SessionValuePerKwh(const StationSpec& spec, int to_slot, int slots) {
+  const double sooner = static_cast<double>(std::max(slots - to_slot, 0)) / std::max(slots, 1);
+  return spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * sooner);
+}
+
+int SessionPluggedAt(const std::vector<Session>& sessions, int station, int64_t slot) {
+  for (size_t s = 0; s < sessions.size(); ++s)
+    if (sessions[s].station == station && sessions[s].arrival_slot <= slot && slot < sessions[s].departure_slot)
+      return static_cast<int>(s);
+  return -1;
+}
+
+}  // namespace pevsched

@@ -1,0 +1,140 @@
+// The fleet config reader: config/fleet.yaml as shipped, strictness (unknown keys, bad values
+// name file, line and key), defaults, overrides and the config hash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "config/config_error.hpp"
+#include "charging/config/fleet_config.hpp"
+#include "pev_test_util.hpp"
+
+namespace pevsched {
+namespace {
+
+TEST(FleetConfig, ShippedFleetYaml) {
+  const FleetConfig c = LoadFleetConfig(testing::FleetYaml(), {});
+  EXPECT_EQ(c.stations, 40);
+  EXPECT_EQ(c.slots, 96);
+  EXPECT_EQ(c.graph.topology, Topology::kErdosRenyi);
+  EXPECT_DOUBLE_EQ(c.graph.p, 0.2);
+  EXPECT_EQ(c.graph.nodes, 40);
+  EXPECT_EQ(c.dynamics.kind, DynamicsKind::kAccelSign);
+  EXPECT_EQ(c.dynamics.mode, Accounting::kEdge);
+  EXPECT_EQ(c.noise.kind, NoiseKind::kGaussian);
+  EXPECT_DOUBLE_EQ(c.noise.std, 0.01);
+  EXPECT_EQ(c.grid.mode, GridMode::kCapacity);
+  EXPECT_EQ(c.station_penalty.kind, PenaltyKind::kExact);
+  EXPECT_TRUE(c.grid.exact_cap);
+  ASSERT_EQ(c.station_specs.size(), 40u);
+  // The tariff list is cycled over the stations.
+  EXPECT_EQ(c.station_specs[0].tariff, "nl_day_ahead");
+  EXPECT_EQ(c.station_specs[1].tariff, "sce_tou_ev_4");
+  EXPECT_EQ(c.station_specs[5].tariff, "sce_tou_ev_4");
+  EXPECT_TRUE(std::filesystem::exists(c.sessions_file)) << c.sessions_file;
+  EXPECT_TRUE(std::filesystem::exists(c.data.Path(c.data.day_ahead)));
+  EXPECT_EQ(c.config_hash, Fnv1a64(testing::ReadText(testing::FleetYaml())));
+  EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
+  EXPECT_EQ(c.lcm.channel_prefix, "PEV_");
+  std::string error;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+}
+
+TEST(FleetConfig, Fnv1aTestVectors) {
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ULL);
+}
+
+TEST(FleetConfig, OverridesChangeValuesNotTheFileHash) {
+  const FleetConfig a = LoadFleetConfig(testing::FleetYaml(), {});
+  const FleetConfig b = LoadFleetConfig(testing::FleetYaml(), {"fleet.horizon=10", "dynamics.dt=0.02"});
+  EXPECT_EQ(b.horizon, 10);
+  EXPECT_DOUBLE_EQ(b.dynamics.dt, 0.02);
+  EXPECT_EQ(a.config_hash, b.config_hash);
+}
+
+TEST(FleetConfig, RandomRegularByOverride) {
+  const FleetConfig c =
+      LoadFleetConfig(testing::FleetYaml(), {"network.topology=random_regular", "network.degree=6"});
+  EXPECT_EQ(c.graph.topology, Topology::kRandomRegular);
+  EXPECT_EQ(c.graph.degree, 6);
+  EXPECT_EQ(c.graph.nodes, 40);
+}
+
+// Line (1-based) of the first line of `text` containing `needle`.
+int LineOf(const std::string& text, const std::string& needle) {
+  std::stringstream in(text);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (line.find(needle) != std::string::npos) return n;
+  }
+  return -1;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+// An edited copy of fleet.yaml in a temp dir, its data paths made absolute (same lines).
+void ExpectError(const std::string& name, const std::string& from, const std::string& to,
+                 const std::string& key, const std::string& line_needle) {
+  std::string text = Replace(testing::ReadText(testing::FleetYaml()), from, to);
+  text = Replace(text, "  dir: data\n", "  dir: " + testing::DataDir().string() + "\n");
+  text = Replace(text, "sessions_file: data/", "sessions_file: " + testing::DataDir().string() + "/");
+  const auto path = testing::TempDir("fleet_" + name) / "fleet.yaml";
+  testing::WriteText(path, text);
+  try {
+    LoadFleetConfig(path.string(), {});
+    ADD_FAILURE() << "no error for " << name;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_EQ(e.line(), LineOf(text, line_needle)) << e.what();
+  }
+}
+
+TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
+  ExpectError("unknown", "  stations: 40\n", "  stations: 40\n  stationz: 4\n", "fleet.stationz", "stationz:");
+  ExpectError("type", "  stations: 40\n", "  stations: forty\n", "fleet.stations", "stations: forty");
+  ExpectError("tariff", "tariff: [nl_day_ahead, sce_tou_ev_4,", "tariff: [nl_day_ahead, tou_x,", "station.tariff",
+              "tariff: [nl_day_ahead, tou_x");
+  ExpectError("start", "start: \"2023-06-05T00:00\"", "start: \"2023-06-31\"", "fleet.start", "start:");
+  ExpectError("mode", "  mode: capacity", "  mode: cap", "grid.mode", "mode: cap");
+  ExpectError("net", "  hub_weight: 1.0", "  hub_weight: 1.0\n  hub: 2", "network.hub", "  hub: 2");
+  // 40 stations: a random_regular degree must stay below 40.
+  ExpectError("degree", "  topology: erdos_renyi\n", "  topology: random_regular\n  degree: 40\n", "network.degree",
+              "degree: 40");
+  ExpectError("dyn", "  dynamics: accel-sign", "  dynamics: accel-sine", "dynamics.dynamics", "accel-sine");
+  ExpectError("lcm", "  channel_prefix: PEV_", "  channel_prefix: PEV_\n  port: 1", "lcm.port", "port: 1");
+  ExpectError("top", "lcm:\n", "extra: 1\nlcm:\n", "extra", "extra: 1");
+  ExpectError("unserved", "  unserved_eur_per_kwh: 1.0", "  unserved_eur_per_kwh: -1", "station.unserved_eur_per_kwh",
+              "unserved_eur_per_kwh: -1");
+  ExpectError("arrivals", "  arrivals: plugged_in", "  arrivals: tomorrow", "fleet.arrivals", "arrivals: tomorrow");
+  ExpectError("priority", "  departure_priority: 4", "  departure_priority: -2", "station.departure_priority",
+              "departure_priority: -2");
+  ExpectError("mweight", "  multiplier_every: 20", "  multiplier_every: 20\n  multiplier_weight: 0",
+              "dynamics.multiplier_weight", "multiplier_weight: 0");
+}
+
+TEST(FleetConfig, DefaultsWithOnlyAFleetSection) {
+  const auto dir = testing::TempDir("fleet_min");
+  const auto path = dir / "fleet.yaml";
+  testing::WriteText(path, "fleet:\n  stations: 3\n");
+  const FleetConfig c = LoadFleetConfig(path.string(), {});
+  EXPECT_EQ(c.stations, 3);
+  EXPECT_EQ(c.horizon, 0);
+  EXPECT_EQ(c.station_specs.size(), 3u);
+  EXPECT_EQ(c.station_specs[2].tariff, "nl_day_ahead");
+  EXPECT_EQ(c.data.dir, (dir / "data").string()) << "relative to the config file";
+  EXPECT_TRUE(c.sessions_file.empty());
+  EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
+  EXPECT_EQ(c.lcm.channel_prefix, "PEV_");
+  EXPECT_EQ(c.dynamics_label, "accel-sign/edge");
+}
+
+}  // namespace
+}  // namespace pevsched
