@@ -126,7 +126,7 @@ if(NOT PEV_FUZZ AND JAVAC_EXECUTABLE AND JAR_EXECUTABLE AND EXISTS ${LCM_JAR})
   set(PEV_JAVA_SOURCES)
   foreach(lcm_file ${PEV_LCM_FILES})
     get_filename_component(type_name ${lcm_file} NAME_WE)
-    list(APPEND PEV_JAVA_SOURCES ${PEV_JAVA_DIR}/src/charging/${type_name}.java)
+    list(APPEND PEV_JAVA_SOURCES ${PEV_JAVA_DIR}/src/pev/${type_name}.java)
   endforeach()
   add_custom_command(
     OUTPUT ${PEV_TYPES_JAR}

@@ -186,6 +186,12 @@ add_test(NAME DocsLinks.EveryLinkAndCitationResolves
 add_test(NAME DocsLinks.TheCheckerReportsEachKindOfBreak
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_links_selftest.py)
 
+# The house rules of src/ (docs/layout.md "Floors"): no include of a higher or the same floor, no
+# file over 400 lines, no function over 60; the checker itself reports each kind of break.
+add_test(NAME Layering.HouseRules COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Layering.TheCheckerReportsEachKindOfBreak
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/layering_selftest.py)
+
 # docs/first-hour.md's commands, read from the doc and run as written in a scratch directory: a
 # small day of the fleet, its log, its gap, pev-sim --day and the KPIs. Serial: it runs a fleet.
 add_test(NAME FirstHour.TheWalkThroughRunsAsWritten

@@ -36,7 +36,18 @@ FLOORS = [
 MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 60
 # path (relative to src/) or "path:function" -> why it may be longer.
-EXCEPTIONS = {}
+EXCEPTIONS = {
+    "fleet/negotiation_agent.cpp": "pending: the local dynamics move into core (issue 21 item 2)",
+    "fleet/negotiation_agent.cpp:NegotiationAgent::Step": "pending: issue 21 item 2",
+    "fleet/negotiation_agent.cpp:NegotiationAgent::Run": "pending: issue 21 item 2",
+    "core/dynamics/allocation_solver.cpp:AllocationSolver::Solve": "pending: issue 21 item 2",
+    "fleet/grid_session.cpp:RunGridSession": "pending: sessions as phases (issue 21 item 3)",
+    "fleet/station_session.cpp:RunStationSession": "pending: issue 21 item 3",
+    "fleet/benchmark_session.cpp:RunBenchmarkSession": "pending: issue 21 item 3",
+    "fleet/intruder.cpp:RunIntruder": "pending: the insider work rewrites it (issue 23)",
+    "charging/horizon/fleet_builder.cpp:BuildFleetHorizon": "pending: the forecast mode rewrites it (issue 19)",
+    "charging/config/fleet_config.cpp:ReadFleetConfig": "pending: the forecast mode adds its keys (issue 19)",
+}
 
 SOURCE_EXTENSIONS = (".cpp", ".hpp", ".h", ".inc")
 CONTROL = re.compile(r"\b(if|for|while|switch|catch|do|else|return|namespace|struct|class|union|enum)\b")
@@ -90,7 +101,8 @@ def strip_comments_and_strings(text):
 
 def functions(text):
     """(name, first line, line count) of every function body not nested in another one."""
-    code = strip_comments_and_strings(text)
+    # A preprocessor line ends whatever came before it, as a ';' would.
+    code = re.sub(r"(?m)^[ \t]*#.*$", ";", strip_comments_and_strings(text))
     found, stack, line, last_stmt = [], [], 1, 0
     # stack entries: (kind, start line, name); kind "fn" for a function body, "scope" otherwise.
     for i, c in enumerate(code):

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <variant>
 
 #include "centralised/qp_model.hpp"
@@ -45,6 +46,76 @@ WindowLp BuildWindowLp(const FleetInputs& in, const DayProblem& day) {
   return lp;
 }
 
+namespace {
+
+// One variable per (session, slot of its window) that can carry power; a session with nothing
+// to receive has none (its row would leave no interior for Ipopt). Returns the variable count.
+int AddWindowVariables(const WindowLp& lp, const std::vector<double>& weight_per_kwh_drawn, QpModel* model) {
+  const int m = static_cast<int>(lp.sessions.size()), T = lp.slots();
+  model->agents = m;
+  model->slots = T;
+  model->x_index.assign(static_cast<size_t>(m) * T, -1);
+  std::vector<double> upper, linear;
+  for (int j = 0; j < m; ++j) {
+    const WindowSession& w = lp.sessions[j];
+    if (!(w.energy_kwh > 0.0) || !(w.p_max_kw > 0.0)) continue;
+    for (int t = std::max(w.from_slot, 0); t < std::min(w.to_slot, T); ++t) {
+      const double u = std::min(w.p_max_kw, lp.cap_kw[t]);
+      if (!(u > 0.0)) continue;
+      model->x_index[static_cast<size_t>(j) * T + t] = static_cast<int>(upper.size());
+      upper.push_back(u);
+      linear.push_back(-weight_per_kwh_drawn[j] * lp.slot_h);  // Ipopt minimises
+    }
+  }
+  const int n = static_cast<int>(upper.size());
+  model->num_x = n;
+  model->hessian_diag = Eigen::VectorXd::Zero(n);
+  model->linear = Eigen::Map<const Eigen::VectorXd>(linear.data(), n);
+  model->var_lower = Eigen::VectorXd::Zero(n);
+  model->var_upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
+  return n;
+}
+
+// Rows "sum over `vars` of coefficient * x <= rhs", one per call that has any variable.
+struct RowAdder {
+  QpModel* model;
+  std::vector<double> row_upper;
+
+  void Add(double rhs, const std::vector<std::pair<int, double>>& vars) {
+    if (vars.empty()) return;
+    model->row_start.push_back(static_cast<int>(model->triplets.size()));
+    row_upper.push_back(rhs);
+    for (const auto& [v, a] : vars) model->triplets.emplace_back(static_cast<int>(row_upper.size()) - 1, v, a);
+  }
+  void Finish() {
+    model->row_start.push_back(static_cast<int>(model->triplets.size()));
+    model->row_upper = Eigen::Map<const Eigen::VectorXd>(row_upper.data(), static_cast<int>(row_upper.size()));
+    model->row_lower = Eigen::VectorXd::Constant(model->row_upper.size(), -std::numeric_limits<double>::infinity());
+  }
+};
+
+// The feeder, sum_j x_j(t) <= cap(t), then each session's energy, eta_j slot_h sum_t x_j(t) <= E'_j.
+void AddWindowRows(const WindowLp& lp, QpModel* model) {
+  const int m = static_cast<int>(lp.sessions.size()), T = lp.slots();
+  RowAdder rows{model, {}};
+  for (int t = 0; t < T; ++t) {
+    std::vector<std::pair<int, double>> vars;
+    for (int j = 0; j < m; ++j)
+      if (const int v = model->XIndex(j, t); v >= 0) vars.emplace_back(v, 1.0);
+    rows.Add(lp.cap_kw[t], vars);
+  }
+  for (int j = 0; j < m; ++j) {
+    const WindowSession& w = lp.sessions[j];
+    std::vector<std::pair<int, double>> vars;
+    for (int t = 0; t < T; ++t)
+      if (const int v = model->XIndex(j, t); v >= 0) vars.emplace_back(v, w.eta * lp.slot_h);
+    rows.Add(w.energy_kwh, vars);
+  }
+  rows.Finish();
+}
+
+}  // namespace
+
 WindowLpSolution SolveWindowLp(const WindowLp& lp, const std::vector<double>& weight_per_kwh_drawn,
                                const IpoptOptions& options) {
   const int m = static_cast<int>(lp.sessions.size()), T = lp.slots();
@@ -56,62 +127,13 @@ WindowLpSolution SolveWindowLp(const WindowLp& lp, const std::vector<double>& we
     out.message = "one weight per session";
     return out;
   }
-  // One variable per (session, slot of its window) that can carry power; a session with nothing
-  // to receive has none (its row would leave no interior for Ipopt).
   QpModel model;
-  model.agents = m;
-  model.slots = T;
-  model.x_index.assign(static_cast<size_t>(m) * T, -1);
-  std::vector<double> upper, linear;
-  for (int j = 0; j < m; ++j) {
-    const WindowSession& w = lp.sessions[j];
-    if (!(w.energy_kwh > 0.0) || !(w.p_max_kw > 0.0)) continue;
-    for (int t = std::max(w.from_slot, 0); t < std::min(w.to_slot, T); ++t) {
-      const double u = std::min(w.p_max_kw, lp.cap_kw[t]);
-      if (!(u > 0.0)) continue;
-      model.x_index[static_cast<size_t>(j) * T + t] = static_cast<int>(upper.size());
-      upper.push_back(u);
-      linear.push_back(-weight_per_kwh_drawn[j] * lp.slot_h);  // Ipopt minimises
-    }
-  }
-  const int n = static_cast<int>(upper.size());
+  const int n = AddWindowVariables(lp, weight_per_kwh_drawn, &model);
   if (n == 0) {  // nothing can be delivered
     out.status = IpoptStatus::kSolved;
     return out;
   }
-  model.num_x = n;
-  model.hessian_diag = Eigen::VectorXd::Zero(n);
-  model.linear = Eigen::Map<const Eigen::VectorXd>(linear.data(), n);
-  model.var_lower = Eigen::VectorXd::Zero(n);
-  model.var_upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
-  std::vector<double> row_upper;
-  auto add_row = [&](double rhs) {
-    model.row_start.push_back(static_cast<int>(model.triplets.size()));
-    row_upper.push_back(rhs);
-  };
-  for (int t = 0; t < T; ++t) {  // feeder: sum_j x_j(t) <= cap(t)
-    bool any = false;
-    for (int j = 0; j < m; ++j)
-      if (const int v = model.XIndex(j, t); v >= 0) {
-        if (!any) add_row(lp.cap_kw[t]);
-        any = true;
-        model.triplets.emplace_back(static_cast<int>(row_upper.size()) - 1, v, 1.0);
-      }
-  }
-  for (int j = 0; j < m; ++j) {  // energy: eta_j * slot_h * sum_t x_j(t) <= E'_j
-    const WindowSession& w = lp.sessions[j];
-    bool any = false;
-    for (int t = 0; t < T; ++t)
-      if (const int v = model.XIndex(j, t); v >= 0) {
-        if (!any) add_row(w.energy_kwh);
-        any = true;
-        model.triplets.emplace_back(static_cast<int>(row_upper.size()) - 1, v, w.eta * lp.slot_h);
-      }
-  }
-  model.row_start.push_back(static_cast<int>(model.triplets.size()));
-  model.row_upper = Eigen::Map<const Eigen::VectorXd>(row_upper.data(), static_cast<int>(row_upper.size()));
-  model.row_lower = Eigen::VectorXd::Constant(model.row_upper.size(), -std::numeric_limits<double>::infinity());
-
+  AddWindowRows(lp, &model);
   const QpSolution sol = SolveQp(model, options);
   out.status = sol.status;
   out.message = sol.message;

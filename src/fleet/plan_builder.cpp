@@ -30,62 +30,82 @@ const std::vector<double>* PeerApplied(const FleetHorizon& h, const FleetInbox& 
   return nullptr;
 }
 
+// Each station's final allocation, else its last gradient's x (it is then missing); the grid's own.
+void GatherAllocations(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid,
+                       PlanResult* plan) {
+  const int n = h.stations;
+  for (int i = 0; i < n; ++i) {
+    if (const pev::allocation_t* a = inbox.Allocation(i)) {
+      std::copy(a->x.begin(), a->x.end(), plan->x.row(i).data());
+    } else {
+      plan->missing.push_back(i);
+      if (const pev::gradient_t* g = inbox.LastGradient(i))
+        std::copy(g->x.begin(), g->x.end(), plan->x.row(i).data());
+    }
+  }
+  std::copy(grid.x.begin(), grid.x.end(), plan->x.row(n).data());
+}
+
+// Edge accounting: x rebuilt from x0 and every edge's applied flux (one number per edge, both
+// ends agree); reconciliation_max is how far the agents' own rows were from it.
+void RebuildFromEdges(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid,
+                      PlanResult* plan) {
+  const Problem& p = h.problem;
+  AgentMatrix rebuilt = h.x0;
+  for (size_t e = 0; e < h.graph.edges.size(); ++e) {
+    const std::vector<double>* applied = PeerApplied(h, inbox, grid, static_cast<int>(e));
+    if (!applied) continue;
+    const Edge& edge = h.graph.edges[e];
+    for (int t = 0; t < p.slots; ++t) {
+      rebuilt(edge.i, t) -= (*applied)[t] / p.a[edge.i];
+      rebuilt(edge.j, t) += (*applied)[t] / p.a[edge.j];
+    }
+  }
+  for (int i = 0; i <= h.stations; ++i)
+    if (std::find(plan->missing.begin(), plan->missing.end(), i) == plan->missing.end())
+      plan->reconciliation_max =
+          std::max(plan->reconciliation_max, (rebuilt.row(i) - plan->x.row(i)).cwiseAbs().maxCoeff());
+  plan->x = rebuilt;
+}
+
+// A station that did not finish cannot be trusted to charge: its share goes to the grid.
+void MoveMissingToGrid(const Problem& p, int n, PlanResult* plan, std::vector<std::string>* notes) {
+  for (int i : plan->missing) {
+    for (int t = 0; t < p.slots; ++t) {
+      plan->x(n, t) += p.a[i] * plan->x(i, t) / p.a[n];
+      plan->x(i, t) = 0.0;
+    }
+    notes->push_back(fmt::format("station {} sent no final allocation: its share moved to the grid agent", i));
+  }
+}
+
+// Close the balance through the grid agent: round-off in edge accounting, drift in node.
+void CloseBalance(const Problem& p, int n, PlanResult* plan, std::vector<std::string>* notes) {
+  double correction = 0.0;
+  for (int t = 0; t < p.slots; ++t) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+      if (p.IsActive(i, t)) sum += p.a[i] * plan->x(i, t);
+    const double s = (p.b[t] - sum) / p.a[n];
+    correction = std::max(correction, std::fabs(s - plan->x(n, t)));
+    plan->x(n, t) = s;
+  }
+  if (correction > 1e-9 * std::max(p.b.cwiseAbs().maxCoeff(), 1.0))
+    notes->push_back(fmt::format("grid agent absorbed an imbalance of {:.3g} kW", correction));
+}
+
 }  // namespace
 
 PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const NegotiationResult& grid) {
   const Problem& p = h.problem;
-  const int n = h.stations, T = p.slots;
+  const int n = h.stations;
   PlanResult plan;
-  plan.x = AgentMatrix::Zero(n + 1, T);
+  plan.x = AgentMatrix::Zero(n + 1, p.slots);
   std::vector<std::string> notes;
-  for (int i = 0; i < n; ++i) {
-    if (const pev::allocation_t* a = inbox.Allocation(i)) {
-      std::copy(a->x.begin(), a->x.end(), plan.x.row(i).data());
-    } else {
-      plan.missing.push_back(i);
-      if (const pev::gradient_t* g = inbox.LastGradient(i))
-        std::copy(g->x.begin(), g->x.end(), plan.x.row(i).data());
-    }
-  }
-  std::copy(grid.x.begin(), grid.x.end(), plan.x.row(n).data());
-
-  if (h.dynamics.mode == Accounting::kEdge) {
-    AgentMatrix rebuilt = h.x0;
-    for (size_t e = 0; e < h.graph.edges.size(); ++e) {
-      const std::vector<double>* applied = PeerApplied(h, inbox, grid, static_cast<int>(e));
-      if (!applied) continue;
-      const Edge& edge = h.graph.edges[e];
-      for (int t = 0; t < T; ++t) {
-        rebuilt(edge.i, t) -= (*applied)[t] / p.a[edge.i];
-        rebuilt(edge.j, t) += (*applied)[t] / p.a[edge.j];
-      }
-    }
-    for (int i = 0; i <= n; ++i)
-      if (std::find(plan.missing.begin(), plan.missing.end(), i) == plan.missing.end())
-        plan.reconciliation_max =
-            std::max(plan.reconciliation_max, (rebuilt.row(i) - plan.x.row(i)).cwiseAbs().maxCoeff());
-    plan.x = rebuilt;
-  }
-  // A station that did not finish cannot be trusted to charge: its share goes to the grid.
-  for (int i : plan.missing) {
-    for (int t = 0; t < T; ++t) {
-      plan.x(n, t) += p.a[i] * plan.x(i, t) / p.a[n];
-      plan.x(i, t) = 0.0;
-    }
-    notes.push_back(fmt::format("station {} sent no final allocation: its share moved to the grid agent", i));
-  }
-  // Close the balance through the grid agent: round-off in edge accounting, drift in node.
-  double correction = 0.0;
-  for (int t = 0; t < T; ++t) {
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i)
-      if (p.IsActive(i, t)) sum += p.a[i] * plan.x(i, t);
-    const double s = (p.b[t] - sum) / p.a[n];
-    correction = std::max(correction, std::fabs(s - plan.x(n, t)));
-    plan.x(n, t) = s;
-  }
-  if (correction > 1e-9 * std::max(p.b.cwiseAbs().maxCoeff(), 1.0))
-    notes.push_back(fmt::format("grid agent absorbed an imbalance of {:.3g} kW", correction));
+  GatherAllocations(h, inbox, grid, &plan);
+  if (h.dynamics.mode == Accounting::kEdge) RebuildFromEdges(h, inbox, grid, &plan);
+  MoveMissingToGrid(p, n, &plan, &notes);
+  CloseBalance(p, n, &plan, &notes);
   // The hard limits: every x in its EV's box, no session over its need, the cap in capacity
   // mode; the grid agent takes back what the stations give up, so the balance stays exact.
   plan.negotiated = plan.x;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "protocol/codec.hpp"
+#include "protocol/message_limits.hpp"
 #include "transport/event_log.hpp"
 
 namespace pevsched {
@@ -20,31 +21,6 @@ bool Take(const LogRecord& r, int64_t fingerprint, CollectedLog* log, std::optio
     ++log->undecodable;
   }
   return true;
-}
-
-bool Sender(int32_t id, const GapLimits& l) { return id >= 0 && id < l.max_agents; }
-bool Slots(int32_t t, const GapLimits& l) { return t >= 0 && t <= l.max_slots; }
-
-// Each message's own claims (sender, n, T) within the limits. The benchmark's sender is -2.
-bool WithinLimits(const pev::gradient_t& m, const GapLimits& l) {
-  // Iterations count from 0; a negative one is no fleet's (and k - 1 of INT32_MIN overflows).
-  return Sender(m.header.sender_id, l) && Slots(m.slots, l) && m.num_active <= m.slots &&
-         m.header.iteration >= 0;
-}
-bool WithinLimits(const pev::horizon_t& m, const GapLimits& l) {
-  return Slots(m.slots, l) && m.stations >= 0 && m.stations < l.max_agents;
-}
-bool WithinLimits(const pev::agent_problem_t& m, const GapLimits& l) {
-  return Sender(m.header.sender_id, l) && Slots(m.slots, l);
-}
-bool WithinLimits(const pev::benchmark_t& m, const GapLimits& l) {
-  return Slots(m.slots, l) && m.agents >= 0 && m.agents <= l.max_agents;
-}
-bool WithinLimits(const pev::plan_t& m, const GapLimits& l) {
-  return Slots(m.slots, l) && m.stations >= 0 && m.stations < l.max_agents;
-}
-bool WithinLimits(const pev::allocation_t& m, const GapLimits& l) {
-  return Sender(m.header.sender_id, l) && Slots(m.slots, l);
 }
 
 template <class T>

@@ -18,6 +18,8 @@
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
 
+#include "protocol/message_limits.hpp"
+
 namespace pevsched {
 
 // What pev-gap needs of one gradient_t.
@@ -46,12 +48,10 @@ struct HorizonLog {
   std::map<int, pev::allocation_t> allocations;  // by sender
 };
 
-// What pev-gap accepts at all (--max-agents, --max-slots): messages whose own sizes or sender
-// exceed these are rejected and counted before anything is stored or sized from them, so no
-// message's claim can make the analysis allocate or loop beyond these bounds.
-struct GapLimits {
-  int max_agents = 1000;  // n + 1: stations and the grid agent
-  int max_slots = 1000;   // T
+// What pev-gap accepts at all (--max-agents, --max-slots; docs/gap.md): the protocol's message
+// limits, with pev-gap's own defaults.
+struct GapLimits : MessageLimits {
+  GapLimits() : MessageLimits{1000, 1000} {}
 };
 
 struct CollectedLog {

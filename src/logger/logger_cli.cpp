@@ -14,13 +14,18 @@ std::optional<int> Bad(const std::string& message) {
   return 2;
 }
 
-}  // namespace
-
-std::optional<int> ParseLoggerArgs(int argc, const char* const* argv, LoggerOptions* o) {
-  CLI::App app{"pev-logger: record LCM traffic into standard LCM event logs, with lcm-logger's "
-               "flags (docs/logging.md \"pev-logger\")"};
+// Strings and counts the options are read into before they are checked and translated.
+struct RawLoggerArgs {
   std::string file, quota;
   int lean_every = 0, lean_tail = LeanOptions{}.tail;
+};
+
+// lcm-logger's flags and ours, bound to *o and *raw.
+void AddLoggerOptions(CLI::App& app, LoggerOptions* o, RawLoggerArgs* raw) {
+  std::string& file = raw->file;
+  std::string& quota = raw->quota;
+  int& lean_every = raw->lean_every;
+  int& lean_tail = raw->lean_tail;
   app.add_option("FILE", file, "log file; default lcmlog-%Y-%m-%d with -s and -i (lcmlog-DATE.NN)");
   app.add_option("-c,--channel", o->channel, "record channels matching this regex (anchored)")
       ->capture_default_str();
@@ -62,12 +67,13 @@ std::optional<int> ParseLoggerArgs(int argc, const char* const* argv, LoggerOpti
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--self-test", o->self_test, "record LCM_SELF_TEST too (left out by default)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+}
+
+// The translation of what was parsed into *o, and the combinations that are refused.
+std::optional<int> FinishLoggerOptions(const CLI::App& app, const RawLoggerArgs& raw, LoggerOptions* o) {
+  const std::string& file = raw.file;
+  const std::string& quota = raw.quota;
+  const int lean_every = raw.lean_every, lean_tail = raw.lean_tail;
   if (file.empty()) {
     // As lcm-logger: no FILE means a dated name that never overwrites.
     o->naming.file = kDefaultLogName;
@@ -86,6 +92,22 @@ std::optional<int> ParseLoggerArgs(int argc, const char* const* argv, LoggerOpti
   if (app.count("--lean-tail") && lean_every == 0) return Bad("--lean-tail needs --lean K");
   if (lean_every > 0) o->lean = LeanOptions{lean_every, lean_tail};
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<int> ParseLoggerArgs(int argc, const char* const* argv, LoggerOptions* o) {
+  CLI::App app{"pev-logger: record LCM traffic into standard LCM event logs, with lcm-logger's "
+               "flags (docs/logging.md \"pev-logger\")"};
+  RawLoggerArgs raw;
+  AddLoggerOptions(app, o, &raw);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  return FinishLoggerOptions(app, raw, o);
 }
 
 }  // namespace pevsched::logger

@@ -10,7 +10,7 @@ void RunStats::Add(const std::string& channel, const void* data, size_t size) {
   c.bytes += static_cast<int64_t>(size);
   if (const auto header = PeekHeader(data, size)) {
     ++c.tracked;
-    if (!c.seq.Accept(channel, *header)) ++c.duplicates;
+    if (!AcceptSeq(c.seq, channel, *header)) ++c.duplicates;
   }
 }
 

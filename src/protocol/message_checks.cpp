@@ -89,29 +89,6 @@ bool ValuesOk(const pev::plan_t& m) {
 }
 bool ValuesOk(const pev::benchmark_t& m) { return Power(m.x_star) && Text(m.status); }
 
-std::string_view ToString(DropReason reason) {
-  switch (reason) {
-    case DropReason::kNone: return "none";
-    case DropReason::kUndecodable: return "undecodable";
-    case DropReason::kForeignFleet: return "foreign_fleet";
-    case DropReason::kForeignHorizon: return "foreign_horizon";
-    case DropReason::kUnknownSender: return "unknown_sender";
-    case DropReason::kStaleIteration: return "stale_iteration";
-    case DropReason::kNonFinite: return "non_finite";
-    case DropReason::kDuplicate: return "duplicate";
-    case DropReason::kBadShape: return "bad_shape";
-    case DropReason::kInjectedLoss: return "injected_loss";
-    case DropReason::kOwnMessage: return "own_message";
-    case DropReason::kBadMac: return "bad_mac";
-    case DropReason::kUnauthorisedSender: return "unauthorised_sender";
-    case DropReason::kReplayed: return "replayed";
-    case DropReason::kUnknownRun: return "unknown_run";
-    case DropReason::kOutOfRange: return "out_of_range";
-    case DropReason::kRepeat: return "repeat";
-    case DropReason::kCount: break;
-  }
-  return "unknown";
-}
 
 DropReason CheckHeader(const pev::header_t& h, const HeaderFilter& f) {
   if (h.fleet_id != f.fleet_id) return DropReason::kForeignFleet;
@@ -177,60 +154,6 @@ bool ShapeOk(const pev::plan_t& m) {
 }
 bool ShapeOk(const pev::benchmark_t& m) {
   return Sized(m.x_star, m.agents, m.slots) && Sized(m.lambda_star, m.slots);
-}
-
-void DropCounters::Add(DropReason reason) {
-  if (reason != DropReason::kNone && reason != DropReason::kCount) ++counts[static_cast<size_t>(reason)];
-}
-
-int64_t DropCounters::total() const {
-  int64_t n = 0;
-  for (size_t r = 1; r < counts.size(); ++r)
-    if (IsFault(static_cast<DropReason>(r))) n += counts[r];
-  return n;
-}
-
-DropCounters& DropCounters::operator+=(const DropCounters& o) {
-  for (size_t r = 0; r < counts.size(); ++r) counts[r] += o.counts[r];
-  return *this;
-}
-
-std::map<std::string, int64_t> DropCounters::ToMap(bool nonzero_only) const {
-  std::map<std::string, int64_t> out;
-  for (size_t r = 1; r < counts.size(); ++r)
-    if (!nonzero_only || counts[r] != 0) out.emplace(ToString(static_cast<DropReason>(r)), counts[r]);
-  return out;
-}
-
-bool SeqTracker::Accept(const std::string& channel, int32_t sender, int64_t seq) {
-  if (seq < 0) return false;
-  auto by_channel = windows_.find(channel);
-  if (by_channel == windows_.end()) by_channel = windows_.emplace(channel, std::unordered_map<int32_t, Window>{}).first;
-  Window& w = by_channel->second[sender];
-  if (seq > w.max_seq) {
-    // Unsigned: seq - max_seq overflows int64 for seq = INT64_MAX after max_seq = -1.
-    const uint64_t shift = static_cast<uint64_t>(seq) - static_cast<uint64_t>(w.max_seq);
-    w.seen = (shift >= 64 ? 0 : w.seen << shift) | 1u;
-    w.max_seq = seq;
-  } else {
-    const int64_t age = w.max_seq - seq;
-    if (age >= 64 || (w.seen >> age) & 1u) return false;
-    w.seen |= uint64_t{1} << age;
-  }
-  ++w.accepted;
-  return true;
-}
-
-int64_t SeqTracker::missing() const {
-  // max_seq - accepted + 1 cannot overflow (accepted >= 1); the sum saturates, since a hostile
-  // sender can claim seq = INT64_MAX.
-  int64_t n = 0;
-  for (const auto& [channel, senders] : windows_)
-    for (const auto& [sender, w] : senders) {
-      const int64_t gap = w.max_seq - w.accepted + 1;
-      n = gap > std::numeric_limits<int64_t>::max() - n ? std::numeric_limits<int64_t>::max() : n + gap;
-    }
-  return n;
 }
 
 }  // namespace pevsched

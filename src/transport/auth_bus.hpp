@@ -28,6 +28,7 @@
 #include "transport/auth_envelope.hpp"
 #include "transport/bus.hpp"
 #include "transport/drop_reason.hpp"
+#include "transport/seq_tracker.hpp"
 
 namespace pevsched {
 

@@ -113,7 +113,7 @@ TEST(Checks, ScreeningOverMemqCountsEveryReason) {
   bus.Subscribe("GRADIENT", [&](const ReceivedMessage& m) {
     pev::gradient_t g;
     DropReason r = Screen(m, filter, &g);
-    if (r == DropReason::kNone && !seqs.Accept(m.channel, g.header)) r = DropReason::kDuplicate;
+    if (r == DropReason::kNone && !AcceptSeq(seqs, m.channel, g.header)) r = DropReason::kDuplicate;
     drops.Add(r);
     if (r == DropReason::kNone) accepted.push_back(g.header.seq);
   });
