@@ -173,19 +173,19 @@ TEST(Checks, ScreeningOverMemqCountsEveryReason) {
 TEST(Checks, SeqTrackerAcceptsReorderingAndRejectsRepeats) {
   SeqTracker t;
   auto h = [](int32_t sender, int64_t seq) { return Header(sender, 0, seq); };
-  EXPECT_TRUE(t.Accept("A", h(1, 0)));
-  EXPECT_TRUE(t.Accept("A", h(1, 2)));
+  EXPECT_TRUE(AcceptSeq(t, "A", h(1, 0)));
+  EXPECT_TRUE(AcceptSeq(t, "A", h(1, 2)));
   EXPECT_EQ(t.missing(), 1);  // seq 1 not yet seen
-  EXPECT_TRUE(t.Accept("A", h(1, 1)));  // late, but new
+  EXPECT_TRUE(AcceptSeq(t, "A", h(1, 1)));  // late, but new
   EXPECT_EQ(t.missing(), 0);
-  EXPECT_FALSE(t.Accept("A", h(1, 1)));
-  EXPECT_FALSE(t.Accept("A", h(1, 2)));
-  EXPECT_TRUE(t.Accept("A", h(2, 1)));  // another sender has its own sequence
-  EXPECT_TRUE(t.Accept("B", h(1, 1)));  // and so has another channel
-  EXPECT_TRUE(t.Accept("A", h(1, 100)));
-  EXPECT_FALSE(t.Accept("A", h(1, 30)));  // older than the 64-message window
-  EXPECT_TRUE(t.Accept("A", h(1, 40)));
-  EXPECT_FALSE(t.Accept("A", h(1, -1)));
+  EXPECT_FALSE(AcceptSeq(t, "A", h(1, 1)));
+  EXPECT_FALSE(AcceptSeq(t, "A", h(1, 2)));
+  EXPECT_TRUE(AcceptSeq(t, "A", h(2, 1)));  // another sender has its own sequence
+  EXPECT_TRUE(AcceptSeq(t, "B", h(1, 1)));  // and so has another channel
+  EXPECT_TRUE(AcceptSeq(t, "A", h(1, 100)));
+  EXPECT_FALSE(AcceptSeq(t, "A", h(1, 30)));  // older than the 64-message window
+  EXPECT_TRUE(AcceptSeq(t, "A", h(1, 40)));
+  EXPECT_FALSE(AcceptSeq(t, "A", h(1, -1)));
   EXPECT_EQ(t.missing(), (100 + 1 - 5) + 1 + 1);  // A/1: 96 gaps; A/2 and B/1: seq 0
 }
 
@@ -260,9 +260,9 @@ TEST(Checks, ScreenDropsBadTextEnumsAndPowersAsOutOfRange) {
 TEST(Checks, SeqTrackerSurvivesExtremeSequenceNumbers) {
   SeqTracker t;
   const int64_t max = std::numeric_limits<int64_t>::max();
-  EXPECT_TRUE(t.Accept("A", Header(1, 0, max)));
-  EXPECT_FALSE(t.Accept("A", Header(1, 0, max)));
-  EXPECT_TRUE(t.Accept("B", Header(1, 0, max)));
+  EXPECT_TRUE(AcceptSeq(t, "A", Header(1, 0, max)));
+  EXPECT_FALSE(AcceptSeq(t, "A", Header(1, 0, max)));
+  EXPECT_TRUE(AcceptSeq(t, "B", Header(1, 0, max)));
   EXPECT_EQ(t.missing(), max);  // saturates
 }
 
