@@ -39,6 +39,9 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
+# pev-charger's WebSocket server (Boost.Beast/Asio, header-only) and its TLS.
+find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # Debian's Ipopt 3.11 ships only a pkg-config file; its headers need HAVE_CSTDDEF and are
 # included as SYSTEM so their warnings do not drown ours.

@@ -4,3 +4,6 @@ foreach(service station grid benchmark)
   target_link_libraries(pev-${service} PRIVATE pevsched_fleet CLI11::CLI11)
 endforeach()
 target_link_libraries(pev-benchmark PRIVATE pevsched_centralised)
+# pev-charger: the long-running OCPP endpoint beside the per-horizon pev-station.
+add_executable(pev-charger charger/main.cpp)
+target_link_libraries(pev-charger PRIVATE pevsched_charger CLI11::CLI11)

@@ -13,6 +13,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java libjchart2d-java default-jdk-headless
   libeigen3-dev coinor-libipopt-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libsodium-dev
+  libboost-dev libssl-dev openssl
   python3 python3-matplotlib python3-venv iproute2
   python3-pandas python3-requests python3-tz python3-typing-extensions python3-sklearn
   clang libfuzzer-14-dev libclang-rt-14-dev
@@ -45,8 +46,8 @@ fi
 here="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$here/.venv"
 requirements="$here/tools/python-requirements.txt"
-if ! cmp -s "$requirements" "$venv/pinned.txt" || ! "$venv/bin/python" -c 'import lcm, acnportal.acnsim' 2>/dev/null; then
-  echo "setup: making $venv (lcm and acnportal from PyPI, tools/python-requirements.txt)"
+if ! cmp -s "$requirements" "$venv/pinned.txt" || ! "$venv/bin/python" -c 'import lcm, acnportal.acnsim, ocpp.v16, ocpp.v201, websockets' 2>/dev/null; then
+  echo "setup: making $venv (lcm, acnportal, ocpp and websockets from PyPI, tools/python-requirements.txt)"
   rm -rf "$venv"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$requirements"

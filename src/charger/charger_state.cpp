@@ -1,0 +1,97 @@
+#include "charger/charger_state.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "config/json_file.hpp"
+#include "io/output_dir.hpp"
+
+namespace pevsched::charger {
+namespace {
+
+constexpr int64_t kMaxUtc = 253402300799;  // 9999-12-31T23:59:59Z
+constexpr double kMaxRegisterWh = 1e12;
+
+nlohmann::json ToJson(const Transaction& t) {
+  return {{"connector", t.connector}, {"started_utc", t.started_utc}, {"meter_start_wh", t.meter_start_wh},
+          {"register_wh", t.register_wh}, {"register_utc", t.register_utc}, {"ended_utc", t.ended_utc}, {"departure_utc", t.departure_utc},
+          {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"profile_id", t.profile_id},
+          {"limit_kw", t.limit_kw}, {"over_limit_samples", t.over_limit_samples},
+          {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}};
+}
+
+Transaction FromJson(const JsonFile& f, const std::string& id) {
+  const JsonFile::Keys at{"transactions", id};
+  f.Object(at, {"connector", "started_utc", "meter_start_wh", "register_wh", "register_utc", "ended_utc", "departure_utc", "need_wh",
+                "needs_source", "profile_id", "limit_kw", "over_limit_samples", "uncontrolled", "energy_wh"});
+  auto key = [&](const char* k) {
+    JsonFile::Keys p = at;
+    p.push_back(k);
+    return p;
+  };
+  Transaction t;
+  t.id = id;
+  t.connector = static_cast<int>(f.Integer(key("connector"), 0, 1000));
+  t.started_utc = f.Integer(key("started_utc"), 0, kMaxUtc);
+  t.meter_start_wh = f.Number(key("meter_start_wh"), -1, kMaxRegisterWh, "Wh (-1: not known yet)");
+  t.register_wh = f.Number(key("register_wh"), -1, kMaxRegisterWh, "Wh (-1: no reading yet)");
+  t.register_utc = f.Integer(key("register_utc"), 0, kMaxUtc);
+  t.ended_utc = f.Integer(key("ended_utc"), 0, kMaxUtc);
+  t.departure_utc = f.Integer(key("departure_utc"), 0, kMaxUtc);
+  t.need_wh = f.Number(key("need_wh"), 0, kMaxRegisterWh, "Wh");
+  t.needs_source = f.String(key("needs_source"));
+  if (t.needs_source != "charger" && t.needs_source != "declared" && t.needs_source != "default")
+    f.Fail(key("needs_source"), "charger, declared or default");
+  t.profile_id = static_cast<int>(f.Integer(key("profile_id"), 0, 1 << 30));
+  t.limit_kw = f.Number(key("limit_kw"), -1, 1e6, "kW (-1: none)");
+  t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
+  if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");
+  t.uncontrolled = f.At(key("uncontrolled")).get<bool>();
+  return t;
+}
+
+}  // namespace
+
+const Transaction* ChargerState::OpenOn(int connector) const {
+  for (const auto& [id, t] : transactions)
+    if (t.Open() && t.connector == connector) return &t;
+  return nullptr;
+}
+
+Transaction* ChargerState::OpenOn(int connector) {
+  return const_cast<Transaction*>(std::as_const(*this).OpenOn(connector));
+}
+
+std::string ChargerStatePath(const std::string& dir, int station) {
+  return (std::filesystem::path(dir) / fmt::format("charger_{}.json", station)).string();
+}
+
+ChargerState LoadChargerState(const std::string& dir, int station, const std::string& charge_point_id) {
+  ChargerState s;
+  s.station = station;
+  s.charge_point_id = charge_point_id;
+  const std::string path = ChargerStatePath(dir, station);
+  if (!std::filesystem::exists(path)) return s;
+  const JsonFile f = JsonFile::Read(path);
+  f.Object({}, {"station", "charge_point_id", "next_transaction_id", "next_profile_id", "transactions"});
+  if (f.Integer({"station"}, 0, 100000) != station) f.Fail({"station"}, fmt::format("{}, this file's station", station));
+  if (f.String({"charge_point_id"}) != charge_point_id)
+    f.Fail({"charge_point_id"}, fmt::format("\"{}\", the configured charge_point_id", charge_point_id));
+  s.next_transaction_id = f.Integer({"next_transaction_id"}, 1, int64_t{1} << 31);
+  s.next_profile_id = static_cast<int>(f.Integer({"next_profile_id"}, 100, 1 << 30));
+  for (const auto& [id, value] : f.Object({"transactions"}, {}).items()) s.transactions[id] = FromJson(f, id);
+  return s;
+}
+
+void SaveChargerState(const std::string& dir, const ChargerState& s) {
+  nlohmann::json tx = nlohmann::json::object();
+  for (const auto& [id, t] : s.transactions) tx[id] = ToJson(t);
+  const nlohmann::json j = {{"station", s.station}, {"charge_point_id", s.charge_point_id},
+                            {"next_transaction_id", s.next_transaction_id}, {"next_profile_id", s.next_profile_id},
+                            {"transactions", tx}};
+  WriteFileAtomic(ChargerStatePath(dir, s.station), j.dump(2) + "\n");
+}
+
+}  // namespace pevsched::charger

@@ -1,0 +1,18 @@
+// The commit a station hands its charger endpoint: STATE_DIR/commit_<station>.json, written
+// atomically by its one writer (the station, pev-declare --commit, or a test), polled by
+// pev-charger. {"start_utc": <slot boundary, epoch s>, "slot_seconds": 900, "x_kw": [...]}.
+// docs/ocpp.md "Commits".
+#pragma once
+
+#include <string>
+
+#include "charger/link.hpp"
+
+namespace pevsched::charger {
+
+std::string CommitPath(const std::string& dir, int station);
+// Throws ConfigError (file, line, key) on a malformed file.
+Commit ReadCommit(const std::string& path);
+void WriteCommit(const std::string& path, const Commit& commit);
+
+}  // namespace pevsched::charger

@@ -1,0 +1,90 @@
+#include "charger/profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "charger/utc_time.hpp"
+
+namespace pevsched::charger {
+
+double RoundDownTenth(double value) {
+  if (!(value > 0)) return 0.0;
+  // value * 10 of a value on the grid can land just below the integer (7.3 * 10 = 72.999...):
+  // a relative nudge of 1e-9 keeps it, far below 0.1 of any real limit.
+  const double tenths = std::floor(value * 10.0 * (1 + 1e-12) + 1e-9);
+  return tenths / 10.0;
+}
+
+double LimitInUnit(double kw, const OcppConfig& c) {
+  const double native = c.rate_unit == RateUnit::kW ? kw * 1000.0 : kw * 1000.0 / (c.voltage_v * c.phases);
+  return RoundDownTenth(native);
+}
+
+double LimitToKw(double limit, const OcppConfig& c) {
+  return c.rate_unit == RateUnit::kW ? limit / 1000.0 : limit * c.voltage_v * c.phases / 1000.0;
+}
+
+std::vector<SchedulePeriod> Periods(const TxPlan& plan, const OcppConfig& c, int* duration_s) {
+  std::vector<SchedulePeriod> out;
+  int covered = 0;
+  for (size_t s = 0; s < plan.x_kw.size(); ++s) {
+    const double limit = LimitInUnit(plan.x_kw[s], c);
+    const int start = static_cast<int>(s) * plan.slot_seconds;
+    if (out.empty() || out.back().limit != limit) {
+      if (static_cast<int>(out.size()) == c.max_periods) break;
+      out.push_back({start, limit});
+    }
+    covered = start + plan.slot_seconds;
+  }
+  *duration_s = covered;
+  return out;
+}
+
+nlohmann::json TxProfileRequest(const TxPlan& plan, const OcppConfig& c, ocpp::Version version) {
+  int duration = 0;
+  nlohmann::json periods = nlohmann::json::array();
+  for (const SchedulePeriod& p : Periods(plan, c, &duration))
+    periods.push_back({{"startPeriod", p.start_s}, {"limit", p.limit}, {"numberPhases", c.phases}});
+  nlohmann::json schedule = {{"startSchedule", FormatUtc(plan.start_utc)}, {"duration", duration},
+                             {"chargingRateUnit", ToString(c.rate_unit)}, {"chargingSchedulePeriod", periods}};
+  nlohmann::json profile = {{"stackLevel", c.stack_level}, {"chargingProfilePurpose", "TxProfile"},
+                            {"chargingProfileKind", "Absolute"}};
+  if (plan.valid_to_utc > 0) profile["validTo"] = FormatUtc(plan.valid_to_utc);
+  if (version == ocpp::Version::kOcpp16) {
+    profile["chargingProfileId"] = plan.profile_id;
+    profile["transactionId"] = std::stoll(plan.transaction_id);
+    profile["chargingSchedule"] = schedule;
+    return {{"connectorId", plan.connector}, {"csChargingProfiles", profile}};
+  }
+  profile["id"] = plan.profile_id;
+  profile["transactionId"] = plan.transaction_id;
+  schedule["id"] = plan.profile_id;
+  profile["chargingSchedule"] = nlohmann::json::array({schedule});
+  return {{"evseId", plan.connector}, {"chargingProfile", profile}};
+}
+
+nlohmann::json DefaultProfileRequest(const OcppConfig& c, ocpp::Version version) {
+  nlohmann::json schedule = {
+      {"chargingRateUnit", ToString(c.rate_unit)},
+      {"chargingSchedulePeriod",
+       {{{"startPeriod", 0}, {"limit", LimitInUnit(c.safe_share_kw, c)}, {"numberPhases", c.phases}}}}};
+  nlohmann::json profile = {{"stackLevel", 0}, {"chargingProfilePurpose", "TxDefaultProfile"},
+                            {"chargingProfileKind", "Relative"}};
+  if (version == ocpp::Version::kOcpp16) {
+    profile["chargingProfileId"] = kDefaultProfileId;
+    profile["chargingSchedule"] = schedule;
+    return {{"connectorId", 0}, {"csChargingProfiles", profile}};
+  }
+  profile["id"] = kDefaultProfileId;
+  schedule["id"] = kDefaultProfileId;
+  profile["chargingSchedule"] = nlohmann::json::array({schedule});
+  return {{"evseId", 0}, {"chargingProfile", profile}};
+}
+
+nlohmann::json CompositeScheduleRequest(int connector, int duration_s, const OcppConfig& c, ocpp::Version version) {
+  nlohmann::json r = {{"duration", duration_s}, {"chargingRateUnit", ToString(c.rate_unit)}};
+  r[version == ocpp::Version::kOcpp16 ? "connectorId" : "evseId"] = connector;
+  return r;
+}
+
+}  // namespace pevsched::charger
