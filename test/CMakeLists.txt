@@ -212,3 +212,11 @@ file(GLOB PEV_OCPP_TESTS CONFIGURE_DEPENDS ocpp/*_test.cpp)
 if(PEV_OCPP_TESTS)
   pev_test(ocpp_tests SOURCES ${PEV_OCPP_TESTS} LIBS pevsched_ocpp)
 endif()
+
+# pev-charger's pieces in process (profiles, the link): no network.
+pev_test(charger_tests SOURCES charger/profile_test.cpp charger/link_test.cpp LIBS pevsched_charger)
+# pev-charger as a process against the Python charge points (tools/ocpp/charge_point_sim.py, the
+# venv's ocpp 2.1.0): own TCP ports (docs/testing.md "Tests"). Serial like the fleet tests: it
+# starts processes and the simulator's interpreter.
+pev_test(charger_process_tests SERIAL SOURCES charger/charger_process_test.cpp LIBS pevsched_charger
+         nlohmann_json::nlohmann_json DEPENDS pev-charger)

@@ -1,0 +1,164 @@
+// pev-charger against the independent charge points of tools/ocpp/charge_point_sim.py (PyPI
+// ocpp 2.1.0, which checks every message both ways against the official schemas): real
+// processes on their own ports (docs/testing.md "Tests"). Expected values come from the
+// simulator's own inputs (meter readings, ids it was given), never from the endpoint's code.
+#include <gtest/gtest.h>
+
+#include "charger/commit_file.hpp"
+#include "charger_process.hpp"
+
+namespace pevsched::testing {
+namespace {
+
+using nlohmann::json;
+constexpr int64_t kT0 = 1798761600;  // 2027-01-01T00:00:00Z, the simulator's t = 0
+
+json ChargePoint(const std::string& version, json steps) {
+  return {{"id", "CP1"}, {"password", kPassword}, {"version", version}, {"steps", std::move(steps)}};
+}
+
+void WriteCommit(const ChargerRun& run, std::vector<double> x_kw) {
+  charger::WriteCommit(charger::CommitPath(run.state().string(), 0), {kT0, 900, std::move(x_kw)});
+}
+
+// Nothing the library refused either way, and no step failed.
+void ExpectClean(const json& cp) {
+  EXPECT_TRUE(Events(cp, "failure").empty()) << cp.dump();
+  EXPECT_TRUE(Events(cp, "error_out").empty()) << cp.dump();  // a server message off its schema
+  EXPECT_TRUE(Events(cp, "timeout").empty()) << cp.dump();
+}
+
+// Index of the first event matching `pred` (events.size() if none).
+template <class Pred>
+size_t Find(const json& cp, Pred pred) {
+  const auto& ev = cp.at("events");
+  for (size_t i = 0; i < ev.size(); ++i)
+    if (pred(ev[i])) return i;
+  return ev.size();
+}
+
+void ExpectSequence(const std::string& version, int port) {
+  ChargerRun run("seq" + version, port);
+  run.WriteConfig("  security_profile: 1\n");
+  WriteCommit(run, {7.36025, 7.36025, 3.3, 0.0, 11.0});
+  ASSERT_TRUE(run.Start());
+  json steps = {"boot", {{"plug", {{"t", 0}, {"meter_wh", 12345}}}}, {{"wait_profile", 10}},
+                {{"meter", {{"t", 600}, {"register_wh", 13.345}, {"unit", "kWh"}}}}};
+  if (version == "2.0.1") steps.push_back({{"needs", {{"departure_t", 5 * 3600}, {"energy_wh", 18000}}}});
+  steps.push_back({{"stop", {{"t", 1200}, {"meter_wh", 14000}}}});
+  const json log = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint(version, steps)}}});
+  ASSERT_FALSE(log.is_null());
+  const json& cp = log["charge_points"][0];
+  ExpectClean(cp);
+  const auto profiles = Events(cp, "profile");
+  ASSERT_GE(profiles.size(), 2u) << cp.dump();
+  EXPECT_EQ(profiles[0]["purpose"], "TxDefaultProfile");  // the boot guard first
+  // The TxProfile comes after the transaction started and names its id.
+  const bool v16 = version == "1.6";
+  const size_t started = Find(cp, [&](const json& e) {
+    return e["dir"] == "out" && e["action"] == (v16 ? "StartTransaction" : "TransactionEvent");
+  });
+  const size_t tx_profile = Find(cp, [](const json& e) { return e["dir"] == "profile" && e["purpose"] == "TxProfile"; });
+  ASSERT_LT(started, tx_profile) << cp.dump();
+  const json& p = cp["events"][tx_profile];
+  const json expected_id = v16 ? cp["events"][started]["response"]["transaction_id"] : json("tx-CP1-0");
+  EXPECT_EQ(p["transaction_id"], expected_id);
+  EXPECT_EQ(p["status"], "Accepted");
+  EXPECT_EQ(p["periods"][0]["limit"], 7360.0);  // 7360.25 W rounded down to 0.1
+  EXPECT_FALSE(Events(cp, "composite").empty());  // confirmed once
+  run.Stop();
+  const json state = run.StateFile();
+  ASSERT_EQ(state["transactions"].size(), 1u);
+  const json& t = state["transactions"].begin().value();
+  EXPECT_DOUBLE_EQ(t["energy_wh"].get<double>(), 14000.0 - 12345.0);
+  EXPECT_EQ(t["ended_utc"], kT0 + 1200);
+  if (!v16) {
+    EXPECT_EQ(t["departure_utc"], kT0 + 5 * 3600);
+    EXPECT_EQ(t["need_wh"], 18000.0);
+  }
+}
+
+TEST(ChargerProcess, Sequence16) { ExpectSequence("1.6", 31101); }
+TEST(ChargerProcess, Sequence201) { ExpectSequence("2.0.1", 31102); }
+
+TEST(ChargerProcess, MalformedFramesGetTheirCallErrorAndTheConnectionStays) {
+  const int port = 31103;
+  ChargerRun run("bad", port);
+  run.WriteConfig("  security_profile: 1\n");
+  ASSERT_TRUE(run.Start());
+  const json steps = {"boot", {{"raw", "not json"}}, {{"raw", R"([2,"u1","NoSuchAction",{}])"}},
+                      {{"raw", R"([2,"u2","Heartbeat",[1]])"}}, "heartbeat"};
+  const json log = run.Simulate({{"charge_points", {ChargePoint("2.0.1", steps)}}});
+  ASSERT_FALSE(log.is_null());
+  const json& cp = log["charge_points"][0];
+  ExpectClean(cp);
+  const auto raw = Events(cp, "raw");
+  ASSERT_EQ(raw.size(), 3u);
+  // OCPP 2.0.1 Part 4 §4.2.3 / Table 8: not JSON -> RpcFrameworkError with id "-1"; unknown
+  // action -> NotImplemented; a payload that is not an object -> TypeConstraintViolation.
+  EXPECT_EQ(raw[0]["reply"][1], "-1");
+  EXPECT_EQ(raw[0]["reply"][2], "RpcFrameworkError");
+  EXPECT_EQ(raw[1]["reply"][1], "u1");
+  EXPECT_EQ(raw[1]["reply"][2], "NotImplemented");
+  EXPECT_EQ(raw[2]["reply"][2], "TypeConstraintViolation");
+  // The heartbeat after them was answered: the connection stayed up.
+  EXPECT_NE(Find(cp, [](const json& e) { return e["dir"] == "out" && e["action"] == "Heartbeat"; }), cp["events"].size());
+  run.Stop();
+  const json counters = run.Counters();
+  EXPECT_EQ(counters["errors_sent"]["RpcFrameworkError"], 1);
+  EXPECT_EQ(counters["errors_sent"]["NotImplemented"], 1);
+  EXPECT_EQ(counters["errors_sent"]["TypeConstraintViolation"], 1);
+}
+
+TEST(ChargerProcess, AWrongCredentialOrIdIsRefusedAtTheUpgrade) {
+  const int port = 31104;
+  ChargerRun run("refuse", port);
+  run.WriteConfig("  security_profile: 1\n");
+  ASSERT_TRUE(run.Start());
+  json wrong_password = ChargePoint("1.6", {"boot"});
+  wrong_password["password"] = "another-password-of-20";
+  json wrong_id = ChargePoint("2.0.1", {"boot"});
+  wrong_id["path"] = "CP2";
+  json no_password = ChargePoint("2.0.1", {"boot"});
+  no_password["password"] = nullptr;
+  const json log = run.Simulate({{"charge_points", {wrong_password, wrong_id, no_password}}});
+  ASSERT_FALSE(log.is_null());
+  const int expected[] = {401, 404, 401};
+  for (int i = 0; i < 3; ++i) {
+    const auto refused = Events(log["charge_points"][i], "refused");
+    ASSERT_EQ(refused.size(), 1u) << log.dump();
+    EXPECT_EQ(refused[0]["status"], expected[i]);
+    EXPECT_TRUE(Events(log["charge_points"][i], "connected").empty());
+  }
+  run.Stop();
+  EXPECT_EQ(run.Counters()["upgrades_refused"]["401"], 2);
+  EXPECT_EQ(run.Counters()["upgrades_refused"]["404"], 1);
+}
+
+TEST(ChargerProcess, TlsWithATestCaAndProfileOneRefusedOffLoopback) {
+  const int port = 31105;
+  ChargerRun run("tls", port);
+  run.MakeCertificates();
+  // Profile 1 on a non-loopback address without the flag: a config error, exit 2.
+  run.WriteConfig("  security_profile: 1\n  listen_address: 0.0.0.0\n");
+  EXPECT_FALSE(run.Start());
+  run.WriteConfig("  tls_cert_file: server.pem\n  tls_key_file: server.key\n");  // profile 2, the default
+  ASSERT_TRUE(run.Start());
+  WriteCommit(run, {3.0, 3.0});
+  const json steps = {"boot", {{"plug", {{"t", 0}, {"meter_wh", 0}}}}, {{"wait_profile", 10}}};
+  const json log = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint("1.6", steps)}}}, true);
+  ASSERT_FALSE(log.is_null());
+  const json& cp = log["charge_points"][0];
+  ExpectClean(cp);
+  EXPECT_EQ(Events(cp, "connected").at(0)["subprotocol"], "ocpp1.6");
+  EXPECT_EQ(Events(cp, "profile").size(), 2u);
+  // Without the test CA the client refuses the server's certificate: no connection.
+  const json untrusting = {{"t0_utc", kT0}, {"charge_points", {ChargePoint("2.0.1", {"boot"})}}};
+  const json refused = run.Simulate(untrusting, true, false);
+  ASSERT_FALSE(refused.is_null());
+  ASSERT_EQ(Events(refused["charge_points"][0], "refused").size(), 1u) << refused.dump();
+  EXPECT_TRUE(Events(refused["charge_points"][0], "connected").empty());
+}
+
+}  // namespace
+}  // namespace pevsched::testing

@@ -1,0 +1,144 @@
+// The charge point link in process (src/charger/link.*): sequences, ids, replays, retries and
+// the ignored-profile detector, driven with frames as a charger sends them.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "charger/link.hpp"
+
+namespace pevsched::charger {
+namespace {
+
+using nlohmann::json;
+constexpr int64_t kT0 = 1798761600;  // 2027-01-01T00:00:00Z
+
+struct Fixture {
+  explicit Fixture(ocpp::Version v) : link(v, config, &state, &counters, [this](const ChargerState&) { ++saves; }, [this] { return now; }) {
+    config.max_periods = 24;
+    config.safe_share_kw = 3.7;
+  }
+  json Send(const json& frame) {
+    const auto out = link.OnFrame(frame.dump());
+    return out.empty() ? json() : json::parse(out.front());
+  }
+  std::vector<json> Drain(const std::string& status = "Accepted") {  // our CALLs, each answered
+    std::vector<json> calls;
+    while (auto c = link.NextCall()) {
+      calls.push_back(json::parse(*c));
+      link.OnFrame(json::array({3, calls.back()[1], {{"status", status}}}).dump());
+    }
+    return calls;
+  }
+  OcppConfig config;
+  ChargerState state;
+  LinkCounters counters;
+  int saves = 0;
+  int64_t now = kT0;
+  ChargePointLink link;
+};
+
+json Start16(int64_t at, int meter) {
+  return json::array({2, "s1", "StartTransaction", {{"connectorId", 1}, {"idTag", "X"}, {"meterStart", meter},
+                                                   {"timestamp", at == kT0 ? "2027-01-01T00:00:00Z" : "2027-01-01T00:15:00Z"}}});
+}
+
+TEST(ChargerLink, NoTxProfileBeforeTheTransactionIdThenOneForIt) {
+  Fixture f(ocpp::Version::kOcpp16);
+  f.link.OnConnected();
+  f.link.OnCommit({kT0, 900, {7.0, 7.0, 3.0}});
+  const auto boot = f.Drain();
+  ASSERT_EQ(boot.size(), 1u);  // only the TxDefaultProfile: no transaction yet
+  EXPECT_EQ(boot[0][3]["csChargingProfiles"]["chargingProfilePurpose"], "TxDefaultProfile");
+  const json answer = f.Send(Start16(kT0, 5000));
+  ASSERT_EQ(answer[0], 3);
+  const int64_t id = answer[2]["transactionId"];
+  const auto calls = f.Drain();
+  ASSERT_EQ(calls.size(), 2u);  // the TxProfile, then one GetCompositeSchedule to confirm it
+  EXPECT_EQ(calls[0][2], "SetChargingProfile");
+  EXPECT_EQ(calls[0][3]["csChargingProfiles"]["transactionId"], id);
+  EXPECT_EQ(calls[1][2], "GetCompositeSchedule");
+  EXPECT_EQ(f.counters.profiles_accepted, 1);
+}
+
+TEST(ChargerLink, AReplayedStartTransactionGetsItsIdAgainAndEnergyIsNotDoubled) {
+  Fixture f(ocpp::Version::kOcpp16);
+  const int64_t first = f.Send(Start16(kT0, 5000))[2]["transactionId"];
+  EXPECT_EQ(f.Send(Start16(kT0, 5000))[2]["transactionId"], first);
+  EXPECT_EQ(f.state.transactions.size(), 1u);
+  f.Send(json::array({2, "m", "MeterValues", {{"connectorId", 1}, {"transactionId", first}, {"meterValue",
+      {{{"timestamp", "2027-01-01T00:10:00Z"}, {"sampledValue", {{{"value", "6.5"}, {"unit", "kWh"}}}}}}}}}));
+  EXPECT_DOUBLE_EQ(f.state.transactions.at(std::to_string(first)).EnergyWh(), 6500.0 - 5000.0);
+  // An older reading (a replay from the charger's cache) changes nothing.
+  f.Send(json::array({2, "m2", "MeterValues", {{"connectorId", 1}, {"transactionId", first}, {"meterValue",
+      {{{"timestamp", "2027-01-01T00:05:00Z"}, {"sampledValue", {{{"value", "5800"}}}}}}}}}));
+  EXPECT_DOUBLE_EQ(f.state.transactions.at(std::to_string(first)).EnergyWh(), 1500.0);
+}
+
+TEST(ChargerLink, ATimedOutCallIsResentWithItsIdARejectedOneIsNot) {
+  Fixture f(ocpp::Version::kOcpp201);
+  f.link.OnConnected();
+  const auto call = f.link.NextCall();
+  ASSERT_TRUE(call);
+  EXPECT_EQ(f.link.RetryCall(), call);  // same frame, same uniqueId
+  f.link.OnFrame(json::array({3, json::parse(*call)[1], {{"status", "Rejected"}}}).dump());
+  EXPECT_FALSE(f.link.CallOutstanding());
+  EXPECT_FALSE(f.link.NextCall());  // nothing queued again
+  EXPECT_EQ(f.counters.rejected, 1);
+  EXPECT_EQ(f.counters.retries, 1);
+}
+
+TEST(ChargerLink, BadPayloadsGetTheirCallErrorAndTheLinkGoesOn) {
+  for (auto v : {ocpp::Version::kOcpp16, ocpp::Version::kOcpp201}) {
+    Fixture f(v);
+    EXPECT_EQ(f.Send(json::array({2, "a", "StartTransaction", {{"idTag", "X"}}}))[2],
+              v == ocpp::Version::kOcpp16 ? "OccurenceConstraintViolation" : "OccurrenceConstraintViolation");
+    EXPECT_EQ(f.Send(json::array({2, "b", "Heartbeat", json::object()}))[0], 3);
+    EXPECT_EQ(f.Send(json::array({2, "c", "Reset", json::object()}))[2], "NotSupported");  // known, not ours
+    EXPECT_EQ(f.Send(json::array({2, "d", "Bogus", json::object()}))[2], "NotImplemented");
+    EXPECT_EQ(f.counters.calls_answered, 1);
+  }
+}
+
+TEST(ChargerLink, TransactionEventsCarryTheSessionIn201) {
+  Fixture f(ocpp::Version::kOcpp201);
+  auto mv = [](const char* at, double kwh, const char* context) {
+    return json::array({{{"timestamp", at}, {"sampledValue", {{{"value", kwh}, {"context", context},
+                                                               {"unitOfMeasure", {{"unit", "kWh"}}}}}}}});
+  };
+  f.Send(json::array({2, "1", "TransactionEvent", {{"eventType", "Started"}, {"timestamp", "2027-01-01T00:00:00Z"},
+      {"triggerReason", "CablePluggedIn"}, {"seqNo", 0}, {"transactionInfo", {{"transactionId", "T-9"}}},
+      {"evse", {{"id", 1}}}, {"meterValue", mv("2027-01-01T00:00:00Z", 100.0, "Transaction.Begin")}}}));
+  f.Send(json::array({2, "2", "NotifyEVChargingNeeds", {{"evseId", 1}, {"chargingNeeds",
+      {{"requestedEnergyTransfer", "AC_three_phase"}, {"departureTime", "2027-01-01T07:30:00Z"},
+       {"acChargingParameters", {{"energyAmount", 18000}, {"evMinCurrent", 6}, {"evMaxCurrent", 16}, {"evMaxVoltage", 400}}}}}}}));
+  f.Send(json::array({2, "3", "TransactionEvent", {{"eventType", "Ended"}, {"timestamp", "2027-01-01T02:00:00Z"},
+      {"triggerReason", "EVDeparted"}, {"seqNo", 1}, {"transactionInfo", {{"transactionId", "T-9"}}},
+      {"meterValue", mv("2027-01-01T02:00:00Z", 112.5, "Transaction.End")}}}));
+  const Transaction& t = f.state.transactions.at("T-9");
+  EXPECT_DOUBLE_EQ(t.EnergyWh(), 12500.0);
+  EXPECT_EQ(t.departure_utc, kT0 + 7 * 3600 + 1800);
+  EXPECT_EQ(t.need_wh, 18000.0);
+  EXPECT_EQ(t.needs_source, "charger");
+  EXPECT_EQ(t.ended_utc, kT0 + 2 * 3600);
+}
+
+TEST(ChargerLink, MeteredPowerAboveTheLimitMarksTheChargerUncontrolled) {
+  for (bool obeys : {true, false}) {
+    Fixture f(ocpp::Version::kOcpp16);
+    const int64_t id = f.Send(Start16(kT0, 0))[2]["transactionId"];
+    f.link.OnCommit({kT0, 900, {3.0, 3.0, 3.0, 3.0}});
+    const double kw = obeys ? 3.0 : 11.0;  // 11 kW is the charger's full power
+    for (int minute = 5; minute <= 50; minute += 5) {
+      const double wh = kw * 1000.0 * minute / 60.0;
+      char at[32];
+      std::snprintf(at, sizeof at, "2027-01-01T00:%02d:00Z", minute);
+      f.Send(json::array({2, "m" + std::to_string(minute), "MeterValues", {{"connectorId", 1}, {"transactionId", id},
+          {"meterValue", {{{"timestamp", at}, {"sampledValue", {{{"value", std::to_string(static_cast<int64_t>(wh))}}}}}}}}}));
+    }
+    EXPECT_EQ(f.state.transactions.at(std::to_string(id)).uncontrolled, !obeys);
+    EXPECT_EQ(f.counters.ignored_profiles, obeys ? 0 : 1);
+  }
+}
+
+}  // namespace
+}  // namespace pevsched::charger
