@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     boost::asio::signal_set stop(io, SIGINT, SIGTERM);
     stop.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
     io.run();
+    endpoint.Flush();
     return 0;
   } catch (const ConfigError& e) {
     std::cerr << "pev-charger: " << e.what() << "\n";

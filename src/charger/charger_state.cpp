@@ -18,14 +18,14 @@ nlohmann::json ToJson(const Transaction& t) {
   return {{"connector", t.connector}, {"started_utc", t.started_utc}, {"meter_start_wh", t.meter_start_wh},
           {"register_wh", t.register_wh}, {"register_utc", t.register_utc}, {"ended_utc", t.ended_utc}, {"departure_utc", t.departure_utc},
           {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"profile_id", t.profile_id},
-          {"limit_kw", t.limit_kw}, {"over_limit_samples", t.over_limit_samples},
+          {"over_limit_samples", t.over_limit_samples},
           {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}};
 }
 
 Transaction FromJson(const JsonFile& f, const std::string& id) {
   const JsonFile::Keys at{"transactions", id};
   f.Object(at, {"connector", "started_utc", "meter_start_wh", "register_wh", "register_utc", "ended_utc", "departure_utc", "need_wh",
-                "needs_source", "profile_id", "limit_kw", "over_limit_samples", "uncontrolled", "energy_wh"});
+                "needs_source", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
   auto key = [&](const char* k) {
     JsonFile::Keys p = at;
     p.push_back(k);
@@ -45,7 +45,6 @@ Transaction FromJson(const JsonFile& f, const std::string& id) {
   if (t.needs_source != "charger" && t.needs_source != "declared" && t.needs_source != "default")
     f.Fail(key("needs_source"), "charger, declared or default");
   t.profile_id = static_cast<int>(f.Integer(key("profile_id"), 0, 1 << 30));
-  t.limit_kw = f.Number(key("limit_kw"), -1, 1e6, "kW (-1: none)");
   t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
   if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");
   t.uncontrolled = f.At(key("uncontrolled")).get<bool>();

@@ -23,7 +23,6 @@ struct Transaction {
   double need_wh = 0;          // energy the EV asks for
   std::string needs_source = "default";  // "charger" (NotifyEVChargingNeeds), "declared", "default"
   int profile_id = 0;          // one per transaction (docs/ocpp.md "Profiles")
-  double limit_kw = -1;        // the limit now in force from our TxProfile (< 0: none yet)
   int over_limit_samples = 0;  // consecutive meter samples above it (docs/ocpp.md "Ignored profiles")
   bool uncontrolled = false;   // ignored its profile: treat its full power as reserved
 

@@ -128,6 +128,7 @@ struct Endpoint::Impl : ConnectionHost {
   }
   void Detached(ConnectionBase* c) override {
     if (current == c) current = nullptr;
+    WriteCounters();
   }
 
   asio::io_context& io;
@@ -162,6 +163,8 @@ void Endpoint::Start() {
   impl_->Accept();
   impl_->Poll();
 }
+
+void Endpoint::Flush() { impl_->WriteCounters(); }
 
 unsigned short Endpoint::port() const { return impl_->acceptor.local_endpoint().port(); }
 

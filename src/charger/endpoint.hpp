@@ -24,6 +24,7 @@ class Endpoint {
   ~Endpoint();
   void Start();  // binds and listens (throws std::runtime_error when it cannot)
   unsigned short port() const;
+  void Flush();  // the counters file now (after the io_context stopped)
 
  private:
   struct Impl;

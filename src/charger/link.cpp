@@ -131,14 +131,7 @@ void ChargePointLink::OnConnected() {
 
 void ChargePointLink::OnCommit(const Commit& commit) {
   commit_ = commit;
-  for (auto& [id, t] : state_->transactions) {
-    if (!t.Open()) continue;
-    const int64_t slot = (now_() - commit.start_utc) / commit.slot_seconds;
-    const size_t s = slot < 0 ? 0 : static_cast<size_t>(slot);
-    t.limit_kw = s < commit.x_kw.size() ? LimitToKw(LimitInUnit(commit.x_kw[s], config_), config_) : -1;
-    QueueProfile(t);
-  }
-  Save();
+  for (const auto& [id, t] : state_->transactions) QueueProfile(t);
 }
 
 // Pitfall 7: a charger may accept a profile and ignore it; only the meter tells. The mean power

@@ -160,5 +160,101 @@ TEST(ChargerProcess, TlsWithATestCaAndProfileOneRefusedOffLoopback) {
   EXPECT_TRUE(Events(refused["charge_points"][0], "connected").empty());
 }
 
+// SIGKILL mid-transaction, then a restart on the same state: the charger reconnects, gets its
+// TxProfile again without a new commit, replays its transaction start, and the session's energy
+// is counted once.
+void ExpectRecovery(const std::string& version, int port) {
+  ChargerRun run("kill" + version, port);
+  run.WriteConfig("  security_profile: 1\n");
+  WriteCommit(run, {3.0, 3.0, 3.0, 3.0, 3.0, 3.0});
+  ASSERT_TRUE(run.Start());
+  const json plug = {{"plug", {{"t", 0}, {"meter_wh", 1000}}}};
+  const json before = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint(version,
+      {"boot", plug, {{"wait_profile", 10}}, {{"meter", {{"t", 600}, {"register_wh", 1500}}}}})}}});
+  ASSERT_FALSE(before.is_null());
+  ExpectClean(before["charge_points"][0]);
+  const json first_profile = Events(before["charge_points"][0], "profile").at(1);
+  const json id = first_profile["transaction_id"];
+  run.Stop(SIGKILL);
+  ASSERT_TRUE(run.Start());
+  const json after = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint(version,
+      {{{"resume", {{"transaction_id", id}}}}, "boot", {{"wait_profile", 10}}, plug,
+       {{"meter", {{"t", 900}, {"register_wh", 1750}}}}, {{"stop", {{"t", 1200}, {"meter_wh", 2000}}}}})}}});
+  ASSERT_FALSE(after.is_null());
+  const json& cp = after["charge_points"][0];
+  ExpectClean(cp);
+  // Resent on reconnect, before any new commit: the same transaction and profile id.
+  const size_t resent = Find(cp, [](const json& e) { return e["dir"] == "profile" && e["purpose"] == "TxProfile"; });
+  ASSERT_LT(resent, cp["events"].size()) << cp.dump();
+  EXPECT_EQ(cp["events"][resent]["transaction_id"], id);
+  EXPECT_EQ(cp["events"][resent]["profile"], first_profile["profile"]);
+  if (version == "1.6") {  // the replayed StartTransaction got its old id
+    const size_t start = Find(cp, [](const json& e) { return e["dir"] == "out" && e["action"] == "StartTransaction"; });
+    EXPECT_EQ(cp["events"][start]["response"]["transaction_id"], id);
+  }
+  run.Stop();
+  const json state = run.StateFile();
+  ASSERT_EQ(state["transactions"].size(), 1u) << state.dump();
+  EXPECT_DOUBLE_EQ(state["transactions"].begin().value()["energy_wh"].get<double>(), 2000.0 - 1000.0);
+}
+
+TEST(ChargerProcess, KilledAndRestartedMidTransaction16) { ExpectRecovery("1.6", 31106); }
+TEST(ChargerProcess, KilledAndRestartedMidTransaction201) { ExpectRecovery("2.0.1", 31107); }
+
+TEST(ChargerProcess, AProfileTheChargerIgnoresIsFoundInItsMeter) {
+  const int port = 31108;
+  ChargerRun run("ignored", port);
+  run.WriteConfig("  security_profile: 1\n");
+  WriteCommit(run, {3.0, 3.0, 3.0, 3.0});
+  ASSERT_TRUE(run.Start());
+  json steps = {"boot", {{"plug", {{"t", 0}, {"meter_wh", 0}}}}, {{"wait_profile", 10}}};
+  for (int t = 300; t <= 1200; t += 300)  // it draws its full 11 kW under a 3 kW limit
+    steps.push_back({{"meter", {{"t", t}, {"register_wh", 11000 * t / 3600}}}});
+  json cp = ChargePoint("1.6", steps);
+  cp["ignore_profiles"] = true;
+  const json log = run.Simulate({{"t0_utc", kT0}, {"charge_points", {cp}}});
+  ASSERT_FALSE(log.is_null());
+  ExpectClean(log["charge_points"][0]);
+  run.Stop();
+  EXPECT_EQ(run.Counters()["ignored_profiles"], 1);
+  EXPECT_TRUE(run.StateFile()["transactions"].begin().value()["uncontrolled"].get<bool>());
+}
+
+// An amps-only charger with two periods and stack level 1 at most: a profile in amps, cut to
+// two periods, accepted; in watts it is Rejected once and not sent again.
+TEST(ChargerProcess, AmpsOnlyFewPeriodsAndARejectionThatIsNotRetried) {
+  const int port = 31109;
+  const std::vector<double> x = {11.0, 7.0, 3.0, 3.0};
+  for (const std::string unit : {"A", "W"}) {
+    ChargerRun run("units" + unit, port);
+    run.WriteConfig("  security_profile: 1\n  rate_unit: " + unit + "\n  max_periods: 2\n  stack_level: 1\n");
+    WriteCommit(run, x);
+    ASSERT_TRUE(run.Start());
+    json cp = ChargePoint("2.0.1", {"boot", {{"plug", {{"t", 0}, {"meter_wh", 0}}}}, {{"sleep", 1.5}}, "heartbeat"});
+    cp["units"] = {"A"};
+    cp["max_periods"] = 2;
+    cp["max_stack_level"] = 1;
+    const json log = run.Simulate({{"t0_utc", kT0}, {"charge_points", {cp}}});
+    ASSERT_FALSE(log.is_null());
+    ExpectClean(log["charge_points"][0]);
+    std::vector<json> tx;
+    for (const json& p : Events(log["charge_points"][0], "profile"))
+      if (p["purpose"] == "TxProfile") tx.push_back(p);
+    ASSERT_EQ(tx.size(), 1u) << log.dump();  // once: never retried after Rejected
+    run.Stop();
+    if (unit == "W") {
+      EXPECT_EQ(tx[0]["status"], "Rejected");
+      EXPECT_EQ(run.Counters()["rejected"], 2);  // the boot guard in W too
+      continue;
+    }
+    EXPECT_EQ(tx[0]["status"], "Accepted");
+    ASSERT_EQ(tx[0]["periods"].size(), 2u);
+    for (int i = 0; i < 2; ++i) {  // tenths of an amp: W * 10 / (230 V * 3), truncated
+      const int64_t tenths = static_cast<int64_t>(x[i] * 1000) * 10 / 690;
+      EXPECT_EQ(std::llround(tx[0]["periods"][i]["limit"].get<double>() * 10), tenths);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pevsched::testing
