@@ -7,3 +7,6 @@ target_link_libraries(pev-benchmark PRIVATE pevsched_centralised)
 # pev-charger: the long-running OCPP endpoint beside the per-horizon pev-station.
 add_executable(pev-charger charger/main.cpp)
 target_link_libraries(pev-charger PRIVATE pevsched_charger CLI11::CLI11)
+# pev-declare: a session's departure and energy for pev-charger (docs/ocpp.md "Declarations").
+add_executable(pev-declare charger/declare_main.cpp)
+target_link_libraries(pev-declare PRIVATE pevsched_charger CLI11::CLI11)

@@ -219,4 +219,4 @@ pev_test(charger_tests SOURCES charger/profile_test.cpp charger/link_test.cpp LI
 # venv's ocpp 2.1.0): own TCP ports (docs/testing.md "Tests"). Serial like the fleet tests: it
 # starts processes and the simulator's interpreter.
 pev_test(charger_process_tests SERIAL SOURCES charger/charger_process_test.cpp LIBS pevsched_charger
-         nlohmann_json::nlohmann_json DEPENDS pev-charger)
+         nlohmann_json::nlohmann_json DEPENDS pev-charger pev-declare)

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   std::string config_file, state_dir, commit_file;
   std::vector<std::string> overrides;
   bool describe = false, allow_insecure = false;
-  app.add_option("--config", config_file, "YAML file with an ocpp: section (docs/config.md \"ocpp\")")->required();
+  app.add_option("--config", config_file, "YAML file with an ocpp: section (docs/config.md \"ocpp keys\")")->required();
   app.add_option("--state-dir", state_dir, "where charger_<station>.json and its counters live");
   app.add_option("--commit", commit_file, "the commit file to poll (default STATE_DIR/commit_<station>.json)");
   app.add_option("--set", overrides, "override a config key: ocpp.port=9000");

@@ -1,6 +1,6 @@
 // pev-charger's `ocpp:` config section: where the endpoint listens, which charge point may
 // connect and how, and what the charger can take (unit, phases, periods, stack level).
-// docs/config.md "ocpp" lists every key; docs/ocpp.md "pev-charger" says why each default.
+// docs/config.md "ocpp keys" lists every key; docs/ocpp.md "pev-charger" says why each default.
 #pragma once
 
 #include <string>
@@ -33,7 +33,7 @@ struct OcppConfig {
   double call_timeout_s = 30.0;  // a CALL unanswered this long is sent again
   int max_frame_bytes = 65536;
   int station = 0;               // names the state file
-  double default_departure_h = 8.0;   // sessions that declare nothing (docs/ocpp.md "Sessions")
+  double default_departure_h = 8.0;   // sessions that declare nothing (docs/ocpp.md "Sessions and the state file")
   double default_energy_kwh = 20.0;
   int slot_minutes = 15;
 };

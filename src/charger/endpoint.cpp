@@ -10,6 +10,7 @@
 
 #include "charger/commit_file.hpp"
 #include "charger/connection.hpp"
+#include "charger/declaration.hpp"
 #include "charger/utc_time.hpp"
 #include "config/config_error.hpp"
 #include "io/output_dir.hpp"
@@ -79,9 +80,27 @@ struct Endpoint::Impl : ConnectionHost {
     poll.async_wait([this](boost::system::error_code ec) {
       if (ec) return;
       ReadNewCommit();
+      ReadNewDeclaration();
       WriteCounters();
       Poll();
     });
+  }
+
+  // A declaration applies to the session open on its connector now, or else to the next one
+  // that starts there (Save runs after every message that changes the state).
+  void ReadNewDeclaration() {
+    std::error_code ec;
+    const std::string path = DeclarationPath(paths.state_dir, config.station);
+    const auto stamp = std::filesystem::last_write_time(path, ec);
+    if (ec || stamp == declaration_stamp) return;
+    declaration_stamp = stamp;
+    try {
+      pending = ReadDeclaration(path);
+      Save();
+    } catch (const ConfigError& e) {
+      ++bad_declarations;
+      std::cerr << "pev-charger: ignoring the declaration: " << e.what() << "\n";
+    }
   }
 
   void ReadNewCommit() {
@@ -106,6 +125,7 @@ struct Endpoint::Impl : ConnectionHost {
     j["connected"] = current != nullptr;
     j["version"] = current ? std::string(ocpp::ToString(current->Version())) : "";
     j["bad_commits"] = bad_commits;
+    j["bad_declarations"] = bad_declarations;
     j["written_utc"] = NowUtc();
     const std::string text = j.dump(2) + "\n";
     if (text == last_counters) return;
@@ -118,7 +138,10 @@ struct Endpoint::Impl : ConnectionHost {
   const OcppConfig& Config() const override { return config; }
   ChargerState& State() override { return state; }
   LinkCounters& Counters() override { return counters; }
-  void Save() override { SaveChargerState(paths.state_dir, state); }
+  void Save() override {
+    if (pending && ApplyDeclaration(*pending, &state)) pending.reset();
+    SaveChargerState(paths.state_dir, state);
+  }
   void Refused(int status) override { ++refused[std::to_string(status)]; }
   void Attached(ConnectionBase* c) override {
     if (current && current != c) current->Close();  // the charger reconnected: the old socket is dead
@@ -141,9 +164,10 @@ struct Endpoint::Impl : ConnectionHost {
   LinkCounters counters;
   ConnectionBase* current = nullptr;
   std::optional<Commit> commit;
-  std::filesystem::file_time_type commit_stamp{};
+  std::filesystem::file_time_type commit_stamp{}, declaration_stamp{};
+  std::optional<Declaration> pending;
   std::map<std::string, int64_t> refused;
-  int64_t connections = 0, bad_commits = 0;
+  int64_t connections = 0, bad_commits = 0, bad_declarations = 0;
   std::string last_counters;
 };
 
@@ -159,6 +183,7 @@ void Endpoint::Start() {
   impl_->acceptor.listen();
   impl_->Save();
   impl_->ReadNewCommit();
+  impl_->ReadNewDeclaration();
   impl_->WriteCounters();
   impl_->Accept();
   impl_->Poll();

@@ -133,8 +133,9 @@ json ChargePointLink::StartTransaction(const json& p) {
   // it ended when this one began.
   if (Transaction* old = state_->OpenOn(connector)) old->ended_utc = at;
   const int64_t id = state_->next_transaction_id++;
-  QueueProfile(Start(std::to_string(id), connector, at, meter_start));
-  Save();
+  const Transaction& t = Start(std::to_string(id), connector, at, meter_start);
+  Save();  // first: a pending declaration applies here, before the profile takes its departure
+  QueueProfile(t);
   answer["transactionId"] = id;
   return answer;
 }
@@ -167,8 +168,8 @@ json ChargePointLink::TransactionEvent(const json& p) {
   Transaction& t = it->second;
   if (p.contains("meterValue")) Reading(&t, p["meterValue"]);
   if (type == "Ended" && t.Open()) t.ended_utc = at;
-  else if (type == "Started") QueueProfile(t);
-  Save();
+  Save();  // first: a pending declaration applies here, before the profile takes its departure
+  if (type == "Started") QueueProfile(t);
   return json::object();
 }
 

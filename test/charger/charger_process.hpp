@@ -99,6 +99,14 @@ class ChargerRun {
     return nlohmann::json::parse(std::ifstream(dir_ / "sim.json"));
   }
 
+  // pev-declare with `args` for station 0; its exit code.
+  int Declare(const std::string& args) const {
+    const std::string cmd = BinDir() + "/pev-declare --state-dir " + state().string() + " " + args + " 2>>" +
+                            (dir_ / "declare.log").string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
   nlohmann::json StateFile() const { return nlohmann::json::parse(std::ifstream(state() / "charger_0.json")); }
   nlohmann::json Counters() const {
     return nlohmann::json::parse(std::ifstream(state() / "charger_0.counters.json"));

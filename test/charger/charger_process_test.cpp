@@ -41,6 +41,10 @@ void ExpectSequence(const std::string& version, int port) {
   ChargerRun run("seq" + version, port);
   run.WriteConfig("  security_profile: 1\n");
   WriteCommit(run, {7.36025, 7.36025, 3.3, 0.0, 11.0});
+  // Declared before the EV plugs in: it applies to the next session (2.0.1's NotifyEVChargingNeeds
+  // overrides it). A time without a zone is refused.
+  EXPECT_EQ(run.Declare("--departure 2027-01-01T06:00:00 --energy-kwh 9"), 2);
+  ASSERT_EQ(run.Declare("--departure 2027-01-01T06:00:00Z --energy-kwh 9"), 0);
   ASSERT_TRUE(run.Start());
   json steps = {"boot", {{"plug", {{"t", 0}, {"meter_wh", 12345}}}}, {{"wait_profile", 10}},
                 {{"meter", {{"t", 600}, {"register_wh", 13.345}, {"unit", "kWh"}}}}};
@@ -64,7 +68,7 @@ void ExpectSequence(const std::string& version, int port) {
   const json expected_id = v16 ? cp["events"][started]["response"]["transaction_id"] : json("tx-CP1-0");
   EXPECT_EQ(p["transaction_id"], expected_id);
   EXPECT_EQ(p["status"], "Accepted");
-  EXPECT_EQ(p["periods"][0]["limit"], 7360.0);  // 7360.25 W rounded down to 0.1
+  EXPECT_EQ(p["periods"][0]["limit"], 7360.2);  // 7360.25 W rounded down to 0.1
   EXPECT_FALSE(Events(cp, "composite").empty());  // confirmed once
   run.Stop();
   const json state = run.StateFile();
@@ -72,9 +76,11 @@ void ExpectSequence(const std::string& version, int port) {
   const json& t = state["transactions"].begin().value();
   EXPECT_DOUBLE_EQ(t["energy_wh"].get<double>(), 14000.0 - 12345.0);
   EXPECT_EQ(t["ended_utc"], kT0 + 1200);
-  if (!v16) {
-    EXPECT_EQ(t["departure_utc"], kT0 + 5 * 3600);
-    EXPECT_EQ(t["need_wh"], 18000.0);
+  EXPECT_EQ(t["departure_utc"], kT0 + (v16 ? 6 : 5) * 3600);
+  EXPECT_EQ(t["need_wh"], v16 ? 9000.0 : 18000.0);
+  EXPECT_EQ(t["needs_source"], v16 ? "declared" : "charger");
+  if (v16) {  // the TxProfile ends at the declared departure
+    EXPECT_EQ(p["profile"]["valid_to"], "2027-01-01T06:00:00Z");
   }
 }
 

@@ -90,8 +90,13 @@ TEST(ChargerLink, ATimedOutCallIsResentWithItsIdARejectedOneIsNot) {
 TEST(ChargerLink, BadPayloadsGetTheirCallErrorAndTheLinkGoesOn) {
   for (auto v : {ocpp::Version::kOcpp16, ocpp::Version::kOcpp201}) {
     Fixture f(v);
-    EXPECT_EQ(f.Send(json::array({2, "a", "StartTransaction", {{"idTag", "X"}}}))[2],
-              v == ocpp::Version::kOcpp16 ? "OccurenceConstraintViolation" : "OccurrenceConstraintViolation");
+    const bool v16 = v == ocpp::Version::kOcpp16;
+    const json missing = v16 ? json::array({2, "a", "StartTransaction", {{"idTag", "X"}}})  // no connectorId
+                             : json::array({2, "a", "TransactionEvent", {{"seqNo", 0}}});  // no eventType
+    EXPECT_EQ(f.Send(missing)[2], v16 ? "OccurenceConstraintViolation" : "OccurrenceConstraintViolation");
+    // 1.6 has no TransactionEvent, 2.0.1 no StartTransaction: the framing layer's NotImplemented.
+    EXPECT_EQ(f.Send(json::array({2, "e", v16 ? "TransactionEvent" : "StartTransaction", json::object()}))[2],
+              "NotImplemented");
     EXPECT_EQ(f.Send(json::array({2, "b", "Heartbeat", json::object()}))[0], 3);
     EXPECT_EQ(f.Send(json::array({2, "c", "Reset", json::object()}))[2], "NotSupported");  // known, not ours
     EXPECT_EQ(f.Send(json::array({2, "d", "Bogus", json::object()}))[2], "NotImplemented");
@@ -132,7 +137,9 @@ TEST(ChargerLink, MeteredPowerAboveTheLimitMarksTheChargerUncontrolled) {
       const double wh = kw * 1000.0 * minute / 60.0;
       char at[32];
       std::snprintf(at, sizeof at, "2027-01-01T00:%02d:00Z", minute);
-      f.Send(json::array({2, "m" + std::to_string(minute), "MeterValues", {{"connectorId", 1}, {"transactionId", id},
+      std::string id_text = "m";  // built in two steps: GCC 12 warns (-Wrestrict) on "m" + to_string
+      id_text += std::to_string(minute);
+      f.Send(json::array({2, id_text, "MeterValues", {{"connectorId", 1}, {"transactionId", id},
           {"meterValue", {{{"timestamp", at}, {"sampledValue", {{{"value", std::to_string(static_cast<int64_t>(wh))}}}}}}}}}));
     }
     EXPECT_EQ(f.state.transactions.at(std::to_string(id)).uncontrolled, !obeys);

@@ -40,7 +40,7 @@ TEST(ChargerProfile, AmpsPerPhaseFromKilowattsRoundedDown) {
     const int64_t tenths = int64_t{watts} * 10 / (230 * 3);
     EXPECT_EQ(std::llround(LimitInUnit(watts / 1000.0, amps) * 10), tenths) << watts;
   }
-  EXPECT_EQ(LimitInUnit(7.36025, Config(RateUnit::kW, 24)), 7360.0);
+  EXPECT_EQ(LimitInUnit(7.36025, Config(RateUnit::kW, 24)), 7360.2);  // 7360.25 W
   // Back in kW it never exceeds what was committed.
   for (double kw : {0.0, 1.4, 3.7, 7.36025, 11.0, 22.0}) EXPECT_LE(LimitToKw(LimitInUnit(kw, amps), amps), kw + 1e-12);
 }
@@ -65,8 +65,12 @@ TEST(ChargerProfile, PeriodsMergeEqualNeighboursAndStopAtTheChargersMaximum) {
       for (int t = periods[i].start_s; t < end; t += 900)
         EXPECT_EQ(periods[i].limit, plan.x_kw[t / 900] * 1000.0) << "max " << max << " t " << t;
     }
-    if (static_cast<int>(periods.size()) == max && max < 96) EXPECT_LT(duration, 96 * 900);
-    if (max == 96) EXPECT_EQ(duration, 96 * 900);
+    if (static_cast<int>(periods.size()) == max && max < 96) {
+      EXPECT_LT(duration, 96 * 900);
+    }
+    if (max == 96) {
+      EXPECT_EQ(duration, 96 * 900);
+    }
   }
 }
 
@@ -84,7 +88,7 @@ TEST(ChargerProfile, TxProfileShapesPerVersion) {
   EXPECT_EQ(p16.at("validTo"), "2027-01-01T08:00:00Z");
   EXPECT_EQ(p16.at("chargingSchedule").at("startSchedule"), "2027-01-01T00:00:00Z");
   EXPECT_EQ(p16.at("chargingSchedule").at("chargingSchedulePeriod").size(), 3u);
-  EXPECT_EQ(p16.at("chargingSchedule").at("chargingSchedulePeriod")[0].at("limit"), 7360.0);
+  EXPECT_EQ(p16.at("chargingSchedule").at("chargingSchedulePeriod")[0].at("limit"), 7360.2);
   const auto v201 = TxProfileRequest(plan, c, ocpp::Version::kOcpp201);
   const auto& p201 = v201.at("chargingProfile");
   EXPECT_EQ(v201.at("evseId"), 1);
