@@ -9,7 +9,7 @@ runs the charge points of a spec file, each following its own steps, and writes 
     charge_point_sim.py --spec SPEC.json --log LOG.json
 
 A spec: {"url": "ws://127.0.0.1:PORT", "ca": null or a CA PEM path, "t0_utc": epoch seconds,
-"charge_points": [{"id", "password", "version": "1.6" | "2.0.1", "units": ["W", "A"],
+"charge_points": [{"id", "password", "version": "1.6" | "2.0.1", "url" (overrides the spec's), "units": ["W", "A"],
 "max_periods": 96, "max_stack_level": 3, "ignore_profiles": false, "steps": [...]}]}.
 Steps: "boot", {"plug": {"t": s, "meter_wh": Wh}}, {"wait_profile": seconds},
 {"meter": {"t": s, "register_wh": Wh, "unit": "Wh"|"kWh"}}, {"needs": {"departure_t": s,
@@ -22,6 +22,7 @@ import asyncio
 import json
 import ssl
 import sys
+import time
 from datetime import datetime, timezone
 from decimal import Decimal
 
@@ -59,6 +60,7 @@ class Recorder:
         self.raw_ids = set()
 
     def add(self, **event):
+        event["wall"] = time.time()  # for benchmarks (tools/bench/ocpp_commit_latency.py), never asserted
         self.events.append(plain(event))
 
 
@@ -279,7 +281,7 @@ async def run_charge_point(spec, url, ca, t0):
 
 async def main_async(spec):
     t0 = spec.get("t0_utc", 1798848000)
-    jobs = [run_charge_point(cp, spec["url"], spec.get("ca"), t0) for cp in spec["charge_points"]]
+    jobs = [run_charge_point(cp, cp.get("url", spec.get("url")), spec.get("ca"), t0) for cp in spec["charge_points"]]
     return await asyncio.gather(*jobs)
 
 
