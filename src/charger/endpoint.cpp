@@ -74,9 +74,10 @@ struct Endpoint::Impl : ConnectionHost {
     });
   }
 
-  // Once a second: a new commit file, and the counters file when anything changed.
+  // Every 200 ms (a stat each: the poll is most of a commit's latency, docs/benchmarks.md
+  // "OCPP commit latency"): a new commit or declaration file, and the counters file.
   void Poll() {
-    poll.expires_after(std::chrono::seconds(1));
+    poll.expires_after(std::chrono::milliseconds(200));
     poll.async_wait([this](boost::system::error_code ec) {
       if (ec) return;
       ReadNewCommit();
@@ -126,10 +127,15 @@ struct Endpoint::Impl : ConnectionHost {
     j["version"] = current ? std::string(ocpp::ToString(current->Version())) : "";
     j["bad_commits"] = bad_commits;
     j["bad_declarations"] = bad_declarations;
-    j["written_utc"] = NowUtc();
+    // Rewritten when a counter changed, and once a minute anyway so that written_utc says the
+    // endpoint is alive.
+    const std::string counters_text = j.dump();
+    const int64_t now = NowUtc();
+    if (counters_text == last_counters && now - last_counters_utc < 60) return;
+    last_counters = counters_text;
+    last_counters_utc = now;
+    j["written_utc"] = now;
     const std::string text = j.dump(2) + "\n";
-    if (text == last_counters) return;
-    last_counters = text;
     WriteFileAtomic(std::filesystem::path(paths.state_dir) / fmt::format("charger_{}.counters.json", config.station),
                     text);
   }
@@ -169,6 +175,7 @@ struct Endpoint::Impl : ConnectionHost {
   std::map<std::string, int64_t> refused;
   int64_t connections = 0, bad_commits = 0, bad_declarations = 0;
   std::string last_counters;
+  int64_t last_counters_utc = 0;
 };
 
 Endpoint::Endpoint(asio::io_context& io, const OcppConfig& config, EndpointPaths paths)

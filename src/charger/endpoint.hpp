@@ -15,7 +15,7 @@ namespace pevsched::charger {
 
 struct EndpointPaths {
   std::string state_dir;    // charger_<station>.json and its counters
-  std::string commit_file;  // polled once a second for a new commit ("" = none)
+  std::string commit_file;  // polled every 0.2 s for a new commit ("" = none)
 };
 
 class Endpoint {

@@ -166,7 +166,8 @@ TEST(ChargerProcess, TlsWithATestCaAndProfileOneRefusedOffLoopback) {
   EXPECT_TRUE(Events(refused["charge_points"][0], "connected").empty());
 }
 
-// SIGKILL mid-transaction, then a restart on the same state: the charger reconnects, gets its
+// A disconnect mid-transaction (profile resent on reconnect), then a SIGKILL of the endpoint and
+// a restart on the same state: the charger reconnects, gets its
 // TxProfile again without a new commit, replays its transaction start, and the session's energy
 // is counted once.
 void ExpectRecovery(const std::string& version, int port) {
@@ -181,6 +182,13 @@ void ExpectRecovery(const std::string& version, int port) {
   ExpectClean(before["charge_points"][0]);
   const json first_profile = Events(before["charge_points"][0], "profile").at(1);
   const json id = first_profile["transaction_id"];
+  // The charger's connection dropped (the simulator exited) and comes back: same profile again.
+  const json back = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint(version,
+      {{{"resume", {{"transaction_id", id}}}}, {{"wait_profile", 10}}})}}});
+  ASSERT_FALSE(back.is_null());
+  ExpectClean(back["charge_points"][0]);
+  ASSERT_EQ(Events(back["charge_points"][0], "profile").size(), 2u) << back.dump();  // guard, TxProfile
+  EXPECT_EQ(Events(back["charge_points"][0], "profile")[1]["profile"], first_profile["profile"]);
   run.Stop(SIGKILL);
   ASSERT_TRUE(run.Start());
   const json after = run.Simulate({{"t0_utc", kT0}, {"charge_points", {ChargePoint(version,
@@ -204,8 +212,8 @@ void ExpectRecovery(const std::string& version, int port) {
   EXPECT_DOUBLE_EQ(state["transactions"].begin().value()["energy_wh"].get<double>(), 2000.0 - 1000.0);
 }
 
-TEST(ChargerProcess, KilledAndRestartedMidTransaction16) { ExpectRecovery("1.6", 31106); }
-TEST(ChargerProcess, KilledAndRestartedMidTransaction201) { ExpectRecovery("2.0.1", 31107); }
+TEST(ChargerProcess, DisconnectedThenKilledAndRestartedMidTransaction16) { ExpectRecovery("1.6", 31106); }
+TEST(ChargerProcess, DisconnectedThenKilledAndRestartedMidTransaction201) { ExpectRecovery("2.0.1", 31107); }
 
 TEST(ChargerProcess, AProfileTheChargerIgnoresIsFoundInItsMeter) {
   const int port = 31108;
