@@ -214,7 +214,7 @@ if(PEV_OCPP_TESTS)
 endif()
 
 # pev-charger's pieces in process (profiles, the link): no network.
-pev_test(charger_tests SOURCES charger/profile_test.cpp charger/link_test.cpp LIBS pevsched_charger)
+pev_test(charger_tests SOURCES charger/profile_test.cpp charger/link_test.cpp charger/config_test.cpp LIBS pevsched_charger)
 # pev-charger as a process against the Python charge points (tools/ocpp/charge_point_sim.py, the
 # venv's ocpp 2.1.0): own TCP ports (docs/testing.md "Tests"). Serial like the fleet tests: it
 # starts processes and the simulator's interpreter.
