@@ -83,7 +83,10 @@ target_link_libraries(pevsched_ocpp PUBLIC nlohmann_json::nlohmann_json)
 # pev-charger's library: the OCPP central system for one station's charger: config, the
 # per-connection protocol (link, handlers), profiles from commits, the state file, and the
 # Beast/Asio endpoint with TLS (docs/ocpp.md "pev-charger").
-file(GLOB PEV_CHARGER_SOURCES CONFIGURE_DEPENDS charger/*.cpp)
-add_library(pevsched_charger STATIC ${PEV_CHARGER_SOURCES})
-target_link_libraries(pevsched_charger PUBLIC pevsched_ocpp pevsched_config pevsched_io Boost::boost
-                      OpenSSL::SSL OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
+# Not in the fuzz build: no harness uses it (the frame parser's is fuzz_ocpp_frame).
+if(NOT PEV_FUZZ)
+  file(GLOB PEV_CHARGER_SOURCES CONFIGURE_DEPENDS charger/*.cpp)
+  add_library(pevsched_charger STATIC ${PEV_CHARGER_SOURCES})
+  target_link_libraries(pevsched_charger PUBLIC pevsched_ocpp pevsched_config pevsched_io Boost::boost
+                        OpenSSL::SSL OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
+endif()
