@@ -24,7 +24,7 @@ FLOORS = [
     ["core/termination"],
     ["core/dynamics"],
     ["centralised", "config", "io", "transport", "ocpp"],
-    ["charging/model", "protocol"],
+    ["charging/model", "protocol", "charger"],
     ["charging/data"],
     ["charging/scenario"],
     ["charging/config"],
