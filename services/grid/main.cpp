@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/dynamics/resolved_step.hpp"
 #include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_groups.hpp"
 #include "fleet/fleet_process.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
                                   {"edges", h.graph.edges.size()},
                                   {"warm_started", h.warm_started},
                                   {"max_iterations", h.termination.max_iterations},
-                                  {"dt", h.dynamics.dt},
+                                  {"dt", ResolveStep(h.dynamics, h.problem, h.graph).dt},
                                   {"round_timeout_ms", fp.negotiation.round_timeout_ms},
                                   {"datagrams_per_iteration", {{"minimum", d.minimum},
                                                                {"with_groups", d.with_groups},

@@ -181,7 +181,7 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   summary = {
       {"horizon", h.horizon_id}, {"stations", n}, {"iterations", r.iterations}, {"warm_started", h.warm_started},
       {"termination", {{"criterion", r.criterion}, {"iteration", r.result_iteration},
-                       {"time", static_cast<double>(r.result_iteration) * h.dynamics.dt}}},
+                       {"time", r.step.Time(r.result_iteration)}}},
       {"committed", plan.committed}, {"reason", plan.reason},
       {"balance_error_max", plan.balance_error_rel}, {"reconciliation_max_kw", plan.reconciliation_max},
       {"projection_kw", plan.projection_kw}, {"projection_total_kw", plan.projection_total_kw},
@@ -190,7 +190,7 @@ GridReport RunGridSession(const FleetProcess& fp, Bus& bus, const GridSessionOpt
   if (const auto& b = inbox.Benchmark()) AddBenchmarkFigures(h, r, plan, f_final, *b, &summary);
   if (!r.seconds_by_iteration.empty() && r.seconds_by_iteration.back() > 0)
     summary["iterations_per_s"] = static_cast<double>(r.iterations) / r.seconds_by_iteration.back();
-  summary["epsilon_bound"] = EpsilonBound(h.problem, h.graph, h.dynamics.dt);
+  summary["epsilon_bound"] = EpsilonBound(h.problem, h.graph, r.step.dt);
   if (!options.out_dir.empty()) {
     std::filesystem::create_directories(options.out_dir);
     WriteFileAtomic(std::filesystem::path(options.out_dir) / "plan.json", PlanJson(h, plan).dump(1) + "\n");

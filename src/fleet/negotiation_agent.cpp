@@ -5,7 +5,6 @@
 #include <cmath>
 #include <optional>
 
-#include "core/dynamics/edge_kernel.hpp"  // EdgeFlux
 #include "core/dynamics/resolved_step.hpp"
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"
@@ -51,34 +50,12 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
       channels_(channels),
       options_(options),
       T_(horizon.problem.slots),
-      a_(horizon.problem.a[self]),
-      inv_a_(1.0 / horizon.problem.a[self]),
-      psi_(horizon.dynamics),
+      dyn_(horizon, self),
       gradient_delay_(MakeRepeatDelay(options)),
       flux_delay_(MakeRepeatDelay(options)) {
   const Problem& p = h_.problem;
   active_ = ActiveSlotList(p.ActiveRow(self_), T_);
-  mask_.resize(T_);
-  for (int t = 0; t < T_; ++t) mask_[t] = p.IsActive(self_, t) ? 1.0 : 0.0;
-  for (size_t e = 0; e < h_.graph.edges.size(); ++e) {
-    const Edge& edge = h_.graph.edges[e];
-    if (edge.i == self_) edges_.push_back({static_cast<int>(e), edge.j, edge.w, true});
-    if (edge.j == self_) edges_.push_back({static_cast<int>(e), edge.i, edge.w, false});
-  }
-  counters_.assign(edges_.size(), std::vector<double>(T_, 0.0));
-  applied_through_.assign(edges_.size(), -1);
-  const ResolvedStep resolved = ResolveStep(h_.dynamics, p, h_.graph);
-  step_ = resolved.step;
-  beta_ = resolved.beta;
-  if (h_.dynamics.kind == DynamicsKind::kAdaptiveSign) {
-    step_state_[0].assign(edges_.size(), std::vector<double>(T_, h_.dynamics.dt));
-    sign_state_[0].assign(edges_.size(), std::vector<signed char>(T_, 0));
-  }
   window_ = SpreadWindow(h_.termination, h_.schedule, h_.graph);
-  x_.assign(h_.x0.row(self_).data(), h_.x0.row(self_).data() + T_);
-  x_prev_ = x_;
-  x_before_ = x_;
-  multipliers_.assign(MultiplierCount(p.costs[self_], p.slots), 0.0);
   hi_.assign(T_, 0.0);
   lo_.assign(T_, 0.0);
   if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
@@ -92,18 +69,6 @@ pev::header_t NegotiationAgent::Header(int64_t k) const {
   hd.iteration = static_cast<int32_t>(k);
   hd.seq = 0;  // SendCopies numbers every copy
   return hd;
-}
-
-void NegotiationAgent::ComputeGradient(int64_t k) {
-  const AgentCost& cost = h_.problem.costs[self_];
-  const unsigned char* active = h_.problem.ActiveRow(self_);
-  const int every = h_.dynamics.multiplier_every;
-  const double weight = h_.dynamics.multiplier_weight;
-  if (MultiplierUpdateDue(every, k)) UpdateEnergyMultipliers(cost, x_.data(), active, T_, weight, multipliers_.data());
-  z_.resize(T_);
-  CostGradient(cost, x_.data(), active, T_, z_.data(),
-               every > 0 && !multipliers_.empty() ? multipliers_.data() : nullptr, weight);
-  for (int t = 0; t < T_; ++t) z_[t] *= inv_a_;
 }
 
 void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
@@ -302,7 +267,7 @@ int8_t NegotiationAgent::DecideTermination(int64_t k, std::string* criterion, do
   // The simulator's rule (CheckTermination) on the fleet as heard.
   TerminationInputs in;
   in.iteration = k;
-  in.time = static_cast<double>(k) * h_.dynamics.dt;
+  in.time = dyn_.step().Time(k);
   in.finite = x.allFinite();
   in.balance0 = balance0_;
   in.balance = term.drift_tolerance > 0.0 && in.finite ? BalanceErrorRel(p, x) : balance0_;
@@ -338,59 +303,20 @@ void NegotiationAgent::UpdateConsensus(int64_t k) {
 }
 
 void NegotiationAgent::Step(int64_t k) {
-  const DynamicsOptions& o = h_.dynamics;
-  const bool edge_mode = o.mode == Accounting::kEdge;
-  const bool adaptive = o.kind == DynamicsKind::kAdaptiveSign;
-  const NoiseModel noise(h_.noise);
-  x_before_ = x_;
-  std::vector<double> momentum;
-  if (o.kind == DynamicsKind::kAccelLinear) {
-    momentum.resize(T_);
-    for (int t = 0; t < T_; ++t) momentum[t] = beta_ * (x_[t] - x_prev_[t]);
-    x_prev_ = x_;
-  }
-  // Each incident edge's contribution to x, applied below in global edge order.
-  std::vector<std::vector<double>> delta(edges_.size());
+  dyn_.BeginStep();
   pev::flux_t flux{};
   for (size_t n = 0; n < edges_.size(); ++n) {
     const IncidentEdge& e = edges_[n];
-    const bool computes = e.owner || !edge_mode;
-    if (!computes) continue;
-    if (edge_mode) {
-      flux.peer.push_back(e.peer);
-      flux.last.emplace_back(active_.size(), 0.0);
-    }
-    const pev::gradient_t* g = inbox_.Gradient(k, e.peer);
-    if (!present_[e.peer] || !g || !h_.schedule.IsActive(e.edge, k)) {
-      if (edge_mode) flux.cumulative.push_back(Gather(counters_[n].data(), active_));
-      continue;
-    }
-    std::vector<double>& d = delta[n];
-    d.assign(T_, 0.0);
-    const double wdt = e.w * step_;
-    const int i = e.owner ? self_ : e.peer, j = e.owner ? e.peer : self_;
-    for (int t = 0; t < T_; ++t) {
-      const double m = (h_.problem.IsActive(i, t) ? 1.0 : 0.0) * (h_.problem.IsActive(j, t) ? 1.0 : 0.0);
-      const double zi = e.owner ? z_[t] : g->z[t];
-      const double zj = e.owner ? g->z[t] : z_[t];
-      const double u = zi - zj;
-      const double view = e.owner ? u : -u;
-      const double nu = noise.enabled() ? noise.Draw(self_, e.peer, k, t) : 0.0;
-      if (adaptive) {
-        if (m == 0.0) continue;
-        const double s = Sgn(view + nu);
-        d[t] = e.w * AdaptStep(o, s, &step_state_[0][n][t], &sign_state_[0][n][t]) * s;
-      } else {
-        d[t] = EdgeFlux(psi_, wdt, m, view + nu);
-      }
-    }
-    if (edge_mode) {
-      for (int t = 0; t < T_; ++t) counters_[n][t] += d[t];
-      flux.last.back() = Gather(d.data(), active_);
-      flux.cumulative.push_back(Gather(counters_[n].data(), active_));
-    }
+    if (!dyn_.Computes(n)) continue;
+    const pev::gradient_t* g = present_[e.peer] ? inbox_.Gradient(k, e.peer) : nullptr;
+    dyn_.ComputeFlux(n, k, g ? g->z.data() : nullptr);
+    if (!dyn_.edge_mode()) continue;
+    flux.peer.push_back(e.peer);
+    flux.last.push_back(dyn_.delta(n).empty() ? std::vector<double>(active_.size(), 0.0)
+                                              : Gather(dyn_.delta(n).data(), active_));
+    flux.cumulative.push_back(Gather(counters_[n].data(), active_));
   }
-  if (edge_mode) {
+  if (dyn_.edge_mode()) {
     flux.header = Header(k);
     flux.slots = T_;
     flux.num_active = static_cast<int32_t>(active_.size());
@@ -400,37 +326,24 @@ void NegotiationAgent::Step(int64_t k) {
       Remember(&sent_fluxes_, flux);
     }
     AwaitFluxes(k);
-    for (size_t n = 0; n < edges_.size(); ++n) {
-      const IncidentEdge& e = edges_[n];
-      if (e.owner) continue;
-      // Exactly this iteration's flux when every earlier one was applied (no loss: the
-      // simulator's arithmetic); otherwise catch up to the newest cumulative counter heard.
-      const pev::flux_t* f = inbox_.Flux(k, e.peer);
-      const bool in_step = f != nullptr && applied_through_[n] == k - 1;
-      if (!in_step) f = inbox_.LatestFlux(e.peer);
-      if (!f || f->header.iteration <= applied_through_[n]) continue;
-      for (int r = 0; r < f->num_edges; ++r) {
-        if (f->peer[r] != self_) continue;
-        std::vector<double>& d = delta[n];
-        d.assign(T_, 0.0);
-        for (int t = 0; t < T_; ++t) d[t] = in_step ? f->last[r][t] : f->cumulative[r][t] - counters_[n][t];
-        counters_[n] = f->cumulative[r];
-        applied_through_[n] = f->header.iteration;
-      }
-    }
+    ApplyOwnerFluxes(k);
   }
-  // Apply in global edge order: the owner subtracts, the peer adds (edge); each end subtracts
-  // its own view (node). This is the simulator's order of floating-point operations.
+  dyn_.FinishStep();
+}
+
+void NegotiationAgent::ApplyOwnerFluxes(int64_t k) {
   for (size_t n = 0; n < edges_.size(); ++n) {
-    if (delta[n].empty()) continue;
-    const bool subtract = edges_[n].owner || !edge_mode;
-    for (int t = 0; t < T_; ++t) {
-      if (subtract) x_[t] -= delta[n][t] * inv_a_;
-      else x_[t] += delta[n][t] * inv_a_;
-    }
+    const IncidentEdge& e = edges_[n];
+    if (e.owner) continue;
+    // Exactly this iteration's flux when every earlier one was applied (no loss: the
+    // simulator's arithmetic); otherwise catch up to the newest cumulative counter heard.
+    const pev::flux_t* f = inbox_.Flux(k, e.peer);
+    const bool in_step = f != nullptr && dyn_.InStep(n, k);
+    if (!in_step) f = inbox_.LatestFlux(e.peer);
+    if (!f || f->header.iteration <= dyn_.applied_through(n)) continue;
+    for (int r = 0; r < f->num_edges; ++r)
+      if (f->peer[r] == self_) dyn_.ApplyOwnerFlux(n, f->header.iteration, in_step, f->last[r], f->cumulative[r]);
   }
-  if (!momentum.empty())
-    for (int t = 0; t < T_; ++t) x_[t] += momentum[t];
 }
 
 NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
@@ -458,7 +371,7 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
     }
     current_k_ = k;
     inbox_.AdvanceTo(k);
-    ComputeGradient(k);
+    dyn_.ComputeGradient(k);
     int8_t finished = pev::gradient_t::GOING_ON;
     std::string criterion;
     if (IsGrid()) {
@@ -493,12 +406,13 @@ NegotiationResult NegotiationAgent::Run(const std::vector<int8_t>& present) {
       result.iterations = k;
       result.criterion = criterion;
       result.result_iteration = finished == pev::gradient_t::FINISH_PREVIOUS ? k - 1 : k;
-      if (finished == pev::gradient_t::FINISH_PREVIOUS) x_ = x_before_;
+      if (finished == pev::gradient_t::FINISH_PREVIOUS) dyn_.RestorePrevious();
       break;
     }
     UpdateConsensus(k);
     Step(k);
   }
+  result.step = dyn_.step();
   result.stalls = stalls_;
   result.repeats = repeats_;
   result.timed_out_rounds = timed_out_rounds_;

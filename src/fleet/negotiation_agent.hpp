@@ -19,8 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "core/dynamics/adaptive_step.hpp"
-#include "core/dynamics/link_nonlinearity.hpp"
+#include "core/dynamics/agent_dynamics.hpp"
 #include "fleet/fleet_inbox.hpp"
 #include "fleet/repeat_delay.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
@@ -28,19 +27,13 @@
 
 namespace pevsched {
 
-struct IncidentEdge {
-  int edge = 0;   // index in FleetHorizon::graph.edges
-  int peer = 0;
-  double w = 0.0;
-  bool owner = false;  // this agent is the edge's lower-index endpoint
-};
-
 struct NegotiationResult {
   std::vector<double> x;  // the result state (length T)
   double f = 0.0;
   int64_t iterations = 0;
   int64_t result_iteration = 0;
   std::string criterion;
+  ResolvedStep step;       // the dynamics' dt (and accel-linear's α, β), as stepped with
   bool grid_heard = true;  // false if the grid agent fell silent (the station gave up)
   int64_t skipped = 0;     // iterations a lagging station jumped over to rejoin the grid
   int stalls = 0;          // polls that returned far too late (this process was stopped)
@@ -59,6 +52,8 @@ class NegotiationAgent {
  public:
   NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus, FleetInbox& inbox,
                    const FleetChannels& channels, const NegotiationOptions& options);
+  NegotiationAgent(const NegotiationAgent&) = delete;  // its views below alias its own dyn_
+  NegotiationAgent& operator=(const NegotiationAgent&) = delete;
 
   // `present[i]` says which agents take part (from the start announcement).
   NegotiationResult Run(const std::vector<int8_t>& present);
@@ -70,9 +65,6 @@ class NegotiationAgent {
   using Clock = std::chrono::steady_clock;
   bool IsGrid() const { return self_ == h_.stations; }
   pev::header_t Header(int64_t k) const;
-  // z(k) from x(k), moving the energy multipliers first when iteration k is due (as the
-  // simulator does).
-  void ComputeGradient(int64_t k);
   void PublishGradient(int64_t k, int8_t finished, const std::string& criterion);
   // Waits until gradient(k) from every live agent in `from` is in, or the round times out.
   void AwaitGradients(int64_t k, const std::vector<int>& from);
@@ -92,7 +84,11 @@ class NegotiationAgent {
   // The grid agent's termination decision at the start of iteration k (as AllocationSolver).
   int8_t DecideTermination(int64_t k, std::string* criterion, double* heard_cost);
   void UpdateConsensus(int64_t k);
+  // Iteration k's step: the fluxes this agent computes go out (edge accounting), the owners'
+  // come in, and dyn_ applies them.
   void Step(int64_t k);
+  // Edge accounting, after AwaitFluxes(k): each owner's flux as heard, to dyn_.
+  void ApplyOwnerFluxes(int64_t k);
   bool Alive(int agent) const;
 
   const FleetHorizon& h_;
@@ -102,23 +98,20 @@ class NegotiationAgent {
   FleetChannels channels_;
   NegotiationOptions options_;
   const int T_;
-  const double a_, inv_a_;
-  std::vector<double> mask_;  // own participation as 0/1
   std::vector<int> active_;   // own active slots: what lean messages carry
-  LinkNonlinearity psi_;
-  double step_ = 0.0, beta_ = 0.0;
   int window_ = 1;
   double balance0_ = 0.0;
 
-  std::vector<IncidentEdge> edges_;
-  std::vector<std::vector<double>> counters_;    // per incident edge, T
-  std::vector<int64_t> applied_through_;         // peer edges: last owner iteration applied
-  std::vector<std::vector<double>> step_state_[2];
-  std::vector<std::vector<signed char>> sign_state_[2];
+  // The local dynamics, and read-only views of its state (references to dyn_'s members, which
+  // live as long as it).
+  AgentDynamics dyn_;
+  const std::vector<IncidentEdge>& edges_ = dyn_.edges();
+  const std::vector<std::vector<double>>& counters_ = dyn_.counters();  // per incident edge, T
+  const std::vector<double>& x_ = dyn_.x();
+  const std::vector<double>& z_ = dyn_.z();
   std::vector<int8_t> present_;
 
-  std::vector<double> x_, x_prev_, x_before_, z_, hi_, lo_;
-  std::vector<double> multipliers_;  // one per energy target of the own cost
+  std::vector<double> hi_, lo_;
   int64_t seq_gradient_ = 0, seq_flux_ = 0;
   int64_t current_k_ = 0;  // the iteration Run() is in
 

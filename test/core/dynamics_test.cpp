@@ -10,7 +10,6 @@
 
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/allocation_solver.hpp"
-#include "core/dynamics/link_nonlinearity.hpp"
 #include "core/dynamics/psi.hpp"
 #include "core/graph/generators.hpp"
 #include "core/problem/paper_instance.hpp"
@@ -207,17 +206,17 @@ TEST(Psi, AccelSignPowerIsWithinHalfAnUlpOfTheExactPower) {
 }
 
 TEST(Kernel, SimulatorMatchesSlotBySlotDrawsAndTheFleetsNonlinearity) {
-  // The kernels take the noise from one stream per edge and iteration; the fleet calls
-  // NoiseModel::Draw(self, peer, k, t) per slot, LinkNonlinearity and AdaptStep. Replaying each
-  // iteration from the observed (x, z) that way, edge by edge in graph order, must give the
-  // kernel's next x bit for bit, for accel-sign and adaptive-sign in both accountings.
+  // The kernel takes the noise from one stream per edge and iteration, in batches, through the
+  // templated rules of edge_update.hpp. Replaying each iteration from the observed (x, z) with
+  // NoiseModel::Draw per slot, the ψ functor and AdaptStep, edge by edge in graph order, must
+  // give the kernel's next x bit for bit, for accel-sign and adaptive-sign in both accountings.
   const Instance in = MakeInstance(12, 5, 21);
   const int T = in.problem.slots;
   const NoiseModel noise(NoiseOptions{NoiseKind::kGaussian, 0.3});
   for (DynamicsKind kind : {DynamicsKind::kAccelSign, DynamicsKind::kAdaptiveSign})
     for (Accounting mode : {Accounting::kEdge, Accounting::kNode}) {
       const DynamicsOptions d = Options(kind, mode);
-      const LinkNonlinearity psi(d);
+      const AccelSignPsi psi{d.mu1, d.mu2, d.mu2_clip};  // adaptive-sign does not read it
       std::vector<AgentMatrix> xs, zs;
       RunDynamics(in, noise, d, 40, [&](const IterationView& v) {
         xs.push_back(v.x);

@@ -9,7 +9,7 @@
 #include "core/problem/optimality_gap.hpp"
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/edge_kernel.hpp"
-#include "core/dynamics/psi.hpp"
+#include "core/dynamics/edge_update.hpp"
 #include "core/problem/energy_multipliers.hpp"
 #include "core/termination/spread_consensus.hpp"
 
@@ -19,36 +19,17 @@ namespace {
 // Dense eigen-decomposition is O(n^3); beyond this, accel-linear needs explicit alpha and beta.
 constexpr int kMaxAgentsForAutoTuning = 3000;
 
-template <class Psi>
-void DispatchFluxes(const KernelContext& ctx, const Psi& psi, Accounting mode, double dt,
-                    int64_t k, const AgentMatrix& z, AgentMatrix* x) {
-  const bool noisy = ctx.noise->enabled();
-  const bool masked = ctx.active != nullptr;
-  const bool edge = mode == Accounting::kEdge;
-#define PEV_FLUX(E, N, M) ApplyEdgeFluxes<Psi, E, N, M>(ctx, psi, dt, k, z, x)
-  if (edge) {
-    if (noisy) masked ? PEV_FLUX(true, true, true) : PEV_FLUX(true, true, false);
-    else masked ? PEV_FLUX(true, false, true) : PEV_FLUX(true, false, false);
-  } else {
-    if (noisy) masked ? PEV_FLUX(false, true, true) : PEV_FLUX(false, true, false);
-    else masked ? PEV_FLUX(false, false, true) : PEV_FLUX(false, false, false);
-  }
-#undef PEV_FLUX
-}
-
-void DispatchAdaptive(const KernelContext& ctx, const DynamicsOptions& o, int64_t k,
-                      const AgentMatrix& z, AgentMatrix* x, AdaptiveStepState* st) {
-  const bool noisy = ctx.noise->enabled();
-  const bool masked = ctx.active != nullptr;
-#define PEV_ADAPT(E, N, M) ApplyAdaptiveFluxes<E, N, M>(ctx, o, k, z, x, st)
-  if (o.mode == Accounting::kEdge) {
-    if (noisy) masked ? PEV_ADAPT(true, true, true) : PEV_ADAPT(true, true, false);
-    else masked ? PEV_ADAPT(true, false, true) : PEV_ADAPT(true, false, false);
-  } else {
-    if (noisy) masked ? PEV_ADAPT(false, true, true) : PEV_ADAPT(false, true, false);
-    else masked ? PEV_ADAPT(false, false, true) : PEV_ADAPT(false, false, false);
-  }
-#undef PEV_ADAPT
+// One round of fluxes, the run-time choices (rule, accounting, noise, masks) made once.
+void ApplyFluxes(const KernelContext& ctx, const DynamicsOptions& dynamics, const ResolvedStep& step,
+                 int64_t k, const AgentMatrix& z, AgentMatrix* x, AdaptiveStepState* adaptive) {
+  VisitRule(dynamics, step, [&](const auto& rule) {
+    using Rule = std::decay_t<decltype(rule)>;
+    WithFlags(dynamics.mode == Accounting::kEdge, ctx.noise->enabled(), ctx.active != nullptr,
+              [&](auto edge, auto noisy, auto masked) {
+                ApplyEdgeFluxes<Rule, decltype(edge)::value, decltype(noisy)::value,
+                                decltype(masked)::value>(ctx, rule, k, z, x, adaptive);
+              });
+  });
 }
 
 bool AllFinite(const AgentMatrix& x) { return x.allFinite(); }
@@ -99,53 +80,86 @@ bool AllocationSolver::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// What the kernel reads besides x and z, built once per Solve: 1/a, the masks, which edges
+// ever carry flux.
+struct KernelInputs {
+  std::vector<double> inv_a, mask;
+  std::vector<unsigned char> edge_live;
+
+  KernelInputs(const Problem& problem, const Graph& graph) : inv_a(problem.agents()) {
+    for (int i = 0; i < problem.agents(); ++i) inv_a[i] = 1.0 / problem.a[i];
+    if (!problem.active.empty()) mask.assign(problem.active.begin(), problem.active.end());
+    edge_live.assign(graph.edges.size(), 1);
+    if (mask.empty()) return;
+    for (size_t e = 0; e < graph.edges.size(); ++e) {
+      bool any = false;
+      for (int t = 0; t < problem.slots && !any; ++t)
+        any = problem.IsActive(graph.edges[e].i, t) && problem.IsActive(graph.edges[e].j, t);
+      edge_live[e] = any;
+    }
+  }
+  KernelContext Context(const Graph& graph, const EdgeSchedule& schedule, const NoiseModel& noise,
+                        int slots) const {
+    return {&graph, &schedule, &noise, inv_a.data(), mask.empty() ? nullptr : mask.data(),
+            edge_live.data(), slots};
+  }
+};
+
+// The result after k iterations: x(k), or for a drift stop the last clean iterate x(k − 1).
+void FinishSummary(const Problem& problem, int64_t k, const ResolvedStep& step, AgentMatrix x,
+                   AgentMatrix x_before, AllocationSummary* summary) {
+  summary->iterations = k;
+  summary->time = step.Time(k);
+  if (summary->criterion == TerminationCriterion::kFeasibilityDrift) {
+    summary->x = std::move(x_before);
+  } else {
+    summary->result_iteration = k;
+    summary->x = std::move(x);
+  }
+  summary->cost = TotalCost(problem, summary->x);
+  AgentMatrix z_final;
+  ScaledGradients(problem, summary->x, &z_final);
+  summary->final_spread = GradientSpread(problem, z_final);
+  if (summary->x.allFinite())
+    summary->max_balance_error =
+        std::max(summary->max_balance_error, BalanceErrorRel(problem, summary->x));
+}
+
+}  // namespace
+
 AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
                                           const IterationObserver& observer) const {
   const int n = problem_.agents(), T = problem_.slots;
-  const DynamicsOptions& o = dynamics_;
+  const ResolvedStep step = ResolveStep(dynamics_, problem_, graph_);
   AllocationSummary summary;
-  summary.dynamics = o.kind;
-  summary.mode = o.mode;
-  summary.epsilon_bound = EpsilonBound(problem_, graph_, o.dt);
+  summary.dynamics = dynamics_.kind;
+  summary.mode = dynamics_.mode;
+  summary.epsilon_bound = EpsilonBound(problem_, graph_, step.dt);
+  summary.alpha = step.alpha, summary.beta = step.beta;
 
-  // Set-up, outside the loop: masks, 1/a, which edges ever carry flux.
-  std::vector<double> inv_a(n), mask;
-  for (int i = 0; i < n; ++i) inv_a[i] = 1.0 / problem_.a[i];
-  if (!problem_.active.empty()) mask.assign(problem_.active.begin(), problem_.active.end());
-  std::vector<unsigned char> edge_live(graph_.edges.size(), 1);
-  if (!mask.empty())
-    for (size_t e = 0; e < graph_.edges.size(); ++e) {
-      bool any = false;
-      for (int t = 0; t < T && !any; ++t)
-        any = problem_.IsActive(graph_.edges[e].i, t) && problem_.IsActive(graph_.edges[e].j, t);
-      edge_live[e] = any;
-    }
-  const KernelContext ctx{&graph_, &schedule_, &noise_, inv_a.data(),
-                          mask.empty() ? nullptr : mask.data(), edge_live.data(), T};
-
-  const ResolvedStep resolved = ResolveStep(o, problem_, graph_);
-  const double step = resolved.step, beta = resolved.beta;
-  if (o.kind == DynamicsKind::kAccelLinear) {
-    summary.alpha = step;
-    summary.beta = beta;
-  }
+  const KernelInputs kernel(problem_, graph_);
+  const KernelContext ctx = kernel.Context(graph_, schedule_, noise_, T);
+  const bool adaptive_sign = dynamics_.kind == DynamicsKind::kAdaptiveSign;
+  const bool heavy_ball = dynamics_.kind == DynamicsKind::kAccelLinear;
   AdaptiveStepState adaptive;
-  if (o.kind == DynamicsKind::kAdaptiveSign)
-    adaptive.Reset(graph_.edges.size(), T, o.dt, o.mode == Accounting::kNode);
+  if (adaptive_sign) adaptive.Reset(graph_.edges.size(), T, step.dt, dynamics_.mode == Accounting::kNode);
 
   SpreadConsensus consensus(problem_, SpreadWindow(termination_, schedule_, graph_));
 
-  AgentMatrix x = x0, x_prev = x0, x_before, z(n, T), momentum;
+  AgentMatrix x = x0, x_prev = x0, x_before, z(n, T), momentum(heavy_ball ? n : 0, T);
   const bool drift_on = termination_.drift_tolerance > 0.0;
   const double balance0 = BalanceErrorRel(problem_, x0);
   summary.max_balance_error = balance0;
   EnergyMultipliers multipliers = ZeroEnergyMultipliers(problem_);
+  const int every = dynamics_.multiplier_every;
   int64_t k = 0;
   for (;; ++k) {
-    if (MultiplierUpdateDue(o.multiplier_every, k))
-      UpdateEnergyMultipliers(problem_, x, o.multiplier_weight, &multipliers);
-    ScaledGradients(problem_, x, &z, o.multiplier_every > 0 ? &multipliers : nullptr, o.multiplier_weight);
-    const double time = static_cast<double>(k) * o.dt;
+    if (MultiplierUpdateDue(every, k))
+      UpdateEnergyMultipliers(problem_, x, dynamics_.multiplier_weight, &multipliers);
+    ScaledGradients(problem_, x, &z, every > 0 ? &multipliers : nullptr, dynamics_.multiplier_weight);
+    const double time = step.Time(k);
     if (observer) observer(IterationView{k, time, x, z});
 
     TerminationInputs in;
@@ -167,43 +181,12 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
     if (monitor) summary.max_balance_error = std::max(summary.max_balance_error, in.balance);
 
     if (drift_on) x_before = x;
-    if (o.kind == DynamicsKind::kAccelLinear) momentum = beta * (x - x_prev);
-    if (o.kind == DynamicsKind::kAccelLinear) x_prev = x;
-    switch (o.kind) {
-      case DynamicsKind::kSign: DispatchFluxes(ctx, SignPsi{}, o.mode, step, k, z, &x); break;
-      case DynamicsKind::kAccelSign:
-        DispatchFluxes(ctx, AccelSignPsi{o.mu1, o.mu2, o.mu2_clip}, o.mode, step, k, z, &x);
-        break;
-      case DynamicsKind::kLinear:
-      case DynamicsKind::kAccelLinear:
-        DispatchFluxes(ctx, LinearPsi{}, o.mode, step, k, z, &x);
-        break;
-      case DynamicsKind::kFiniteTime:
-        DispatchFluxes(ctx, FiniteTimePsi{o.mu}, o.mode, step, k, z, &x);
-        break;
-      case DynamicsKind::kSaturated:
-        DispatchFluxes(ctx, SaturatedPsi{o.kappa}, o.mode, step, k, z, &x);
-        break;
-      case DynamicsKind::kAdaptiveSign: DispatchAdaptive(ctx, o, k, z, &x, &adaptive); break;
-    }
-    if (o.kind == DynamicsKind::kAccelLinear) x += momentum;
+    if (heavy_ball) TakeMomentum(step.beta, x.data(), x_prev.data(), momentum.data(), x.size());
+    ApplyFluxes(ctx, dynamics_, step, k, z, &x, adaptive_sign ? &adaptive : nullptr);
+    if (heavy_ball) AddMomentum(momentum.data(), x.data(), x.size());
   }
 
-  summary.iterations = k;
-  summary.time = static_cast<double>(k) * o.dt;
-  if (summary.criterion == TerminationCriterion::kFeasibilityDrift) {
-    summary.x = std::move(x_before);
-  } else {
-    summary.result_iteration = k;
-    summary.x = std::move(x);
-  }
-  summary.cost = TotalCost(problem_, summary.x);
-  AgentMatrix z_final;
-  ScaledGradients(problem_, summary.x, &z_final);
-  summary.final_spread = GradientSpread(problem_, z_final);
-  if (summary.x.allFinite())
-    summary.max_balance_error =
-        std::max(summary.max_balance_error, BalanceErrorRel(problem_, summary.x));
+  FinishSummary(problem_, k, step, std::move(x), std::move(x_before), &summary);
   return summary;
 }
 

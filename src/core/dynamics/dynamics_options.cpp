@@ -11,8 +11,8 @@ constexpr DynamicsKind kAllKinds[] = {
     DynamicsKind::kAccelLinear, DynamicsKind::kFiniteTime, DynamicsKind::kSaturated,
     DynamicsKind::kAdaptiveSign};
 
-// Which kind-specific constants each dynamics reads (allocation_solver.cpp, resolved_step.cpp,
-// link_nonlinearity.hpp). accel-linear steps by alpha (derived when 0), not dt: dt only scales
+// Which kind-specific constants each dynamics reads (resolved_step.cpp, VisitRule in
+// edge_update.hpp). accel-linear steps by alpha (derived when 0), not dt: dt only scales
 // its reported time.
 const std::vector<std::string>& KindKeys(DynamicsKind kind) {
   static const std::vector<std::string> sign{"dt"}, accel_sign{"dt", "mu1", "mu2", "mu2_clip"},

@@ -4,13 +4,14 @@
 
 namespace pevsched {
 
-ResolvedStep ResolveStep(const DynamicsOptions& o, const Problem& problem, const Graph& graph) {
-  ResolvedStep r{o.dt, 0.0};
-  if (o.kind != DynamicsKind::kAccelLinear) return r;
+ResolvedStep ResolveStep(const DynamicsOptions& dynamics, const Problem& problem, const Graph& graph) {
+  ResolvedStep r;
+  r.dt = dynamics.dt;
+  if (dynamics.kind != DynamicsKind::kAccelLinear) return r;
   HeavyBallTuning tuning;
-  if (o.alpha <= 0.0 || o.beta < 0.0) tuning = TuneHeavyBall(problem, graph);
-  r.step = o.alpha > 0.0 ? o.alpha : tuning.alpha;
-  r.beta = o.beta >= 0.0 ? o.beta : tuning.beta;
+  if (dynamics.alpha <= 0.0 || dynamics.beta < 0.0) tuning = TuneHeavyBall(problem, graph);
+  r.alpha = dynamics.alpha > 0.0 ? dynamics.alpha : tuning.alpha;
+  r.beta = dynamics.beta >= 0.0 ? dynamics.beta : tuning.beta;
   return r;
 }
 
