@@ -6,6 +6,10 @@
 // not applied yet. Contributions are applied in global edge order, exactly as the simulator's
 // kernel does, so without loss the fleet reproduces pev-sim bit for bit.
 //
+// The agent is the round logistics (what is sent and heard, waits, repeats, copies); the local
+// dynamics are its AgentDynamics (core/dynamics/agent_dynamics.hpp), which knows no bus. The
+// waits are in negotiation_waits.cpp.
+//
 // Loss and liveness (docs/fleet.md "Fleet (one horizon over LCM)"): while it waits, an agent repeats its messages of the
 // last two iterations (RepeatDelay decides when); receivers keep the first copy, so repeats
 // change nothing without loss, and a round still only goes on without a message after the full
@@ -83,6 +87,9 @@ class NegotiationAgent {
   bool MovedPast(int sender, int64_t k, bool flux) const;
   // The grid agent's termination decision at the start of iteration k (as AllocationSolver).
   int8_t DecideTermination(int64_t k, std::string* criterion, double* heard_cost);
+  // A station's decision after round 1 of iteration k: the grid's, or the grid finished, the
+  // iteration budget, the grid silent (then *grid_heard = false).
+  int8_t HearGridDecision(int64_t k, std::string* criterion, bool* grid_heard);
   void UpdateConsensus(int64_t k);
   // Iteration k's step: the fluxes this agent computes go out (edge accounting), the owners'
   // come in, and dyn_ applies them.
