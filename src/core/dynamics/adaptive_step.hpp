@@ -15,7 +15,8 @@ namespace pevsched {
 
 // Every holder starts from step dt (ResolvedStep::dt) and no last sign.
 struct AdaptiveStepState {
-  // [holder][edge * T + t]; holder 0 is the owner (i), holder 1 the other end (node mode).
+  // [holder][edge * T + t]. The simulator: holder 0 is the owner (i), holder 1 the other end
+  // (node mode). A fleet agent (AgentDynamics): holder 0 is itself, over its incident edges.
   std::vector<double> step[2];
   std::vector<signed char> last_sign[2];
 

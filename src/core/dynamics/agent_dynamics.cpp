@@ -37,10 +37,7 @@ AgentDynamics::AgentDynamics(const AllocationInstance& instance, int self)
   counters_.assign(edges_.size(), std::vector<double>(T_, 0.0));
   applied_through_.assign(edges_.size(), -1);
   delta_.resize(edges_.size());
-  if (in_.dynamics.kind == DynamicsKind::kAdaptiveSign) {
-    adaptive_step_.assign(edges_.size(), std::vector<double>(T_, step_.dt));
-    adaptive_sign_.assign(edges_.size(), std::vector<signed char>(T_, 0));
-  }
+  if (in_.dynamics.kind == DynamicsKind::kAdaptiveSign) adaptive_.Reset(edges_.size(), T_, step_.dt, false);
   x_.assign(in_.x0.row(self_).data(), in_.x0.row(self_).data() + T_);
   x_prev_ = x_;
   x_before_ = x_;
@@ -80,7 +77,10 @@ void AgentDynamics::ComputeFlux(size_t n, int64_t k, const double* peer_z) {
   }
   side.noise = noise_.Stream(self_, e.peer, static_cast<uint64_t>(k));
   side.w = e.w;
-  if (!adaptive_step_.empty()) side.step = adaptive_step_[n].data(), side.last_sign = adaptive_sign_[n].data();
+  if (!adaptive_.step[0].empty()) {
+    side.step = adaptive_.step[0].data() + n * T_;
+    side.last_sign = adaptive_.last_sign[0].data() + n * T_;
+  }
   std::vector<double>& d = delta_[n];
   d.assign(T_, 0.0);
   VisitRule(in_.dynamics, step_, [&](const auto& rule) {

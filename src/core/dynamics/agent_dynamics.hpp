@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/allocation_instance.hpp"
 #include "core/dynamics/resolved_step.hpp"
 #include "core/noise/noise_model.hpp"
@@ -78,8 +79,7 @@ class AgentDynamics {
   std::vector<std::vector<double>> peer_mask_;  // per edge, the peer's
   std::vector<std::vector<double>> counters_;   // per edge, T
   std::vector<int64_t> applied_through_;        // peer edges: last owner iteration applied
-  std::vector<std::vector<double>> adaptive_step_;      // adaptive-sign, per edge, T
-  std::vector<std::vector<signed char>> adaptive_sign_;
+  AdaptiveStepState adaptive_;  // adaptive-sign: holder 0 = this agent, cells edge n * T + t
   std::vector<std::vector<double>> delta_;      // this iteration's flux per edge
   std::vector<double> x_, x_prev_, x_before_, z_, momentum_;
   std::vector<double> multipliers_;  // one per energy target of the own cost
