@@ -103,15 +103,11 @@ void AgentDynamics::ApplyOwnerFlux(size_t n, int64_t iteration, bool in_step,
   applied_through_[n] = iteration;
 }
 
-// The owner subtracts, the peer adds (edge accounting); each end subtracts its own view (node).
 void AgentDynamics::FinishStep() {
   for (size_t n = 0; n < edges_.size(); ++n) {
     if (delta_[n].empty()) continue;
-    const bool subtract = Computes(n);
-    for (int t = 0; t < T_; ++t) {
-      if (subtract) x_[t] -= delta_[n][t] * inv_a_;
-      else x_[t] += delta_[n][t] * inv_a_;
-    }
+    const bool at_holder = Computes(n);
+    for (int t = 0; t < T_; ++t) ApplyFlux(at_holder, delta_[n][t], inv_a_, &x_[t]);
   }
   if (!momentum_.empty()) AddMomentum(momentum_.data(), x_.data(), x_.size());
 }

@@ -64,13 +64,13 @@ void ApplyEdgeFluxes(const KernelContext& ctx, const Rule& rule, int64_t k, cons
         __builtin_prefetch(next_xi + t, 1);
         __builtin_prefetch(next_xj + t, 1);
       }
-      xi[t] -= q * ai;
-      if constexpr (kEdgeMode) xj[t] += q * aj;
+      ApplyFlux(true, q, ai, &xi[t]);
+      if constexpr (kEdgeMode) ApplyFlux(false, q, aj, &xj[t]);
     });
     if constexpr (!kEdgeMode) {
       if constexpr (kNoisy) side.noise = ctx.noise->Stream(j, i, static_cast<uint64_t>(k));
       if (adaptive) side.step = adaptive->step[1].data() + cells, side.last_sign = adaptive->last_sign[1].data() + cells;
-      UpdateEdgeSide<false, kNoisy, kMasked>(rule, side, T, [&](int t, double q) { xj[t] -= q * aj; });
+      UpdateEdgeSide<false, kNoisy, kMasked>(rule, side, T, [&](int t, double q) { ApplyFlux(true, q, aj, &xj[t]); });
     }
   }
 }

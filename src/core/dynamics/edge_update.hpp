@@ -132,6 +132,13 @@ inline void UpdateEdgeSide(const Rule& rule, const EdgeSide& side, int slots, Ap
   }
 }
 
+// Where a holder's flux q goes (docs/design.md §2.4): a x −= q at the holder; in edge
+// accounting the other end applies the owner's q as a_j x_j += q.
+inline void ApplyFlux(bool at_holder, double q, double inv_a, double* x) {
+  if (at_holder) *x -= q * inv_a;
+  else *x += q * inv_a;
+}
+
 // accel-linear's heavy ball around the fluxes: before them momentum = β·(x(k) − x(k−1)) and
 // x(k−1) becomes x(k); after them x(k+1) += momentum. Over `count` values of one or more rows.
 inline void TakeMomentum(double beta, const double* x, double* x_prev, double* momentum, size_t count) {
