@@ -10,7 +10,8 @@ Checks, and exits 1 naming every breach:
   - every room of src/ is in FLOORS (a new folder must be given its floor here);
   - no source file in src/ is over MAX_FILE_LINES lines;
   - no function in src/ is over MAX_FUNCTION_LINES lines, from its signature to its closing brace.
-EXCEPTIONS lists what may break a size rule, each with its reason. --list prints the include
+EXCEPTIONS lists what may break a size rule, each with its reason; an entry that no longer
+breaks one is reported too, so the list stays true. --list prints the include
 graph between rooms and the longest files and functions. Exit 2 on a bad argument.
 """
 import os
@@ -37,10 +38,6 @@ MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 60
 # path (relative to src/) or "path:function" -> why it may be longer.
 EXCEPTIONS = {
-    "fleet/negotiation_agent.cpp": "pending: the local dynamics move into core (issue 21 item 2)",
-    "fleet/negotiation_agent.cpp:NegotiationAgent::Step": "pending: issue 21 item 2",
-    "fleet/negotiation_agent.cpp:NegotiationAgent::Run": "pending: issue 21 item 2",
-    "core/dynamics/allocation_solver.cpp:AllocationSolver::Solve": "pending: issue 21 item 2",
     "fleet/grid_session.cpp:RunGridSession": "pending: sessions as phases (issue 21 item 3)",
     "fleet/station_session.cpp:RunStationSession": "pending: issue 21 item 3",
     "fleet/benchmark_session.cpp:RunBenchmarkSession": "pending: issue 21 item 3",
@@ -155,6 +152,10 @@ def check(root, listing):
             fns.append((count, f"{rel}:{start} {name}"))
             if count > MAX_FUNCTION_LINES and f"{rel}:{name}" not in EXCEPTIONS:
                 problems.append(f"src/{rel}:{start}: function {name} is {count} lines, over {MAX_FUNCTION_LINES}")
+    used = {rel for _, rel in sizes if _ > MAX_FILE_LINES} | {
+        f"{r.split(':')[0]}:{r.split(' ', 1)[1]}" for n, r in fns if n > MAX_FUNCTION_LINES}
+    for stale in sorted(set(EXCEPTIONS) - used):
+        problems.append(f"EXCEPTIONS names {stale}, which no longer breaks a rule: remove it")
     if listing:
         for (a, b), n in sorted(edges.items()):
             print(f"{a} -> {b} ({n})")
