@@ -154,7 +154,8 @@ def check(root, listing):
                 problems.append(f"src/{rel}:{start}: function {name} is {count} lines, over {MAX_FUNCTION_LINES}")
     used = {rel for _, rel in sizes if _ > MAX_FILE_LINES} | {
         f"{r.split(':')[0]}:{r.split(' ', 1)[1]}" for n, r in fns if n > MAX_FUNCTION_LINES}
-    for stale in sorted(set(EXCEPTIONS) - used):
+    present = {rel for _, rel in sizes}
+    for stale in sorted(e for e in set(EXCEPTIONS) - used if e.split(":")[0] in present):
         problems.append(f"EXCEPTIONS names {stale}, which no longer breaks a rule: remove it")
     if listing:
         for (a, b), n in sorted(edges.items()):
