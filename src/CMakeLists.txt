@@ -27,7 +27,9 @@ target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pev
 
 # PEV model: data/ (loaders), scenario/ (clock, tariffs, P(t), sessions), config/ (the fleet
 # config), horizon/ (the horizon builder, pure maths), state/ (charger model, MPC state files).
-file(GLOB_RECURSE PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
+# forecast/ (the demand still to arrive, which the builder hedges against) is part of it: it
+# reads the PEV model's data and the builder calls it.
+file(GLOB_RECURSE PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp forecast/*.cpp)
 add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
 target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)

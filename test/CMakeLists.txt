@@ -60,6 +60,12 @@ if(PEV_PEV_TESTS)
            DEPENDS pev-sim pev-scenario pev-station pev-grid)
 endif()
 
+# fleet.arrivals: forecast, the demand still to arrive (src/forecast) and what a horizon may see.
+file(GLOB PEV_FORECAST_TESTS CONFIGURE_DEPENDS forecast/*_test.cpp)
+if(PEV_FORECAST_TESTS)
+  pev_test(forecast_tests SOURCES ${PEV_FORECAST_TESTS} LIBS pevsched_pev)
+endif()
+
 # The fleet's properties: real processes on the real udpm bus, started by tools/run_horizon.sh.
 # Serial: two 42-process fleets at once on two cores would time each other out.
 file(GLOB PEV_FLEET_TESTS CONFIGURE_DEPENDS fleet/*_test.cpp)

@@ -84,7 +84,15 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   const std::string arrivals = n.String("arrivals", ToString(c->arrivals));
   if (arrivals == "plugged_in") c->arrivals = ArrivalInfo::kPluggedIn;
   else if (arrivals == "known") c->arrivals = ArrivalInfo::kKnown;
-  else n.Fail("arrivals", "expected 'plugged_in' (the EVs plugged in at k) or 'known' (reservations), got '" + arrivals + "'");
+  else if (arrivals == "forecast") c->arrivals = ArrivalInfo::kForecast;
+  else n.Fail("arrivals", "expected 'plugged_in' (the EVs plugged in at k), 'known' (reservations) or 'forecast' "
+                          "(plugged_in hedged by the site's arrival statistics), got '" + arrivals + "'");
+  c->forecast.reserve_share = n.Double("forecast_reserve_share", c->forecast.reserve_share);
+  if (!(c->forecast.reserve_share >= 0.0 && c->forecast.reserve_share <= 1.0))
+    n.Fail("forecast_reserve_share", "expected a share in [0, 1] of the forecast load kept free");
+  c->forecast.congestion_eur_per_kwh = n.Double("forecast_congestion_eur_per_kwh", c->forecast.congestion_eur_per_kwh);
+  if (!(c->forecast.congestion_eur_per_kwh >= 0.0 && c->forecast.congestion_eur_per_kwh <= 10.0))
+    n.Fail("forecast_congestion_eur_per_kwh", "expected a price in [0, 10] EUR per kWh at full forecast congestion");
   if (c->warm_max_iterations < 0) n.Fail("warm_max_iterations", "expected an integer >= 0 (0: termination.max_iterations)");
   n.RejectUnknownKeys();
 }
@@ -226,7 +234,14 @@ void ReadSimOnlySections(const ConfigNode& root, FleetConfig* c) {
 
 }  // namespace
 
-const char* ToString(ArrivalInfo info) { return info == ArrivalInfo::kKnown ? "known" : "plugged_in"; }
+const char* ToString(ArrivalInfo info) {
+  switch (info) {
+    case ArrivalInfo::kKnown: return "known";
+    case ArrivalInfo::kForecast: return "forecast";
+    case ArrivalInfo::kPluggedIn: break;
+  }
+  return "plugged_in";
+}
 
 uint64_t Fnv1a64(std::string_view bytes) {
   uint64_t h = 0xcbf29ce484222325ULL;

@@ -16,6 +16,7 @@
 #include "core/noise/noise_model.hpp"
 #include "core/problem/agent_cost.hpp"
 #include "core/termination/termination.hpp"
+#include "forecast/arrival_forecast.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 #include "pev/scenario/grid_power.hpp"
 #include "pev/data/pev_data.hpp"
@@ -44,6 +45,7 @@ struct SecurityOptions {
 enum class ArrivalInfo {
   kPluggedIn,  // the EVs plugged in at k, with their declared departure and energy
   kKnown,      // every session that overlaps the horizon (reservations)
+  kForecast,   // plugged_in, hedged by the forecast of the EVs still to come (forecast/arrival_forecast.hpp)
 };
 const char* ToString(ArrivalInfo info);
 
@@ -59,6 +61,7 @@ struct FleetConfig {
   bool warm_start = true;         // start horizon k from the last committed plan, shifted
   int64_t warm_max_iterations = 0;  // iteration budget of a warm-started horizon; 0: termination's
   ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
+  ForecastHedge forecast;         // fleet.forecast_reserve_share, forecast_congestion_eur_per_kwh
   bool fill_start = true;         // a session no plan covers starts at its filling power
   int64_t arrival_max_iterations = 0;  // warm-started budget when an EV arrived since the plan; 0: warm's
   // data:

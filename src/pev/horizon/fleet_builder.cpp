@@ -9,6 +9,7 @@
 
 #include "core/graph/generators.hpp"
 #include "config/seeds.hpp"
+#include "forecast/arrival_forecast.hpp"
 #include "pev/state/charging.hpp"
 #include "pev/scenario/grid_power.hpp"
 #include "pev/scenario/tariff.hpp"
@@ -50,6 +51,22 @@ PevStationCost StationCost(const FleetConfig& config, const FleetData& data, con
   return c;
 }
 
+// fleet.arrivals: forecast. The load the site's statistics expect from EVs not yet seen
+// (forecast/arrival_forecast.hpp, from sessions that arrived by k only) is kept free of the
+// cap, in part, and prices the slots it congests. Slot 0 is never touched: nothing unseen can
+// draw in it, so the committed slot's cap stays P(k).
+void ApplyForecastHedge(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                        int64_t k, Problem* p) {
+  const ArrivalForecastInputs in{&data, &config.sampling, &config.station_specs, config.clock};
+  const std::vector<double> forecast = ForecastUnseenLoadKw(in, sessions, k, p->slots);
+  const ForecastHedge& hedge = config.forecast;
+  for (int t = 1; t < p->slots; ++t) {
+    const double adder = hedge.congestion_eur_per_kwh * ForecastCongestion(forecast[t], p->b[t]);
+    p->b[t] -= hedge.reserve_share * forecast[t];
+    for (int i = 0; i < config.stations; ++i) std::get<PevStationCost>(p->costs[i]).price_per_kwh[t] += adder;
+  }
+}
+
 }  // namespace
 
 std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int station, int64_t k, int slots,
@@ -58,7 +75,7 @@ std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int sta
   for (size_t s = 0; s < sessions.size(); ++s) {
     const Session& session = sessions[s];
     if (session.station != station || session.departure_slot <= k || session.arrival_slot >= k + slots) continue;
-    if (arrivals == ArrivalInfo::kPluggedIn && session.arrival_slot > k) continue;  // not here yet
+    if (arrivals != ArrivalInfo::kKnown && session.arrival_slot > k) continue;  // not here yet
     out.push_back(static_cast<int>(s));
   }
   std::stable_sort(out.begin(), out.end(),
@@ -100,6 +117,7 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
     out.target_sessions[i] = in_horizon;
     out.session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, pev/charging
   }
+  if (config.arrivals == ArrivalInfo::kForecast) ApplyForecastHedge(config, data, sessions, k, &p);
   GridAgentCost grid = config.grid;
   grid.SetCapFloor(p.b);
   p.costs.push_back(grid);

@@ -5,7 +5,10 @@
 //   Station i is active in slot t iff a session it knows of is plugged in at absolute slot k+t.
 //   What it knows is fleet.arrivals: `plugged_in` (default) the EV plugged in at k only, with
 //   its declared departure and energy, as an operator knows; `known` every session that
-//   overlaps [k, k+T), as reservations. Sessions that left before k never count.
+//   overlaps [k, k+T), as reservations; `forecast` as plugged_in, and the load the site's arrival
+//   statistics expect from EVs not yet seen keeps fleet.forecast_reserve_share of itself off
+//   b(t) and prices the slots it congests (t >= 1; forecast/arrival_forecast.hpp). Sessions
+//   that left before k never count.
 //   Each known session j is one firm target of the station's cost (core/problem/agent_cost.hpp):
 //   window [max(arrival - k, 0), min(departure - k, T)), energy_kwh = max(requested -
 //   delivered so far, 0), p_max_kw = min(charger, that EV's AC limit), value = the station's
