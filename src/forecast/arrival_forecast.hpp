@@ -10,9 +10,12 @@
 // arrivals_per_day * curve(slot of day of a) / sum(curve), the weekday or weekend curve of the
 // charger kind (none: no arrivals that day, workplaces at weekends). At most one more EV per
 // station is expected within the horizon: the evening's stays are long.
-// Such an EV asks for the mean of the energy-demand table and, charged as fast as it can from
-// arrival (the uncontrolled profile), draws the registration-weighted mean of min(charger, EV AC
-// limit) for energy / (eta * that power * slot_h) slots (the last one in part).
+// Such an EV asks for the mean energy the sampler would give one arriving in that hour (the
+// energy-demand table capped by the EV's battery and by what its stay allows at min(charger, EV
+// AC limit), averaged over the EV models by registrations, the stays of the config's stay model
+// and the energy table), and, charged as fast as it can from arrival (the uncontrolled
+// profile), draws the mean of min(charger, EV AC limit) for energy / (eta * power * slot_h)
+// slots, the last one in part.
 // The forecast load at slot k + t is the sum over stations of the expected draw.
 #include <cstdint>
 #include <vector>
@@ -35,10 +38,6 @@ struct ArrivalForecastInputs {
 // Only sessions with arrival_slot <= k are read. Requires CheckSamplingData for the site.
 std::vector<double> ForecastUnseenLoadKw(const ArrivalForecastInputs& in, const std::vector<Session>& sessions,
                                          int64_t k, int slots);
-
-// The mean of an exceedance table (row p = the value p % of sessions reach), the integral of
-// its linear interpolation over p in [0, 100] divided by 100.
-double ExceedanceMean(const std::vector<double>& value_at_percent);
 
 // How the forecast hedges the horizon (fleet.forecast_*; both may act together):
 //   reserve: b(t) = P(k + t) - reserve_share * forecast(t), capacity kept back for the unseen EVs;

@@ -3,7 +3,8 @@
 row per day (OUT/sweep.csv) and the distribution over the days (OUT/summary.json, printed):
 min, median and max of the departed sessions fully served (share), the energy to departed
 sessions (kWh) and the energy cost (EUR) of the fleet, the centralised MPC, EDF and LLF; and the
-days on which the fleet fully served at least EDF's share.
+days on which the fleet fully served at least EDF's share (and the MPC's), and each day's
+fleet cost over the MPC's (fleet_cost_vs_mpc).
   sweep_summary.py OUT N
 """
 import csv
@@ -27,6 +28,8 @@ def day_row(seed, summary):
     for name, kpis in SCHEDULES.items():
         for col, key in KPIS.items():
             row[f"{name}_{col}"] = kpis(summary)[key]
+    # The targets compare the fleet's cost with the MPC's of the same day (docs/day.md "Peers").
+    row["fleet_cost_vs_mpc"] = row["fleet_cost_eur"] / row["mpc_cost_eur"] if row["mpc_cost_eur"] else float("nan")
     return row
 
 
@@ -49,15 +52,18 @@ def main():
     # Fully-served shares are counts over the same departed sessions: compare the counts.
     ge = sum(round(r["fleet_fully_served"] * r["sessions_departed"]) >= round(r["edf_fully_served"] * r["sessions_departed"])
              for r in rows)
+    ge_mpc = sum(round(r["fleet_fully_served"] * r["sessions_departed"]) >= round(r["mpc_fully_served"] * r["sessions_departed"])
+                 for r in rows)
     summary = {"days": days, "seeds": [r["seed"] for r in rows], "distribution": dist,
-               "days_fleet_fully_served_ge_edf": ge}
+               "days_fleet_fully_served_ge_edf": ge, "days_fleet_fully_served_ge_mpc": ge_mpc}
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(f"{'seed':>6} " + " ".join(f"{c:>17}" for c in dist))
     for r in rows:
         print(f"{r['seed']:>6} " + " ".join(f"{r[c]:17.3f}" for c in dist))
     for q in ("min", "median", "max"):
         print(f"{q:>6} " + " ".join(f"{dist[c][q]:17.3f}" for c in dist))
-    print(f"days on which the fleet fully served >= EDF: {ge} of {days}; {out}/sweep.csv, {out}/summary.json")
+    print(f"days on which the fleet fully served >= EDF: {ge} of {days}, >= the MPC: {ge_mpc} of {days}; "
+          f"{out}/sweep.csv, {out}/summary.json")
     return 0
 
 
