@@ -114,6 +114,10 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
   ExpectError("unserved", "  unserved_eur_per_kwh: 1.0", "  unserved_eur_per_kwh: -1", "station.unserved_eur_per_kwh",
               "unserved_eur_per_kwh: -1");
   ExpectError("arrivals", "  arrivals: plugged_in", "  arrivals: tomorrow", "fleet.arrivals", "arrivals: tomorrow");
+  ExpectError("reserve", "  arrivals: plugged_in", "  arrivals: forecast\n  forecast_reserve_share: 1.5",
+              "fleet.forecast_reserve_share", "forecast_reserve_share: 1.5");
+  ExpectError("congestion", "  arrivals: plugged_in", "  arrivals: forecast\n  forecast_congestion_eur_per_kwh: -0.1",
+              "fleet.forecast_congestion_eur_per_kwh", "forecast_congestion_eur_per_kwh: -0.1");
   ExpectError("priority", "  departure_priority: 4", "  departure_priority: -2", "station.departure_priority",
               "departure_priority: -2");
   ExpectError("mweight", "  multiplier_every: 20", "  multiplier_every: 20\n  multiplier_weight: 0",
