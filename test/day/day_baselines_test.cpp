@@ -145,5 +145,23 @@ TEST(DayBaselines, OfflineAndMpcNeverExceedTheCap) {
   EXPECT_GT(binding, 1.0) << "the feeder should bind on this day, or the test shows nothing";
 }
 
+// fleet.arrivals: forecast plans each horizon against a cap lowered by the reserve and prices
+// raised by the forecast congestion after slot k, but what the MPC commits still keeps P(t).
+TEST(DayBaselines, MpcWithTheForecastNeverExceedsTheCap) {
+  const FleetInputs in = LoadFleetInputs(LoadFleetConfig(testing::FleetYaml(), {"fleet.stations=8",
+      "fleet.sessions_file=\"\"", "fleet.slots=16", "grid.transformer_kw=110", "fleet.arrivals=forecast",
+      "fleet.forecast_reserve_share=1", "fleet.forecast_congestion_eur_per_kwh=0.2"}));
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  const CentralisedMpcRun mpc = RunCentralisedMpc(in, kFrom, kTo, Tight());
+  EXPECT_EQ(mpc.horizons_failed, 0);
+  double busiest = 0.0;  // the MPC does fill the feeder in some slot, or the test shows nothing
+  for (int t = 0; t < day.problem.slots; ++t) {
+    const double cap = std::max(day.problem.b[t], 0.0);
+    EXPECT_LE(mpc.schedule.FleetPowerKw(t), cap + 1e-6) << "slot " << kFrom + t;
+    busiest = std::max(busiest, mpc.schedule.FleetPowerKw(t) - cap);
+  }
+  EXPECT_GT(busiest, -1.0);
+}
+
 }  // namespace
 }  // namespace pevsched
