@@ -44,9 +44,11 @@ std::vector<double> ForecastUnseenLoadKw(const ArrivalForecastInputs& in, const 
 //   price: every station's price at slot t rises by congestion_eur_per_kwh * u(t), u(t) =
 //     min(forecast(t) / P(k + t), 1) (1 where P <= 0 and something is forecast), so energy is
 //     not deferred into slots the forecast expects to be congested.
+// The defaults are the best measured (docs/day.md "Forecast arrivals"): the congestion price
+// alone; a reserve lost fully served sessions at every share tried.
 struct ForecastHedge {
-  double reserve_share = 0.0;         // in [0, 1]
-  double congestion_eur_per_kwh = 0.0;  // >= 0, per kWh drawn
+  double reserve_share = 0.0;           // in [0, 1]
+  double congestion_eur_per_kwh = 0.1;  // in [0, 10], per kWh drawn
 };
 
 // u(t) above: the share of the slot's available power the forecast expects to take.
