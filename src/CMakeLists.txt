@@ -28,8 +28,8 @@ target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pev
 # The charging model (the PEVs, stations, tariffs and feeder), floor by floor: model/ (the plain
 # types: sessions, stations, plan rows, FleetData, the scenario clock), data/ (the strict CSV
 # reader and the loaders of config/data), scenario/ (tariffs, P(t), the session sampler and
-# file), config/ (the fleet config), state/ (the charger model, station state files),
-# horizon/ (FleetHorizon and its builder, the top). A floor includes only floors below it.
+# file), state/ (the charger model, station state files), forecast/ (the demand still to
+# arrive), config/ (the fleet config), horizon/ (FleetHorizon and its builder, the top). A floor includes only floors below it.
 file(GLOB_RECURSE PEV_CHARGING_SOURCES CONFIGURE_DEPENDS charging/*.cpp)
 add_library(pevsched_charging STATIC ${PEV_CHARGING_SOURCES})
 target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
