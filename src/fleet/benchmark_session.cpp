@@ -1,26 +1,22 @@
 #include "fleet/benchmark_session.hpp"
 
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include "centralised/ipopt_solver.hpp"
+#include "fleet/fleet_publisher.hpp"
 #include "fleet/problem_messages.hpp"
 
 namespace pevsched {
+namespace {
 
-BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const BenchmarkSessionOptions& options) {
-  const FleetHorizon& h = fp.horizon;
-  const int n = h.stations, T = h.problem.slots;
-  BenchmarkReport report;
-  const InboxIdentity id = InboxFor(h, kBenchmarkSender);
-  FleetInbox inbox(bus, fp.channels, id, fp.negotiation);
-  auto finish = [&](ServiceExit code) {
-    report.Close(code, inbox);
-    return report;
-  };
-  // Launchers wait for this line: problems published before we subscribed would be missed.
-  std::cerr << "pev-benchmark: ready for horizon " << h.horizon_id << std::endl;
-  // Wait for the start announcement: it says who takes part and carries P(t).
+// The start announcement once every present agent's problem is in. The benchmark starts first
+// (launchers wait for its ready line), so its clock starts when the grid's first announcement
+// arrives: a large fleet takes longer than the start-up timeout to launch, and the grid itself
+// waits that long for the stations from its own start.
+std::optional<pev::horizon_t> AwaitProblems(const FleetProcess& fp, Bus& bus, const FleetInbox& inbox) {
+  const int n = fp.horizon.stations;
   auto ready = [&] {
     const auto& a = inbox.LatestHorizon();
     if (!a || a->start != 1) return false;
@@ -28,21 +24,21 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
       if (a->present[i] && !inbox.Problem(i)) return false;
     return inbox.Problem(n) != nullptr;
   };
-  // The benchmark starts first (launchers wait for the line above), so its clock starts when the
-  // grid's first announcement arrives: a large fleet takes longer than the start-up timeout to
-  // launch, and the grid itself waits that long for the stations from its own start.
   const bool announced = HandleUntil(bus, 3 * fp.negotiation.startup_timeout_ms,
                                      [&] { return inbox.LatestHorizon().has_value(); });
-  if (!announced || !HandleUntil(bus, 2 * fp.negotiation.startup_timeout_ms, ready)) {
-    std::cerr << "pev-benchmark: horizon " << h.horizon_id << " never started\n";
-    return finish(ServiceExit::kNoHorizon);
-  }
-  const pev::horizon_t& a = *inbox.LatestHorizon();
+  if (!announced || !HandleUntil(bus, 2 * fp.negotiation.startup_timeout_ms, ready)) return std::nullopt;
+  return *inbox.LatestHorizon();
+}
+
+// The problem as published: every agent's agent_problem_t. An absent station holds x = 0
+// everywhere: its own cost (a valid one: the grid agent's message, used here before, has
+// gamma = 0) with every slot inactive.
+bool CentralProblem(const FleetHorizon& h, const FleetInbox& inbox, const pev::horizon_t& a, Problem* problem,
+                    std::string* error) {
+  const int n = h.stations, T = h.problem.slots;
   std::vector<pev::agent_problem_t> agents;
   for (int i = 0; i <= n; ++i) {
     const bool absent = i < n && !a.present[i];
-    // An absent station holds x = 0 everywhere: its own cost (a valid one: the grid agent's
-    // message, used here before, has gamma = 0) with every slot inactive.
     pev::agent_problem_t m = absent ? AgentProblemMessage(h.problem, h.x0, i) : *inbox.Problem(i);
     if (absent) {
       m.active.assign(T, 0);
@@ -50,16 +46,13 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
     }
     agents.push_back(m);
   }
-  Problem problem;
-  std::string error;
-  if (!ProblemFromMessages(agents, a.available_kw, &problem, &error)) {
-    std::cerr << "pev-benchmark: " << error << "\n";
-    return finish(ServiceExit::kFailure);
-  }
-  const CentralisedSolution sol = SolveCentralised(problem, IpoptOptions{});
+  return ProblemFromMessages(agents, a.available_kw, problem, error);
+}
+
+// benchmark_t: x*, F*, λ* (padded to T), Ipopt's status and solve time.
+pev::benchmark_t OptimumMessage(const FleetHorizon& h, const CentralisedSolution& sol) {
+  const int n = h.stations, T = h.problem.slots;
   pev::benchmark_t msg{};
-  int64_t seq = 0;
-  msg.header = MakeHeader(h, kBenchmarkSender, 0, &seq);
   msg.slots = T;
   msg.agents = n + 1;
   msg.f_star = sol.f_star;
@@ -68,10 +61,36 @@ BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const Benc
   msg.lambda_star.resize(T, 0.0);
   msg.status = ToString(sol.status);
   msg.solve_s = sol.solve_s;
-  for (int rep = 0; rep < 3; ++rep) {  // repeated: the grid may still be negotiating
-    if (rep > 0) msg.header.seq = seq++;
-    PublishMessage(bus, fp.channels.benchmark, msg);
+  return msg;
+}
+
+}  // namespace
+
+BenchmarkReport RunBenchmarkSession(const FleetProcess& fp, Bus& bus, const BenchmarkSessionOptions& options) {
+  const FleetHorizon& h = fp.horizon;
+  BenchmarkReport report;
+  FleetInbox inbox(bus, fp.channels, InboxFor(h, kBenchmarkSender), fp.negotiation);
+  FleetPublisher publisher(bus, h.fleet_id, h.horizon_id, kBenchmarkSender);
+  auto finish = [&](ServiceExit code) {
+    report.Close(code, inbox);
+    return report;
+  };
+  // Launchers wait for this line: problems published before we subscribed would be missed.
+  std::cerr << "pev-benchmark: ready for horizon " << h.horizon_id << std::endl;
+  const std::optional<pev::horizon_t> start = AwaitProblems(fp, bus, inbox);
+  if (!start) {
+    std::cerr << "pev-benchmark: horizon " << h.horizon_id << " never started\n";
+    return finish(ServiceExit::kNoHorizon);
   }
+  Problem problem;
+  std::string error;
+  if (!CentralProblem(h, inbox, *start, &problem, &error)) {
+    std::cerr << "pev-benchmark: " << error << "\n";
+    return finish(ServiceExit::kFailure);
+  }
+  const CentralisedSolution sol = SolveCentralised(problem, IpoptOptions{});
+  pev::benchmark_t msg = OptimumMessage(h, sol);
+  publisher.Publish(fp.channels.benchmark, &msg, 0, 3);  // repeated: the grid may still be negotiating
   report.solved = true;
   report.f_star = sol.f_star;
   report.x_star = sol.x_star;

@@ -25,16 +25,6 @@ const char* ToString(ServiceExit code) {
   return "?";
 }
 
-pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq) {
-  pev::header_t hd;
-  hd.fleet_id = h.fleet_id;
-  hd.horizon_id = h.horizon_id;
-  hd.sender_id = sender;
-  hd.iteration = static_cast<int32_t>(iteration);
-  hd.seq = (*seq)++;
-  return hd;
-}
-
 void WriteServiceStats(const std::string& dir, const std::string& name, const FleetInbox& inbox,
                        const std::string& extra_json_object) {
   if (dir.empty()) return;

@@ -73,7 +73,12 @@ struct SessionReport {
   }
 };
 
-pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq);
+// The agents taking part, from the start announcement: its stations, and the grid agent (last).
+inline std::vector<int8_t> Participants(const pev::horizon_t& start) {
+  std::vector<int8_t> present(start.present.begin(), start.present.end());
+  present.push_back(1);
+  return present;
+}
 
 // Writes DIR/NAME.json with the inbox's counters and the given extra fields (JSON text).
 void WriteServiceStats(const std::string& dir, const std::string& name, const FleetInbox& inbox,

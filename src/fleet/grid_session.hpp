@@ -1,15 +1,17 @@
 #pragma once
-// pev-grid's whole horizon on a Bus it is given (docs/fleet.md "Fleet (one horizon over LCM)"): announce the horizon until
-// every station has answered, play the grid agent (NegotiationAgent), tell stragglers that
-// negotiation is over (PENDING plan), collect the allocations, build and publish the plan
-// (BuildPlan), wait for pev-benchmark's optimum, and write OUT/plan.json, OUT/grid.json and, on
-// commit, STATE/grid.json. The binary parses its command line and opens the bus; tests run the
+// pev-grid's whole horizon on a Bus it is given (docs/fleet.md "Fleet (one horizon over LCM)"), as the phases of
+// fleet/grid_phases.hpp: AnnounceHorizon until every station has answered, Negotiate as the grid
+// agent (NegotiationAgent), CollectAllocations (telling stragglers that negotiation is over with
+// a PENDING plan) and build the plan (BuildPlan), CommitPlan (publish it, answer late
+// allocations, wait for pev-benchmark's optimum), then SummariseGrid and write OUT/plan.json,
+// OUT/grid.json and, on commit, STATE/grid.json. The binary parses its command line and opens the bus; tests run the
 // same session on an InProcessBus (transport/in_process_bus.hpp).
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "fleet/fleet_process.hpp"
+#include "fleet/grid_summary.hpp"
 #include "fleet/negotiation_agent.hpp"
 #include "fleet/plan_builder.hpp"
 #include "transport/bus.hpp"
@@ -26,6 +28,7 @@ struct GridReport : SessionReport {
   bool negotiated = false;   // false: the horizon never started (exit kNoHorizon)
   NegotiationResult negotiation;  // the grid agent's own result
   PlanResult plan;                // what was published (and committed if plan.committed)
+  GridSummary summary;            // OUT/grid.json's body (stats is summary.ToJson())
 };
 
 // Throws what the file writes throw (std::exception); the caller maps that to kFailure.

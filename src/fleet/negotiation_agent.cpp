@@ -26,15 +26,6 @@ void Remember(std::deque<M>* sent, const M& m) {
   if (sent->size() > 2) sent->pop_front();
 }
 
-// Publishes `copies` copies of m, each with a sequence number of its own.
-template <class M>
-void SendCopies(Bus& bus, const std::string& channel, M m, int64_t* seq, int copies) {
-  for (int c = 0; c < copies; ++c) {
-    m.header.seq = (*seq)++;
-    PublishMessage(bus, channel, m);
-  }
-}
-
 RepeatDelay MakeRepeatDelay(const NegotiationOptions& o) {
   return RepeatDelay(milliseconds(o.repeat_floor_ms), milliseconds(o.round_timeout_ms / 4));
 }
@@ -42,12 +33,13 @@ RepeatDelay MakeRepeatDelay(const NegotiationOptions& o) {
 }  // namespace
 
 NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus,
-                                   FleetInbox& inbox, const FleetChannels& channels,
-                                   const NegotiationOptions& options)
+                                   FleetInbox& inbox, FleetPublisher& publisher,
+                                   const FleetChannels& channels, const NegotiationOptions& options)
     : h_(horizon),
       self_(self),
       bus_(bus),
       inbox_(inbox),
+      publisher_(publisher),
       channels_(channels),
       options_(options),
       T_(horizon.problem.slots),
@@ -84,16 +76,6 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
   if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
 }
 
-pev::header_t NegotiationAgent::Header(int64_t k) const {
-  pev::header_t hd;
-  hd.fleet_id = h_.fleet_id;
-  hd.horizon_id = h_.horizon_id;
-  hd.sender_id = self_;
-  hd.iteration = static_cast<int32_t>(k);
-  hd.seq = 0;  // SendCopies numbers every copy
-  return hd;
-}
-
 void NegotiationAgent::ComputeGradient(int64_t k) {
   const AgentCost& cost = h_.problem.costs[self_];
   const unsigned char* active = h_.problem.ActiveRow(self_);
@@ -108,7 +90,6 @@ void NegotiationAgent::ComputeGradient(int64_t k) {
 
 void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
   pev::gradient_t g{};
-  g.header = Header(k);
   g.slots = T_;
   g.num_active = static_cast<int32_t>(active_.size());
   g.z = Gather(z_.data(), active_);
@@ -129,7 +110,7 @@ void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::st
     g.echo_applied.push_back(Gather(counters_[e].data(), active_));
   }
   g.num_echoes = static_cast<int32_t>(g.echo_owner.size());
-  SendCopies(bus_, channels_.gradient, g, &seq_gradient_, Copies());
+  publisher_.Publish(channels_.gradient, &g, k, Copies());
   Remember(&sent_gradients_, g);
 }
 
@@ -159,10 +140,10 @@ void NegotiationAgent::RepeatOwn() {
   const int copies = Copies();
   for (const pev::gradient_t& g : sent_gradients_)
     if (g.header.iteration >= current_k_ - 1 && wanted(g.header.iteration, false))
-      SendCopies(bus_, channels_.gradient, g, &seq_gradient_, copies);
+      publisher_.Repeat(channels_.gradient, g, copies);
   for (const pev::flux_t& f : sent_fluxes_)
     if (f.header.iteration >= current_k_ - 1 && wanted(f.header.iteration, true))
-      SendCopies(bus_, channels_.flux, f, &seq_flux_, copies);
+      publisher_.Repeat(channels_.flux, f, copies);
   ++repeats_;
 }
 
@@ -391,12 +372,11 @@ void NegotiationAgent::Step(int64_t k) {
     }
   }
   if (edge_mode) {
-    flux.header = Header(k);
     flux.slots = T_;
     flux.num_active = static_cast<int32_t>(active_.size());
     flux.num_edges = static_cast<int32_t>(flux.peer.size());
     if (flux.num_edges > 0) {
-      SendCopies(bus_, channels_.flux, flux, &seq_flux_, Copies());
+      publisher_.Publish(channels_.flux, &flux, k, Copies());
       Remember(&sent_fluxes_, flux);
     }
     AwaitFluxes(k);

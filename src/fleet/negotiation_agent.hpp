@@ -22,6 +22,7 @@
 #include "core/dynamics/adaptive_step.hpp"
 #include "core/dynamics/link_nonlinearity.hpp"
 #include "fleet/fleet_inbox.hpp"
+#include "fleet/fleet_publisher.hpp"
 #include "fleet/repeat_delay.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
@@ -57,7 +58,8 @@ struct NegotiationResult {
 
 class NegotiationAgent {
  public:
-  NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus, FleetInbox& inbox,
+  // Publishes through `publisher` (its header stamps and sequence numbers), listens on `bus`.
+  NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus, FleetInbox& inbox, FleetPublisher& publisher,
                    const FleetChannels& channels, const NegotiationOptions& options);
 
   // `present[i]` says which agents take part (from the start announcement).
@@ -69,7 +71,6 @@ class NegotiationAgent {
  private:
   using Clock = std::chrono::steady_clock;
   bool IsGrid() const { return self_ == h_.stations; }
-  pev::header_t Header(int64_t k) const;
   // z(k) from x(k), moving the energy multipliers first when iteration k is due (as the
   // simulator does).
   void ComputeGradient(int64_t k);
@@ -99,6 +100,7 @@ class NegotiationAgent {
   const int self_;
   Bus& bus_;
   FleetInbox& inbox_;
+  FleetPublisher& publisher_;
   FleetChannels channels_;
   NegotiationOptions options_;
   const int T_;
@@ -119,7 +121,6 @@ class NegotiationAgent {
 
   std::vector<double> x_, x_prev_, x_before_, z_, hi_, lo_;
   std::vector<double> multipliers_;  // one per energy target of the own cost
-  int64_t seq_gradient_ = 0, seq_flux_ = 0;
   int64_t current_k_ = 0;  // the iteration Run() is in
 
   // What repeats need: the last two gradients and fluxes published (lean, as sent).

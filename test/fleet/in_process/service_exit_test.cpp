@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "fleet/plan_builder.hpp"
+#include "fleet/fleet_publisher.hpp"
 #include "in_process_fleet.hpp"
 #include "pev/plan_t.hpp"
 #include "pev/state/station_state.hpp"
@@ -119,21 +120,18 @@ TEST(ServiceExit, AStationToldNothingWasCommittedExitsFourAndFallsBack) {
       pev::gradient_t g;
       if (Decode(m, &g) && g.header.sender_id == h.stations && g.finished != pev::gradient_t::GOING_ON) finished = true;
     });
-    int64_t seq = 1000;
+    FleetPublisher forger(bus, h.fleet_id, h.horizon_id, h.stations);
     while (!stop) {
       bus.Handle(2);
       if (!finished) continue;
       pev::plan_t plan{};
-      plan.header = MakeHeader(h, h.stations, h.termination.max_iterations, &seq);
       plan.slots = h.problem.slots;
       plan.stations = h.stations;
       plan.x.assign(h.stations, std::vector<double>(h.problem.slots, 0.0));
       plan.s.assign(h.problem.slots, 0.0);
       plan.committed = pev::plan_t::NOT_COMMITTED;
       plan.reason = "plan does not balance";
-      std::vector<uint8_t> buf(plan.getEncodedSize());
-      plan.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      bus.Publish(fp.channels.plan, buf.data(), buf.size());
+      forger.Publish(fp.channels.plan, &plan, h.termination.max_iterations);
     }
   };
   const FleetRun r = RunFleet(fp, dir / "out", dir / "state", o);
