@@ -6,9 +6,12 @@
 #   tools/run_horizon.sh [--config FILE] [--horizon K] [--out DIR] [--state DIR] [--port P]
 #                        [--timeout-s S] [--loss P] [--loss-seed S] [--round-timeout-ms MS]
 #                        [--kill-station I|grid --kill-after-s T | --kill-when GLOB]
-#                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
+#                        [--pause-station I|grid --pause-after-s T --pause-for-s D]
+#                        [--starve-in-turns D [--pause-after-s T]] [--no-plots] [--set key=value]...
 #                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...] [--log lean|full]
 # OUT/pids names the pid of each service once all are started.
+# --starve-in-turns: T s after the start (default 1), freezes (SIGSTOP) the grid for D s, then
+# each station in turn, then the grid again, one at a time (SIGCONT before the next).
 # --log: the horizon's LCM log (recorded by pev-logger) is lean by default: every 20th iteration
 # of the per-iteration traffic and the last 3 in full, everything else whole, which is all
 # pev-gap needs (docs/logging.md "pev-logger"); full keeps every message.
@@ -22,7 +25,7 @@ bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; horizon=""; out="out/horizon"; state=""; port=7667
 timeout_s=300; loss=""; loss_seed=""; round_ms=""; kill_station=""; kill_after=""; kill_when=""; sets=(); plots=1
 ttl=0; netns_grid=""; netns_stations=(); log_mode=lean
-pause_station=""; pause_after=""; pause_for=
+pause_station=""; pause_after=""; pause_for=; starve_for=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) usage_value run_horizon $# "$1"; config="$2"; shift 2 ;;
@@ -40,6 +43,7 @@ while [ $# -gt 0 ]; do
     --pause-station) usage_value run_horizon $# "$1"; pause_station="$2"; shift 2 ;;
     --pause-after-s) usage_value run_horizon $# "$1"; pause_after="$2"; shift 2 ;;
     --pause-for-s) usage_value run_horizon $# "$1"; pause_for="$2"; shift 2 ;;
+    --starve-in-turns) usage_value run_horizon $# "$1"; starve_for="$2"; shift 2 ;;
     --set) usage_value run_horizon $# "$1"; sets+=(--set "$2"); shift 2 ;;
     --no-plots) plots=0; shift ;;
     --ttl) usage_value run_horizon $# "$1"; ttl="$2"; shift 2 ;;
@@ -112,6 +116,14 @@ if [ -n "$pause_station" ]; then  # SIGSTOP, then SIGCONT: a process frozen, not
   ( sleep "${pause_after:-1}"; kill -STOP "$paused" 2>/dev/null; sleep "${pause_for:-10}"; kill -CONT "$paused" 2>/dev/null ) &
   pauser=$!
 fi
+if [ -n "$starve_for" ]; then  # every process frozen in turn, one at a time
+  ( sleep "${pause_after:-1}"
+    for who in grid $(seq -f 'station_%g' 0 $((stations - 1))) grid; do
+      kill -STOP "${pids[$who]}" 2>/dev/null || continue
+      sleep "$starve_for"; kill -CONT "${pids[$who]}" 2>/dev/null
+    done ) &
+  starver=$!
+fi
 
 declare -A codes
 deadline=$(( $(date +%s) + timeout_s ))
@@ -123,7 +135,7 @@ for name in "${!pids[@]}"; do
 done
 kill -INT "$rec" 2>/dev/null; wait "$rec" 2>/dev/null
 # A killer or pauser still asleep must not signal a pid that may be reused once we are gone.
-for helper in ${killer:-} ${pauser:-}; do kill "$helper" 2>/dev/null; done
+for helper in ${killer:-} ${pauser:-} ${starver:-}; do kill "$helper" 2>/dev/null; done
 wall_s=$(python3 -c "print(($(date +%s%N) - $start_ns) / 1e9)")
 
 codes_json=$(for n in "${!codes[@]}"; do printf '"%s": %s,' "$n" "${codes[$n]}"; done)

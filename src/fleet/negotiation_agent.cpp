@@ -179,8 +179,20 @@ void NegotiationAgent::Listen(RepeatDelay& delay, NextDeadline next_deadline) {
       continue;
     }
     Poll(std::min(*deadline, due) - now);
+    Heartbeat();
   }
   if (done && repeats == 0) delay.Observe(Clock::now() - since);
+}
+
+// The grid agent's proof of life while it waits (for a slow station, or slowly, on a starved
+// host): its newest gradient again, a repeat every receiver already holds, so it changes
+// nothing but the stations' LastHeard; its header carries the grid's iteration.
+void NegotiationAgent::Heartbeat() {
+  if (!IsGrid() || sent_gradients_.empty()) return;
+  const auto now = Clock::now();
+  if (now - last_heartbeat_ < milliseconds(options_.heartbeat_ms)) return;
+  last_heartbeat_ = now;
+  publisher_.Repeat(channels_.gradient, sent_gradients_.back());
 }
 
 int64_t NegotiationAgent::Newest(int sender, bool flux) const {
@@ -206,7 +218,9 @@ bool NegotiationAgent::Alive(int agent) const {
   // Not polled for longer than a stall: this process was stopped or starved between polls
   // (outside Poll, which would have noticed), so nothing it has not heard can be judged yet.
   if (Clock::now() - last_poll_ > milliseconds(options_.stall_ms)) return present_[agent];
-  const int limit_ms = std::max(options_.dead_after_ms, 3 * options_.round_timeout_ms);
+  const int grid = h_.stations;
+  const int limit_ms = std::max(agent == grid ? options_.grid_dead_after_ms : options_.dead_after_ms,
+                                3 * options_.round_timeout_ms);
   const auto since = std::max(inbox_.LastHeard(agent), listening_since_);
   return present_[agent] && Clock::now() - since < milliseconds(limit_ms);
 }

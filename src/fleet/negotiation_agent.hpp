@@ -85,6 +85,8 @@ class NegotiationAgent {
   // Handles the bus for up to `wait`; a stall (see NegotiationOptions::stall_ms) restarts the
   // silence clocks, then drains what queued up meanwhile.
   void Poll(Clock::duration wait);
+  // The grid agent only: every NegotiationOptions::heartbeat_ms, its newest gradient again.
+  void Heartbeat();
   int Copies() const;
   // The newest iteration heard from `sender` on gradients (flux = false) or fluxes, -1 if none.
   int64_t Newest(int sender, bool flux) const;
@@ -129,6 +131,7 @@ class NegotiationAgent {
   RepeatDelay gradient_delay_, flux_delay_;
   Clock::time_point listening_since_{};  // silence before this does not count
   Clock::time_point last_poll_{};
+  Clock::time_point last_heartbeat_{};
   int stalls_ = 0;
   int64_t repeats_ = 0;
   int64_t timed_out_rounds_ = 0;

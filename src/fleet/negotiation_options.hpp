@@ -11,6 +11,13 @@ struct NegotiationOptions {
   // again). Time, not rounds: under heavy loss a live but lagging neighbour misses many rounds
   // in a row, and treating it as dead would let the others race ahead without it.
   int dead_after_ms = 3000;
+  // The grid agent is held to a longer limit by the stations: losing it costs the whole horizon
+  // (exit 5), waiting for it only time. While it runs at all, however starved, it is never
+  // silent that long: it sends a heartbeat (its newest gradient again, carrying its iteration)
+  // every heartbeat_ms it spends waiting. So only a grid that got no CPU at all for this long
+  // of a station's own listening (stopped, or dead) is given up on.
+  int grid_dead_after_ms = 15000;
+  int heartbeat_ms = 250;
   int startup_timeout_ms = 20000;
   // While it waits, an agent repeats its latest messages after a delay learnt from recent
   // round times (RepeatDelay), never sooner than this, never later than a quarter round timeout.

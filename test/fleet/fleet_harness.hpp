@@ -203,4 +203,14 @@ inline TrajectoryDistance FleetAgainstSim(const nlohmann::json& summary, const f
   return d;
 }
 
+// Nobody gave up on the grid: no exit 5, no station whose negotiation ended "grid_silent".
+inline void ExpectNobodyCalledTheGridSilent(const fs::path& dir, const nlohmann::json& s) {
+  for (const auto& [name, code] : s["exit_codes"].items()) EXPECT_NE(code.get<int>(), 5) << name;
+  for (int i = 0; i < s["stations"].get<int>(); ++i) {
+    const nlohmann::json st = ReadJson(dir / ("station_" + std::to_string(i) + ".json"));
+    EXPECT_NE(st["termination"].get<std::string>(), "grid_silent") << "station " << i;
+    EXPECT_TRUE(st["grid_heard"].get<bool>()) << "station " << i;
+  }
+}
+
 }  // namespace pevsched::fleet_test

@@ -97,16 +97,6 @@ double PlanBalance(const nlohmann::json& plan) {
   return worst / scale;
 }
 
-// Nobody gave up on the grid: no exit 5, no station whose negotiation ended "grid_silent".
-void ExpectNobodyCalledTheGridSilent(const fs::path& dir, const nlohmann::json& s) {
-  for (const auto& [name, code] : s["exit_codes"].items()) EXPECT_NE(code.get<int>(), 5) << name;
-  for (int i = 0; i < s["stations"].get<int>(); ++i) {
-    const nlohmann::json st = ReadJson(dir / ("station_" + std::to_string(i) + ".json"));
-    EXPECT_NE(st["termination"].get<std::string>(), "grid_silent") << "station " << i;
-    EXPECT_TRUE(st["grid_heard"].get<bool>()) << "station " << i;
-  }
-}
-
 // Property 2 at the default round timeout, as users run it: 10 % and 30 % of the gradients and
 // fluxes lost at every receiver, each copy drawn anew. Repeats deliver what was lost, so the
 // horizon runs its whole budget, nobody thinks the grid dead, and the committed plan is exactly

@@ -301,6 +301,7 @@ TEST(FleetInProcess, CrashedGridLeavesThePlanInForceAndStationsFallBackToIt) {
   o.crash_at_gradient = 21;
   o.negotiation.round_timeout_ms = 100;
   o.negotiation.dead_after_ms = 1000;
+  o.negotiation.grid_dead_after_ms = 1000;  // the stations' patience with the grid
   o.negotiation.startup_timeout_ms = 3000;  // how long a station waits for the plan at the end
   const FleetRun r = RunFleet(fp, dir / "out", state, o);
   EXPECT_TRUE(r.errors.empty()) << Describe(r);
