@@ -25,7 +25,7 @@ TEST(StarvedHost, EveryProcessFrozenInTurnsAndNobodyCallsTheLiveGridSilent) {
   ASSERT_TRUE(s["committed"].get<bool>()) << s["reason"];
   EXPECT_LE(s["balance_error_max"].get<double>(), 1e-9);
   const nlohmann::json plan = ReadJson(dir / "plan.json");
-  EXPECT_LE(PlanBalance(plan), 1e-9);
+  EXPECT_LE(PlanBalanceError(plan), 1e-9);
   ExpectNobodyCalledTheGridSilent(dir, s);
   const nlohmann::json grid = ReadJson(dir / "grid.json");
   EXPECT_GE(grid["stalls"].get<int>(), 2) << "the grid, frozen twice, did not notice";
