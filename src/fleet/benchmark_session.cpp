@@ -26,7 +26,10 @@ std::optional<pev::horizon_t> AwaitProblems(const FleetProcess& fp, Bus& bus, co
   };
   const bool announced = HandleUntil(bus, 3 * fp.negotiation.startup_timeout_ms,
                                      [&] { return inbox.LatestHorizon().has_value(); });
-  if (!announced || !HandleUntil(bus, 2 * fp.negotiation.startup_timeout_ms, ready)) return std::nullopt;
+  // Then as long as the grid keeps announcing (it is still gathering stations) or problems come in.
+  const auto arriving = [&] { return inbox.announcements_heard() + inbox.problems_in(); };
+  if (!announced || !HandleWhileProgressing(bus, 2 * fp.negotiation.startup_timeout_ms, arriving, ready))
+    return std::nullopt;
   return *inbox.LatestHorizon();
 }
 

@@ -150,6 +150,7 @@ void FleetInbox::OnHorizon(const ReceivedMessage& m) {
   if (msg.header.sender_id != id_.agents - 1) return (void)Drop(DropReason::kUnknownSender);
   if (msg.slots != id_.slots || msg.stations != id_.agents - 1) return (void)Drop(DropReason::kBadShape);
   horizon_ = msg;
+  ++announcements_heard_;
 }
 
 void FleetInbox::OnProblem(const ReceivedMessage& m) {

@@ -76,6 +76,11 @@ class FleetInbox {
   double LossEstimate() const { return loss_estimate_; }
   // Allocations accepted so far (the grid answers late ones with the plan again).
   int64_t allocations_heard() const { return allocations_heard_; }
+  // Horizon announcements accepted so far: a grid still announcing is still gathering stations.
+  int64_t announcements_heard() const { return announcements_heard_; }
+  // Senders whose problem and whose allocation are in.
+  int problems_in() const { return static_cast<int>(problems_.size()); }
+  int allocations_in() const { return static_cast<int>(allocations_.size()); }
 
   // This inbox's drops and those of the bus under it (AuthBus's bad_mac, replayed, ...).
   DropCounters drops() const {
@@ -139,6 +144,7 @@ class FleetInbox {
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
   std::map<std::tuple<int64_t, int, int>, uint64_t> deliveries_;  // (iteration, sender, channel)
   int64_t allocations_heard_ = 0;
+  int64_t announcements_heard_ = 0;
   // Counts what arrived from `sender` on `channel` against the gaps in its sequence numbers.
   void TrackSeq(int sender, int channel, int64_t seq);
   std::map<std::pair<int, int>, int64_t> last_seq_;  // (sender, channel)

@@ -88,6 +88,13 @@ void WriteServiceStats(const std::string& dir, const std::string& name, const Fl
 template <class Done>
 bool HandleUntil(Bus& bus, int timeout_ms, Done done);
 
+// Handles the bus until `done()`, or until `progress()` (a count of what has arrived) has not
+// moved for quiet_ms; returns done(). A barrier that waits as long as its parties keep coming:
+// on a loaded host a large fleet takes longer to start (or to finish) than any fixed timeout
+// chosen for a small one, and a party that is still arriving is not a dead one.
+template <class Done, class Progress>
+bool HandleWhileProgressing(Bus& bus, int quiet_ms, Progress progress, Done done);
+
 }  // namespace pevsched
 
 #include "fleet/fleet_process_inl.hpp"

@@ -1,9 +1,19 @@
 #include "fleet/grid_phases.hpp"
 
 #include "fleet/problem_messages.hpp"
+#include "transport/message_checks.hpp"  // kMaxTextBytes
 
 namespace pevsched {
 namespace {
+
+// At most kMaxTextBytes, cut at a UTF-8 character boundary: longer text is dropped by every
+// receiver's screen as out_of_range, and a plan nobody accepts is a horizon lost.
+std::string FitText(const std::string& text) {
+  if (text.size() <= kMaxTextBytes) return text;
+  size_t cut = kMaxTextBytes - 3;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
+}
 
 // The announcement of horizon h before it starts: P(t), the seed, the config hash, nobody present.
 pev::horizon_t Announcement(const FleetHorizon& h) {
@@ -34,7 +44,8 @@ std::optional<pev::horizon_t> AnnounceHorizon(GridContext& g) {
       if (!g.inbox.Problem(i)) return false;
     return true;
   };
-  HandleUntil(g.bus, g.fp.negotiation.startup_timeout_ms, all_in);
+  // Until every station is in, or none joined for a start-up timeout.
+  HandleWhileProgressing(g.bus, g.fp.negotiation.startup_timeout_ms, [&] { return g.inbox.problems_in(); }, all_in);
   int present_count = 0;
   for (int i = 0; i < n; ++i) present_count += (announce.present[i] = g.inbox.Problem(i) ? 1 : 0);
   if (present_count == 0) return std::nullopt;
@@ -64,7 +75,9 @@ PlanResult CollectAllocations(GridContext& g, NegotiationAgent& agent, const std
       if (present[i] && !g.inbox.Allocation(i)) return false;
     return true;
   };
-  HandleUntil(g.bus, g.fp.negotiation.round_timeout_ms * 4 + 1000, allocations_in);
+  // Until every present station's allocation is in, or none came for 4 round timeouts and 1 s.
+  HandleWhileProgressing(g.bus, g.fp.negotiation.round_timeout_ms * 4 + 1000,
+                         [&] { return g.inbox.allocations_in(); }, allocations_in);
   return BuildPlan(g.h, g.inbox, r);
 }
 
@@ -79,7 +92,7 @@ pev::plan_t PlanMessage(const FleetHorizon& h, const PlanResult& plan) {
   msg.projection_kw = plan.projection_kw;
   msg.projection_total_kw = plan.projection_total_kw;
   msg.committed = plan.committed ? 1 : 0;
-  msg.reason = plan.reason;
+  msg.reason = FitText(plan.reason);
   return msg;
 }
 

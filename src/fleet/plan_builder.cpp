@@ -10,6 +10,22 @@
 namespace pevsched {
 namespace {
 
+// One note for every station left out, short whatever their number: the reason travels in
+// plan_t, whose text the receive screen limits to kMaxTextBytes (plan.json lists them all).
+std::string MissingNote(const std::vector<int>& missing) {
+  if (missing.size() == 1)
+    return fmt::format("station {} sent no final allocation: its share moved to the grid agent", missing[0]);
+  std::string list;
+  for (size_t k = 0; k < missing.size() && k < 8; ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
+  if (missing.size() > 8) list += ", ...";
+  return fmt::format("{} stations sent no final allocation ({}): their shares moved to the grid agent",
+                     missing.size(), list);
+}
+
+}  // namespace
+
+namespace {
+
 // What the peer of edge `e` has applied, by slot: from the peer's allocation, its last
 // gradient's echoes, or (the peer is the grid agent) the grid's own counters.
 const std::vector<double>* PeerApplied(const FleetHorizon& h, const FleetInbox& inbox,
@@ -72,8 +88,8 @@ PlanResult BuildPlan(const FleetHorizon& h, const FleetInbox& inbox, const Negot
       plan.x(n, t) += p.a[i] * plan.x(i, t) / p.a[n];
       plan.x(i, t) = 0.0;
     }
-    notes.push_back(fmt::format("station {} sent no final allocation: its share moved to the grid agent", i));
   }
+  if (!plan.missing.empty()) notes.push_back(MissingNote(plan.missing));
   // Close the balance through the grid agent: round-off in edge accounting, drift in node.
   double correction = 0.0;
   for (int t = 0; t < T; ++t) {

@@ -16,7 +16,9 @@ std::optional<pev::horizon_t> AwaitStart(StationContext& s) {
     if (a && a->start == 0 && retry.Due()) s.publisher.Publish(s.fp.channels.problem, &problem, 0);
     return a && a->start == 1;
   };
-  if (!HandleUntil(s.bus, s.fp.negotiation.startup_timeout_ms, started)) return std::nullopt;
+  // A grid still announcing is still gathering stations: wait while it does.
+  const auto announcing = [&] { return s.inbox.announcements_heard(); };
+  if (!HandleWhileProgressing(s.bus, s.fp.negotiation.startup_timeout_ms, announcing, started)) return std::nullopt;
   return *s.inbox.LatestHorizon();
 }
 

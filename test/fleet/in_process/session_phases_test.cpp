@@ -188,3 +188,34 @@ TEST(GridSummary, ToJsonHoldsEveryKeyTheLauncherReads) {
 
 }  // namespace
 }  // namespace pevsched::in_process_test
+
+namespace pevsched::in_process_test {
+namespace {
+
+// A plan leaving out many stations still reaches them: its reason is cut to what the receive
+// screen accepts (at n = 200 a reason listing 132 missing stations was ~10 KB, and every station
+// dropped the committed plan as out_of_range and exited 4).
+TEST(GridPhases, APlanWithALongReasonStillPassesEveryReceiversScreen) {
+  const fs::path dir = Scratch("phase_long_reason");
+  const FleetProcess fp = FourStations(dir, 1000);
+  InProcessHub hub;
+  auto grid_bus = hub.Connect(), station_bus = hub.Connect();
+  FleetInbox inbox(*station_bus, fp.channels, InboxFor(fp.horizon, 0), fp.negotiation);
+  FleetPublisher grid(*grid_bus, fp.horizon.fleet_id, fp.horizon.horizon_id, fp.horizon.stations);
+  PlanResult plan;
+  plan.x = AgentMatrix::Zero(fp.horizon.stations + 1, fp.horizon.problem.slots);
+  plan.committed = true;
+  for (int i = 0; i < 200; ++i) plan.reason += "station " + std::to_string(i) + " sent no final allocation; ";
+  ASSERT_GT(plan.reason.size(), kMaxTextBytes);
+  pev::plan_t msg = PlanMessage(fp.horizon, plan);
+  EXPECT_LE(msg.reason.size(), kMaxTextBytes);
+  EXPECT_EQ(msg.reason.substr(0, 40), plan.reason.substr(0, 40));
+  grid.Publish(fp.channels.plan, &msg, 5);
+  while (station_bus->Handle(0) > 0) {
+  }
+  ASSERT_TRUE(inbox.Plan().has_value()) << "out_of_range drops: " << inbox.drops().ToMap(true)["out_of_range"];
+  EXPECT_EQ(inbox.Plan()->committed, pev::plan_t::COMMITTED);
+}
+
+}  // namespace
+}  // namespace pevsched::in_process_test
