@@ -35,8 +35,11 @@ std::optional<pev::horizon_t> AnnounceHorizon(GridContext& g) {
   pev::horizon_t announce = Announcement(g.h);
   pev::agent_problem_t own = AgentProblemMessage(g.h.problem, g.h.x0, n);
   RetryTimer retry(100);
+  // `present` acknowledges whose problem is in already, so they stop sending it: 200 stations
+  // each repeating a 5 KB problem every 100 ms to 200 receivers flooded the host at start-up.
   auto all_in = [&] {
     if (retry.Due()) {
+      for (int i = 0; i < n; ++i) announce.present[i] = g.inbox.Problem(i) ? 1 : 0;
       g.publisher.Publish(g.fp.channels.horizon, &announce, 0);
       g.publisher.Publish(g.fp.channels.problem, &own, 0);
     }

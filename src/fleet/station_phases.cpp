@@ -13,7 +13,8 @@ std::optional<pev::horizon_t> AwaitStart(StationContext& s) {
   RetryTimer retry(100);
   auto started = [&] {
     const auto& a = s.inbox.LatestHorizon();
-    if (a && a->start == 0 && retry.Due()) s.publisher.Publish(s.fp.channels.problem, &problem, 0);
+    const bool acknowledged = a && s.self < static_cast<int>(a->present.size()) && a->present[s.self];
+    if (a && a->start == 0 && !acknowledged && retry.Due()) s.publisher.Publish(s.fp.channels.problem, &problem, 0);
     return a && a->start == 1;
   };
   // A grid still announcing is still gathering stations: wait while it does.
