@@ -39,9 +39,6 @@ MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 60
 # path (relative to src/) or "path:function" -> why it may be longer.
 EXCEPTIONS = {
-    "fleet/grid_session.cpp:RunGridSession": "pending: sessions as phases (issue 21 item 3)",
-    "fleet/station_session.cpp:RunStationSession": "pending: issue 21 item 3",
-    "fleet/benchmark_session.cpp:RunBenchmarkSession": "pending: issue 21 item 3",
     "fleet/intruder.cpp:RunIntruder": "pending: the insider work rewrites it (issue 23)",
     "charging/horizon/fleet_builder.cpp:BuildFleetHorizon": "pending: the forecast mode rewrites it (issue 19)",
     "charging/config/fleet_config.cpp:ReadFleetConfig": "pending: the forecast mode adds its keys (issue 19)",

@@ -73,7 +73,12 @@ struct SessionReport {
   }
 };
 
-pev::header_t MakeHeader(const FleetHorizon& h, int sender, int64_t iteration, int64_t* seq);
+// The agents taking part, from the start announcement: its stations, and the grid agent (last).
+inline std::vector<int8_t> Participants(const pev::horizon_t& start) {
+  std::vector<int8_t> present(start.present.begin(), start.present.end());
+  present.push_back(1);
+  return present;
+}
 
 // Writes DIR/NAME.json with the inbox's counters and the given extra fields (JSON text).
 void WriteServiceStats(const std::string& dir, const std::string& name, const FleetInbox& inbox,
@@ -82,6 +87,13 @@ void WriteServiceStats(const std::string& dir, const std::string& name, const Fl
 // Handles the bus until `done()` or the timeout; returns done().
 template <class Done>
 bool HandleUntil(Bus& bus, int timeout_ms, Done done);
+
+// Handles the bus until `done()`, or until `progress()` (a count of what has arrived) has not
+// moved for quiet_ms; returns done(). A barrier that waits as long as its parties keep coming:
+// on a loaded host a large fleet takes longer to start (or to finish) than any fixed timeout
+// chosen for a small one, and a party that is still arriving is not a dead one.
+template <class Done, class Progress>
+bool HandleWhileProgressing(Bus& bus, int quiet_ms, Progress progress, Done done);
 
 }  // namespace pevsched
 

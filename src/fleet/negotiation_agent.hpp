@@ -25,6 +25,7 @@
 
 #include "core/dynamics/agent_dynamics.hpp"
 #include "fleet/fleet_inbox.hpp"
+#include "fleet/fleet_publisher.hpp"
 #include "fleet/repeat_delay.hpp"
 #include "charging/horizon/fleet_horizon.hpp"
 #include "transport/bus.hpp"
@@ -54,7 +55,8 @@ struct NegotiationResult {
 
 class NegotiationAgent {
  public:
-  NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus, FleetInbox& inbox,
+  // Publishes through `publisher` (its header stamps and sequence numbers), listens on `bus`.
+  NegotiationAgent(const FleetHorizon& horizon, int self, Bus& bus, FleetInbox& inbox, FleetPublisher& publisher,
                    const FleetChannels& channels, const NegotiationOptions& options);
   NegotiationAgent(const NegotiationAgent&) = delete;  // its views below alias its own dyn_
   NegotiationAgent& operator=(const NegotiationAgent&) = delete;
@@ -68,7 +70,6 @@ class NegotiationAgent {
  private:
   using Clock = std::chrono::steady_clock;
   bool IsGrid() const { return self_ == h_.stations; }
-  pev::header_t Header(int64_t k) const;
   void PublishGradient(int64_t k, int8_t finished, const std::string& criterion);
   // Waits until gradient(k) from every live agent in `from` is in, or the round times out.
   void AwaitGradients(int64_t k, const std::vector<int>& from);
@@ -80,6 +81,8 @@ class NegotiationAgent {
   // Handles the bus for up to `wait`; a stall (see NegotiationOptions::stall_ms) restarts the
   // silence clocks, then drains what queued up meanwhile.
   void Poll(Clock::duration wait);
+  // The grid agent only: every NegotiationOptions::heartbeat_ms, its newest gradient again.
+  void Heartbeat();
   int Copies() const;
   // The newest iteration heard from `sender` on gradients (flux = false) or fluxes, -1 if none.
   int64_t Newest(int sender, bool flux) const;
@@ -102,6 +105,7 @@ class NegotiationAgent {
   const int self_;
   Bus& bus_;
   FleetInbox& inbox_;
+  FleetPublisher& publisher_;
   FleetChannels channels_;
   NegotiationOptions options_;
   const int T_;
@@ -119,7 +123,6 @@ class NegotiationAgent {
   std::vector<int8_t> present_;
 
   std::vector<double> hi_, lo_;
-  int64_t seq_gradient_ = 0, seq_flux_ = 0;
   int64_t current_k_ = 0;  // the iteration Run() is in
 
   // What repeats need: the last two gradients and fluxes published (lean, as sent).
@@ -128,6 +131,7 @@ class NegotiationAgent {
   RepeatDelay gradient_delay_, flux_delay_;
   Clock::time_point listening_since_{};  // silence before this does not count
   Clock::time_point last_poll_{};
+  Clock::time_point last_heartbeat_{};
   int stalls_ = 0;
   int64_t repeats_ = 0;
   int64_t timed_out_rounds_ = 0;
