@@ -57,10 +57,11 @@ state="${state:-$out/state}"
 [ -f "$config" ] || { echo "run_horizon: --config: expected a fleet config file, got '$config'" >&2; exit 2; }
 describe=$(relay_errors run_horizon "$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
 mkdir -p "$out"  # only once the arguments are known good: a refusal writes nothing
-# The fleet secret (docs/security.md "Security"): a fresh one for a state directory that has none.
-mkdir -p "$state"
-[ -e "$state/fleet.key" ] || "$bin/pev-keygen" "$state/fleet.key" 2>/dev/null || { echo "run_horizon: cannot create $state/fleet.key" >&2; exit 2; }
 stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
+# The fleet's key files (docs/security.md "Keys"): fresh ones for a state directory that has none.
+mkdir -p "$state"
+[ -e "$state/keys/grid.key" ] || "$bin/pev-keygen" --stations "$stations" "$state/keys" 2>/dev/null ||
+  { echo "run_horizon: cannot create the key files in $state/keys" >&2; exit 2; }
 for flag in kill pause; do
   who="${flag}_station"; who="${!who}"
   if [ -n "$who" ] && ! { [ "$who" = grid ] || { [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -lt "$stations" ]; }; }; then

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   AddServiceOptions(app, &args, false);
   return RunService("pev-benchmark", app, argc, argv, [&] {
     FleetProcess fp = LoadService(args);
-    LoadServiceKey(args, &fp);
+    LoadServiceKey(args, &fp, fp.horizon.stations);  // the grid operator's: the grid's file
     auto lcm = std::make_unique<LcmBus>(fp.lcm_url);
     if (!lcm->good()) return ExitWith(ServiceExit::kFailure);
     const std::unique_ptr<Bus> bus = SecureFleetBus(std::move(lcm), fp, kBenchmarkSender);

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                 << "\n";
       return ExitWith(ServiceExit::kOk);
     }
-    LoadServiceKey(args, &fp);
+    LoadServiceKey(args, &fp, h.stations);
     AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, h.stations, fp.channels);
     if (!opened.good) {
       std::cerr << "pev-grid: cannot open LCM at " << fp.lcm_url << "\n";

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     const FleetHorizon& h = fp.horizon;
     if (station < 0 || station >= h.stations)
       throw ConfigError("--station", 0, "station", fmt::format("expected 0..{}", h.stations - 1));
-    LoadServiceKey(args, &fp);
+    LoadServiceKey(args, &fp, station);
     AgentBus opened = OpenAgentBus(fp.lcm_url, fp.agent_groups, h.graph, station, fp.channels);
     if (!opened.good) {
       std::cerr << "pev-station: cannot open LCM at " << fp.lcm_url << "\n";

@@ -14,7 +14,7 @@
 #include "fleet/negotiation_options.hpp"
 #include "pev/config/fleet_config.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
-#include "transport/auth_envelope.hpp"
+#include "transport/fleet_key.hpp"
 #include "transport/bus.hpp"
 #include "transport/codec.hpp"  // PublishMessage: the one checked publish path
 
@@ -44,7 +44,7 @@ struct FleetProcess {
   FleetChannels channels;
   NegotiationOptions negotiation;
   SecurityOptions security;
-  std::optional<FleetSecret> secret;  // when security.auth is required (fleet_auth.hpp)
+  std::optional<PartyKeys> keys;  // this party's key file, when security.auth is required (fleet_auth.hpp)
 };
 
 // Reads the fleet config (with key=value overrides), every station state in state_dir, and

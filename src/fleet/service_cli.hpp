@@ -32,7 +32,7 @@ inline void AddServiceOptions(CLI::App& app, ServiceArgs* a, bool negotiates) {
   app.add_option("--out", a->out_dir, "write statistics (and the grid's plan.json) here");
   app.add_option("--set", a->overrides, "override a config key: key.path=value (repeatable)");
   app.add_option("--lcm-url", a->lcm_url, "LCM URL (default: config, then LCM_DEFAULT_URL)");
-  app.add_option("--key", a->key_file, "fleet key (default: security.key_file, then STATE/fleet.key)");
+  app.add_option("--key", a->key_file, "this party's key file (default: its file in security.key_dir, else in STATE/keys)");
   if (!negotiates) return;
   app.add_option("--loss", a->loss, "inject seeded receive-path loss with this probability");
   app.add_option("--loss-seed", a->loss_seed, "seed of the injected loss");
@@ -51,9 +51,9 @@ inline FleetProcess LoadService(const ServiceArgs& a) {
   return fp;
 }
 
-// The fleet secret, read when the service is about to open its bus (not for --describe).
-inline void LoadServiceKey(const ServiceArgs& a, FleetProcess* fp) {
-  fp->secret = LoadFleetSecret(*fp, a.state_dir, a.key_file);
+// This party's key file, read when the service is about to open its bus (not for --describe).
+inline void LoadServiceKey(const ServiceArgs& a, FleetProcess* fp, int32_t party) {
+  fp->keys = LoadPartyKeys(*fp, party, a.state_dir, a.key_file);
 }
 
 // Parses, then runs `body`: bad input exits 2, any other exception 1.

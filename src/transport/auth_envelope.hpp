@@ -2,33 +2,39 @@
 // The authentication trailer every fleet message carries when security.auth is on
 // (docs/security.md "Security"). The encoded LCM message is followed by
 //
-//   run nonce (16) | seq (8) | utime (8) | sender (4) | magic "PVA1" (4) | MAC (32)
+//   blob | run nonce (16) | seq (8) | utime (8) | sender (4) | epoch (4) | kind (4) | blob size (4) | "PVA2"
 //
-// with integers big-endian, and MAC = keyed BLAKE2b-256 (crypto_generichash) under the sender's key of
-//   len(channel) (4) | channel | payload | the trailer up to the MAC.
+// with integers big-endian. The fixed 52-byte tail ends the datagram, so a receiver finds it
+// from the end whatever the blob's size. Two kinds of blob:
+//   - kMacs: one entry per receiver the sender addresses, receiver id (4) | tag (16), the tag a
+//     keyed BLAKE2b-128 (crypto_generichash) under the key the sender shares with that receiver
+//     alone, over len(channel) (4) | channel | payload | receiver (4) | tail. A station holds
+//     only its own pairwise keys, so it can address others only as itself.
+//   - kSigned: signature (64) | revoked count (4) | revoked station ids (4 each), the signature
+//     Ed25519 (crypto_sign_detached) under the grid's key over the BLAKE2b-256 digest of
+//     len(channel) | channel | payload | the blob after the signature | tail. Stations hold
+//     only the grid's public key; the grid signs what only it may say (announcements, commits).
 // A trailer rather than a header, so the bytes still start with the LCM fingerprint: lcm-spy
 // and any LCM decoder read the message as before (they ignore bytes after it). The channel is
-// inside the MAC, so a message cannot be moved to another channel.
-//
-// Keys: one per sender, derived from the 32-byte fleet secret with libsodium's crypto_kdf
-// (context "pevfleet", subkey id = the sender id as uint32). Every holder of the secret can
-// derive every key: the MAC keeps out whoever does not hold it (an intruder on the LAN, a
-// recorded log), not a station that does.
+// inside every tag and signature, so a message cannot be moved to another channel.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pevsched {
 
-inline constexpr size_t kFleetSecretBytes = 32;
 inline constexpr size_t kRunNonceBytes = 16;
-inline constexpr size_t kMacBytes = 32;
-inline constexpr size_t kTrailerBytes = kRunNonceBytes + 8 + 8 + 4 + 4 + kMacBytes;
+inline constexpr size_t kTagBytes = 16;
+inline constexpr size_t kMacEntryBytes = 4 + kTagBytes;
+inline constexpr size_t kSignatureBytes = 64;
+inline constexpr size_t kTailBytes = kRunNonceBytes + 8 + 8 + 4 + 4 + 4 + 4 + 4;
 
-using FleetSecret = std::array<uint8_t, kFleetSecretBytes>;
-using SenderKey = std::array<uint8_t, 32>;
+using PairKey = std::array<uint8_t, 32>;
+using SignPublicKey = std::array<uint8_t, 32>;
+using SignSecretKey = std::array<uint8_t, 64>;
 using RunNonce = std::array<uint8_t, kRunNonceBytes>;
 
 // Calls sodium_init() once; false if libsodium cannot be used (then nothing here works).
@@ -39,41 +45,39 @@ struct TrailerFields {
   int64_t seq = 0;    // per sender, strictly increasing over all its messages in the run
   int64_t utime = 0;  // the sender's wall clock (µs since the epoch) when it sealed
   int32_t sender = 0;
+  uint32_t epoch = 0;  // the key epoch the sender's key file was issued in
 };
 
-// Derives and caches the per-sender keys of one fleet secret. Every received message needs
-// its sender's key, so the cache is a flat table over the senders a fleet can have (the
-// benchmark's -2 up to the limit on stations); a key outside it is derived each time, so a
-// hostile stream of sender ids cannot grow memory.
-class SenderKeys {
- public:
-  static constexpr int32_t kFirstCached = -8;
-  static constexpr int32_t kCached = 4096;
+enum class SealKind : uint32_t { kMacs = 1, kSigned = 2 };
 
-  explicit SenderKeys(const FleetSecret& secret) : secret_(secret) {}
-  const SenderKey& For(int32_t sender);  // valid until the next call
-
- private:
-  FleetSecret secret_;
-  std::vector<SenderKey> keys_;     // index sender - kFirstCached
-  std::vector<bool> derived_;       // keys_[i] holds the key
-  SenderKey scratch_{};             // the key of a sender outside the table
-};
-
-// payload | trailer (MAC under `key`, which must be fields.sender's).
-std::vector<uint8_t> Seal(const std::string& channel, const void* payload, size_t size,
-                          const TrailerFields& fields, const SenderKey& key);
+// payload | one tag per (receiver, the key shared with it) | tail.
+std::vector<uint8_t> SealMacs(const std::string& channel, const void* payload, size_t size,
+                              const TrailerFields& fields,
+                              const std::vector<std::pair<int32_t, const PairKey*>>& receivers);
+// payload | Ed25519 signature and the revocation list | tail.
+std::vector<uint8_t> SealSigned(const std::string& channel, const void* payload, size_t size,
+                                const TrailerFields& fields, const std::vector<int32_t>& revoked,
+                                const SignSecretKey& key);
 
 // A sealed message split into its payload and trailer, not yet verified.
 struct SealedView {
   const uint8_t* payload = nullptr;
   size_t payload_size = 0;
   TrailerFields fields;
-  const uint8_t* mac = nullptr;
+  SealKind kind = SealKind::kMacs;
+  const uint8_t* blob = nullptr;  // between the payload and the tail
+  size_t blob_size = 0;
 };
-// False if the bytes are too short for a trailer or lack its magic.
+// False if the bytes are too short for a trailer, lack its magic, or the blob's size does not
+// fit its kind.
 bool SplitSealed(const void* data, size_t size, SealedView* out);
-// True iff view.mac is the MAC of (channel, payload, trailer) under `key` (constant time).
-bool MacValid(const std::string& channel, const SealedView& view, const SenderKey& key);
+
+enum class TagCheck { kValid, kInvalid, kNotAddressed };
+// Whether the blob holds a tag for `receiver`, and it is right under `key` (constant time).
+TagCheck CheckTag(const std::string& channel, const SealedView& view, int32_t receiver, const PairKey& key);
+// True iff a kSigned view's signature is the holder of `key`'s.
+bool SignatureValid(const std::string& channel, const SealedView& view, const SignPublicKey& key);
+// The revocation list of a kSigned view (trust it only once SignatureValid).
+std::vector<int32_t> SignedRevocations(const SealedView& view);
 
 }  // namespace pevsched

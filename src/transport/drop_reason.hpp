@@ -27,6 +27,7 @@ enum class DropReason {
   kReplayed,            // another run's nonce, or a sequence number already seen or too old
   kUnknownRun,          // a genuine message heard before the grid's (start-up; not in total())
   kOutOfRange,          // a number outside its physical range, or a string that is not valid
+  kRevoked,             // a sender the grid has revoked, or a key file of another epoch
   kCount,               // the number of reasons above, for tables
 };
 std::string_view ToString(DropReason reason);  // "undecodable", "foreign_fleet", ...

@@ -107,6 +107,7 @@ std::string_view ToString(DropReason reason) {
     case DropReason::kReplayed: return "replayed";
     case DropReason::kUnknownRun: return "unknown_run";
     case DropReason::kOutOfRange: return "out_of_range";
+    case DropReason::kRevoked: return "revoked";
     case DropReason::kRepeat: return "repeat";
     case DropReason::kCount: break;
   }

@@ -176,10 +176,10 @@ TEST(FleetProperty3, KilledStationNeverLeavesAnUnbalancedPlan) {
       EXPECT_EQ(code.get<int>(), 0) << name;
     }
   }
-  // Every state file that exists is complete JSON; the fleet key is no state file.
+  // Every state file that exists is complete JSON; the key directory is no state file.
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir / "state")) {
-    if (entry.path().filename() == "fleet.key") continue;
+    if (entry.path().filename() == "keys") continue;
     ++files;
     EXPECT_NO_THROW(ReadJson(entry.path())) << entry.path();
   }

@@ -291,7 +291,7 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
     const std::string auth = sec.String("auth", c.security.auth_required ? "required" : "off");
     if (auth != "required" && auth != "off") sec.Fail("auth", "required or off");
     c.security.auth_required = auth == "required";
-    c.security.key_file = sec.String("key_file", c.security.key_file);
+    c.security.key_dir = sec.String("key_dir", c.security.key_dir);
     c.security.max_clock_skew_s = sec.Double("max_clock_skew_s", c.security.max_clock_skew_s);
     if (!(c.security.max_clock_skew_s > 0.0 && c.security.max_clock_skew_s <= 3600.0))
       sec.Fail("max_clock_skew_s", "a number of seconds in (0, 3600]");

@@ -32,11 +32,12 @@ struct LcmOptions {
   bool agent_groups = true;
 };
 
-// security: (docs/security.md "Security"). With auth required, every fleet message carries a MAC under
-// its sender's key, derived from the fleet secret in key_file (src/transport/auth_bus.hpp).
+// security: (docs/security.md "Security"). With auth required, every fleet message carries
+// pairwise tags or the grid's signature, under the keys of each party's own file in key_dir
+// (src/transport/auth_bus.hpp).
 struct SecurityOptions {
   bool auth_required = true;  // auth: required | off
-  std::string key_file;       // empty: <state dir>/fleet.key
+  std::string key_dir;        // grid.key and station_I.key; empty: <state dir>/keys
   double max_clock_skew_s = 2.0;  // how far clocks may disagree when a station adopts the grid's run
 };
 
