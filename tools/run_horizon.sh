@@ -8,6 +8,7 @@
 #                        [--kill-station I|grid --kill-after-s T | --kill-when GLOB]
 #                        [--pause-station I|grid --pause-after-s T --pause-for-s D] [--no-plots] [--set key=value]...
 #                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...] [--log lean|full]
+#                        [--test-lie I:FACTOR]
 # OUT/pids names the pid of each service once all are started.
 # --log: the horizon's LCM log (recorded by pev-logger) is lean by default: every 20th iteration
 # of the per-iteration traffic and the last 3 in full, everything else whole, which is all
@@ -46,6 +47,7 @@ while [ $# -gt 0 ]; do
     --netns-grid) usage_value run_horizon $# "$1"; netns_grid="$2"; shift 2 ;;
     --netns-stations) usage_value run_horizon $# "$1"; IFS=, read -r -a netns_stations <<< "$2"; shift 2 ;;
     --log) usage_value run_horizon $# "$1"; log_mode="$2"; shift 2 ;;
+    --test-lie) usage_value run_horizon $# "$1"; lie_station="${2%%:*}"; lie_factor="${2#*:}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage_unknown run_horizon "$1" ;;
   esac
@@ -93,7 +95,8 @@ for _ in $(seq 600); do grep -q "ready" "$out/benchmark.log" 2>/dev/null && brea
 "${on_grid[@]}" "$bin/pev-grid" "${common[@]}" "${extra[@]}" > "$out/grid.log" 2>&1 & pids[grid]=$!
 for i in $(seq 0 $((stations - 1))); do
   on_station "$i"
-  "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
+  lie=(); [ "$i" = "${lie_station:-}" ] && lie=(--test-lie "$lie_factor")  # an insider lying on its edges (tests)
+  "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" "${lie[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
   pids[station_$i]=$!
 done
 # Who runs as which pid, "NAME PID" a line (NAME: grid, benchmark, station_I), for a driver that

@@ -12,6 +12,7 @@
 #include "fleet/fleet_auth.hpp"
 #include "fleet/fleet_groups.hpp"
 #include "fleet/fleet_process.hpp"
+#include "fleet/lying_bus.hpp"
 #include "fleet/service_cli.hpp"
 #include "fleet/station_session.hpp"
 
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
   int station = -1;
   AddServiceOptions(app, &args, true);
   app.add_option("--station", station, "this station's index, 0..n-1")->required();
+  double lie = 1.0;
+  app.add_option("--test-lie", lie, "tests only: scale the z of its gradients and its fluxes by this after computing "
+                                    "them (an insider lying on its own edges, docs/security.md)");
   return RunService("pev-station", app, argc, argv, [&] {
     FleetProcess fp = LoadService(args);
     const FleetHorizon& h = fp.horizon;
@@ -36,6 +40,10 @@ int main(int argc, char** argv) {
     }
     opened.bus = SecureFleetBus(std::move(opened.bus), fp, station);
     const StationSessionOptions options{station, args.out_dir, args.state_dir};
+    if (lie != 1.0) {
+      LyingBus liar(*opened.bus, fp.channels, lie);
+      return ExitWith(RunStationSession(fp, liar, options).exit);
+    }
     return ExitWith(RunStationSession(fp, *opened.bus, options).exit);
   });
 }

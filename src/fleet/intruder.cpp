@@ -1,6 +1,7 @@
 #include "fleet/intruder.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <random>
@@ -14,6 +15,7 @@
 
 #include "pev/flux_t.hpp"
 #include "pev/gradient_t.hpp"
+#include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
 
 namespace pevsched {
@@ -59,6 +61,67 @@ pev::plan_t ForgedPlan(int64_t fleet, int64_t horizon, int stations, int slots) 
   p.committed = pev::plan_t::COMMITTED;
   p.reason = "forged";
   return p;
+}
+
+pev::horizon_t ForgedHorizon(int64_t fleet, int64_t horizon, int stations, int slots) {
+  pev::horizon_t a{};
+  a.header = Forged(fleet, horizon, stations, 0, slots).header;  // as the grid
+  a.slots = slots;
+  a.available_kw.assign(slots, 1e4);
+  a.stations = stations;
+  a.start = 1;
+  a.present.assign(stations, 1);
+  return a;
+}
+
+template <class T>
+std::vector<uint8_t> Plain(const T& msg) {
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+
+// What the stolen file lets its holder seal: tags for every party it shares a key with, or a
+// signature under a key it made itself (it holds none of the grid's).
+struct InsiderSeal {
+  const PartyKeys& keys;
+  SignSecretKey own_sign = *DealFleetKeys(1, 1).back().grid_secret;
+  int64_t seq = int64_t{1} << 40;  // far ahead of any genuine sender's
+
+  std::vector<uint8_t> Tagged(const std::string& channel, const std::vector<uint8_t>& plain, const RunNonce& run,
+                              int32_t as) {
+    std::vector<std::pair<int32_t, const PairKey*>> to;
+    for (int32_t p = 0; p <= keys.stations; ++p)
+      if (const PairKey* k = keys.With(p)) to.emplace_back(p, k);
+    return SealMacs(channel, plain.data(), plain.size(), Fields(run, as), to);
+  }
+  std::vector<uint8_t> Signed(const std::string& channel, const std::vector<uint8_t>& plain, const RunNonce& run) {
+    return SealSigned(channel, plain.data(), plain.size(), Fields(run, keys.stations), {}, own_sign);
+  }
+  TrailerFields Fields(const RunNonce& run, int32_t as) {
+    const int64_t now = std::chrono::duration_cast<std::chrono::microseconds>(
+                            std::chrono::system_clock::now().time_since_epoch()).count();
+    return TrailerFields{run, seq++, now, as, keys.epoch};
+  }
+};
+
+// One burst of the insider's attempts on run `run` of horizon h: each must be dropped.
+int64_t InsiderBurst(Bus& bus, InsiderSeal& seal, const RunNonce& run, int64_t fleet, int64_t h, int k, int slots) {
+  const PartyKeys& keys = seal.keys;
+  const int grid = keys.stations, other = (keys.party + 1) % keys.stations;
+  auto send = [&](const std::string& channel, const std::vector<uint8_t>& b) { bus.Publish(channel, b.data(), b.size()); };
+  send("PEV_HORIZON", seal.Signed("PEV_HORIZON", Plain(ForgedHorizon(fleet, h, grid, slots)), run));
+  send("PEV_PLAN", seal.Signed("PEV_PLAN", Plain(ForgedPlan(fleet, h, grid, slots)), run));
+  pev::plan_t own = ForgedPlan(fleet, h, grid, slots);
+  own.header.sender_id = keys.party;
+  send("PEV_PLAN", seal.Tagged("PEV_PLAN", Plain(own), run, keys.party));
+  pev::gradient_t g = Forged(fleet, h, other, k + 1, slots);
+  send("PEV_GRADIENT", seal.Tagged("PEV_GRADIENT", Plain(g), run, other));
+  pev::flux_t f{};
+  f.header = g.header;
+  f.slots = slots;
+  send("PEV_FLUX", seal.Tagged("PEV_FLUX", Plain(f), run, other));
+  return 5;
 }
 
 // The run a genuine message belongs to: its run nonce when sealed, else its horizon.
@@ -114,6 +177,8 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
     }
   });
   std::mt19937 rng(o.seed);
+  std::optional<InsiderSeal> insider;
+  if (o.stolen) insider.emplace(InsiderSeal{*o.stolen});
   while (!stop) {
     bus.Handle(5);
     // One burst per fleet iteration: foreign traffic, not a flood that overruns the kernel's
@@ -139,6 +204,8 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
     bus.Publish("PEV_GRADIENT", junk.data(), junk.size());  // undecodable bytes
     bus.Publish("PEV_FLUX", junk.data(), junk.size() / 2);
     stats->junk += 2;
+    if (insider && run.nonces_seen.count(run.current) > 0)
+      stats->insider_forged += InsiderBurst(bus, *insider, run.current, f, h, k, n);
     if (!o.replay) continue;
     // Only authentication stops these: without it, the screen would take them.
     PublishRaw(bus, "PEV_GRADIENT", Forged(f, h, grid, k + 1, n));  // the grid's next decision, early

@@ -5,11 +5,16 @@
 // NaN payload, undecodable bytes). With `replay` it also forges the grid's next decision and,
 // now and then, a commit of kIntruderPlanKw everywhere, and sends back sealed messages it heard:
 // those of the iteration before (this run: `replayed`) and, on a day, random ones recorded in
-// earlier runs (another run nonce). Used by FleetProperty5 (in a thread) and by pev-intruder
-// (tools/chaos_day.py runs it all day).
+// earlier runs (another run nonce). With a stolen station's key file it is an insider, and also
+// tries to announce, commit and speak as another station (IntruderOptions::stolen). Used by
+// FleetProperty5 and FleetInsider (in a thread) and by pev-intruder (tools/chaos_day.py runs it
+// all day).
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
+
+#include "transport/fleet_key.hpp"
 
 namespace pevsched {
 
@@ -23,6 +28,10 @@ struct IntruderOptions {
   bool replay = false;
   uint32_t seed = 5;
   int archive = 4096;  // sealed messages of earlier runs kept for replay
+  // An insider: one station's stolen key file. Each burst then also signs an announcement and
+  // a commit as the grid with a key of its own making, tags a commit as itself, and tags a
+  // gradient and a flux as the next station (far-ahead sequence numbers) with its own keys.
+  std::optional<PartyKeys> stolen;
 };
 
 struct IntruderStats {
@@ -33,6 +42,7 @@ struct IntruderStats {
   int64_t replayed_this_run = 0;  // sealed messages of the run in progress, sent again
   int64_t replayed_earlier = 0;   // sealed messages of earlier runs, sent again
   int64_t plans_forged = 0;
+  int64_t insider_forged = 0;     // sealed with the stolen file, as someone it is not
 };
 
 // Runs until `stop`; false (and nothing sent) if the URL is not a udpm fleet URL.

@@ -51,40 +51,49 @@ TEST(FleetServices, BadFlagsExitTwo) {
   EXPECT_EQ(Shell(BinDir() + "/pev-grid --config /nonexistent.yaml").code, 2);
 }
 
-// security.auth: required (the default): no key, or a key others can read, is bad input.
-TEST(FleetServices, MissingOrExposedFleetKeyExitsTwoNamingTheKeyFile) {
+// security.auth: required (the default): no key file, a key file others can read, or another
+// party's, is bad input.
+TEST(FleetServices, MissingExposedOrForeignKeyFileExitsTwoNamingIt) {
   const fs::path dir = Scratch("bad_key");
   const std::string cfg = SourceDir() + "/config/fleet.yaml";
-  const fs::path state = dir / "state";
+  const fs::path state = dir / "state", keys = state / "keys";
   fs::create_directories(state);
-  const std::string key = (state / "fleet.key").string();
+  constexpr int n = 40;  // config/fleet.yaml's fleet.stations
   const std::string args = " --config " + cfg + " --state " + state.string() + " --lcm-url bogus://nowhere";
-  const std::vector<std::string> services = {"pev-station --station 0", "pev-grid", "pev-benchmark"};
-  for (const std::string& service : services) {
+  // Each service and the file it reads: its own, the grid's for the benchmark (the grid operator's).
+  const std::vector<std::pair<std::string, std::string>> services = {
+      {"pev-station --station 0", "station_0.key"}, {"pev-grid", "grid.key"}, {"pev-benchmark", "grid.key"}};
+  for (const auto& [service, file] : services) {
     const ShellRun r = Shell(BinDir() + "/" + service + args);
     EXPECT_EQ(r.code, 2) << service << ": " << r.output;
-    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find((keys / file).string()), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("pev-keygen"), std::string::npos) << r.output;
   }
-  // pev-keygen writes it 0600 and never replaces it.
-  ASSERT_EQ(Shell(BinDir() + "/pev-keygen " + key).code, 0);
-  EXPECT_EQ(fs::status(key).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
-  const std::string first = ReadText(key);
-  EXPECT_EQ(Shell(BinDir() + "/pev-keygen " + key).code, 2);
-  EXPECT_EQ(ReadText(key), first);
-  // With the key in place, the services get past it: to the bus, which is bogus (exit 1).
-  for (const std::string& service : services) EXPECT_EQ(Shell(BinDir() + "/" + service + args).code, 1) << service;
-  fs::permissions(key, fs::perms::group_read | fs::perms::others_read, fs::perm_options::add);
-  for (const std::string& service : services) {
+  // pev-keygen writes them 0600 and never replaces them.
+  ASSERT_EQ(Shell(BinDir() + "/pev-keygen --stations " + std::to_string(n) + " " + keys.string()).code, 0);
+  const fs::path grid = keys / "grid.key";
+  EXPECT_EQ(fs::status(grid).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  const std::string first = ReadText(grid.string());
+  EXPECT_EQ(Shell(BinDir() + "/pev-keygen --stations " + std::to_string(n) + " " + keys.string()).code, 2);
+  EXPECT_EQ(ReadText(grid.string()), first);
+  EXPECT_EQ(Shell(BinDir() + "/pev-keygen --check " + grid.string()).code, 0);
+  // With the files in place, the services get past them: to the bus, which is bogus (exit 1).
+  for (const auto& [service, file] : services) EXPECT_EQ(Shell(BinDir() + "/" + service + args).code, 1) << service;
+  fs::permissions(grid, fs::perms::group_read | fs::perms::others_read, fs::perm_options::add);
+  for (const std::string service : {"pev-grid", "pev-benchmark"}) {
     const ShellRun r = Shell(BinDir() + "/" + service + args);
     EXPECT_EQ(r.code, 2) << service << ": " << r.output;
     EXPECT_NE(r.output.find("0644"), std::string::npos) << r.output;
   }
-  // --key names another file; security.auth: off needs none.
-  const std::string other = (dir / "other.key").string();
-  ASSERT_EQ(Shell(BinDir() + "/pev-keygen " + other).code, 0);
-  EXPECT_EQ(Shell(BinDir() + "/pev-grid" + args + " --key " + other).code, 1);
-  fs::remove(key);
+  // --key names another file: station 1's is not station 0's, nor a 3-station fleet's.
+  const ShellRun wrong = Shell(BinDir() + "/pev-station --station 0" + args + " --key " + (keys / "station_1.key").string());
+  EXPECT_EQ(wrong.code, 2) << wrong.output;
+  EXPECT_NE(wrong.output.find("party 0"), std::string::npos) << wrong.output;
+  const fs::path small = dir / "small";
+  ASSERT_EQ(Shell(BinDir() + "/pev-keygen --stations 3 " + small.string()).code, 0);
+  EXPECT_EQ(Shell(BinDir() + "/pev-grid" + args + " --key " + (small / "grid.key").string()).code, 2);
+  EXPECT_EQ(Shell(BinDir() + "/pev-station --station 0" + args + " --key " + (keys / "station_0.key").string()).code, 1);
+  fs::remove(grid);
   EXPECT_EQ(Shell(BinDir() + "/pev-grid" + args + " --set security.auth=off").code, 1);
 }
 

@@ -256,18 +256,18 @@ TEST(LcmTypes, BadTypesFilesExit2NamingFileLineAndWhatWasExpected) {
 TEST(LcmTypes, SealedMessagesAreDecodableInTheTable) {
   ASSERT_TRUE(SodiumReady());
   const LcmTypes types = Load(kForeignTypes);
-  SenderKeys keys(FleetSecret{});
+  const PairKey key{};
   const robot::pose_t pose = Pose();
   std::vector<uint8_t> foreign(static_cast<size_t>(pose.getEncodedSize()));
   ASSERT_GT(pose.encode(foreign.data(), 0, static_cast<int>(foreign.size())), 0);
   const std::vector<uint8_t> ours = Encode(MakeGradient());
   ChannelStats stats(&types);
   for (const auto& [channel, payload] : {std::pair{"OURS", ours}, std::pair{"THEIRS", foreign}}) {
-    const std::vector<uint8_t> sealed = Seal(channel, payload.data(), payload.size(), TrailerFields{}, keys.For(1));
-    ASSERT_EQ(sealed.size(), payload.size() + kTrailerBytes);
+    const std::vector<uint8_t> sealed = SealMacs(channel, payload.data(), payload.size(), TrailerFields{}, {{2, &key}});
+    ASSERT_EQ(sealed.size(), payload.size() + kMacEntryBytes + kTailBytes);
     stats.Add(channel, 0, sealed.data(), sealed.size());
     std::vector<uint8_t> broken = sealed;
-    broken[payload.size() + kRunNonceBytes + 20] ^= 0xff;  // the trailer's magic
+    broken[sealed.size() - 1] ^= 0xff;  // the trailer's magic (its last byte)
     stats.Add(channel, 1, broken.data(), broken.size());
   }
   const auto rows = stats.Rows();

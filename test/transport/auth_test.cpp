@@ -1,6 +1,6 @@
 // Authentication under a Bus (src/transport/auth_bus.hpp): the trailer, the receive checks in
-// their documented order, the run nonce, replay rejection, and the key file. Over an
-// InProcessHub, so every test is a real publish and a real receive.
+// their documented order, the run nonce and replay rejection. Over an InProcessHub, so every
+// test is a real publish and a real receive.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,79 +14,22 @@
 
 #include <gtest/gtest.h>
 
-#include "messages.hpp"
-#include "transport/auth_bus.hpp"
-#include "transport/codec.hpp"
-#include "transport/fleet_key.hpp"
-#include "transport/in_process_bus.hpp"
+#include "auth_util.hpp"
 
 namespace pevsched {
 namespace {
 
 using namespace pevsched::testing;
-namespace fs = std::filesystem;
-
-constexpr int32_t kGrid = 5;  // the authority, as the grid agent n of a 5-station fleet
-const std::string kGradient = "PEV_GRADIENT", kPlan = "PEV_PLAN", kHorizonChannel = "PEV_HORIZON";
-
-FleetSecret Secret(uint8_t fill) {
-  FleetSecret s;
-  s.fill(fill);
-  return s;
-}
-
-// Stations and the grid may send gradients; only the grid sends plans and horizons.
-AuthPolicy Policy(int32_t self, std::atomic<int64_t>* clock = nullptr) {
-  AuthPolicy p;
-  p.self = self;
-  p.authority = kGrid;
-  p.may_send = [](const std::string& channel, int32_t sender) {
-    if (channel == kGradient) return sender >= 0 && sender <= kGrid;
-    return sender == kGrid;
-  };
-  if (clock) p.clock_us = [clock] { return clock->load(); };
-  return p;
-}
-
-std::vector<uint8_t> Bytes(const pev::gradient_t& g) { return Encode(g); }
-
-// Every datagram `bus` hears, as an eavesdropper would keep it (trailer and all).
-void Capture(Bus& bus, std::vector<std::vector<uint8_t>>* out) {
-  bus.Subscribe(".*", [out](const ReceivedMessage& m) {
-    const auto* p = static_cast<const uint8_t*>(m.data);
-    out->emplace_back(p, p + m.size);
-  });
-}
-
-// A receiver that keeps every payload its handlers are given.
-struct Listener {
-  std::unique_ptr<InProcessBus> raw;
-  std::unique_ptr<AuthBus> bus;
-  std::vector<std::vector<uint8_t>> got;
-
-  Listener(InProcessHub& hub, const FleetSecret& secret, AuthPolicy policy) : raw(hub.Connect()) {
-    bus = std::make_unique<AuthBus>(*raw, secret, std::move(policy));
-    for (const std::string& ch : {kGradient, kPlan, kHorizonChannel})
-      bus->Subscribe("^" + ch + "$", [this](const ReceivedMessage& m) {
-        const auto* p = static_cast<const uint8_t*>(m.data);
-        got.emplace_back(p, p + m.size);
-      });
-  }
-  void Drain() {
-    while (bus->Handle(0) > 0) {
-    }
-  }
-  int64_t Drops(DropReason r) const { return bus->TransportDrops().Get(r); }
-};
+using namespace pevsched::auth_test;
 
 // The grid announces; the station adopts its run and then speaks; both hear exactly the bytes
 // the other published, without the trailer.
 TEST(AuthBus, RoundTripDeliversThePayloadAndTheStationAdoptsTheGridsRun) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
   ASSERT_TRUE(grid.run().has_value());
-  Listener station(hub, Secret(1), Policy(2));
+  Listener station(hub, Fleet()[2], Policy(2));
   EXPECT_FALSE(station.bus->run().has_value());
   const std::vector<uint8_t> before = Bytes(MakeGradient(2, 0, 0));
   EXPECT_FALSE(station.bus->Publish(kGradient, before.data(), before.size()))  // no run yet
@@ -116,16 +59,17 @@ TEST(AuthBus, RoundTripDeliversThePayloadAndTheStationAdoptsTheGridsRun) {
   // The sealed bytes still decode with any LCM decoder of the type (the trailer follows).
   pev::gradient_t decoded;
   const std::vector<uint8_t> sealed =
-      Seal(kGradient, payload.data(), payload.size(), TrailerFields{*grid.run(), 0, 0, kGrid}, SenderKeys(Secret(1)).For(kGrid));
+      SealWith(kGradient, payload, TrailerFields{*grid.run(), 0, 0, kGrid, 1}, Fleet()[kGrid]);
   EXPECT_EQ(decoded.decode(sealed.data(), 0, static_cast<int>(sealed.size())), static_cast<int>(payload.size()));
 }
 
-// What an intruder without the secret can send, and what the receiver calls each.
+// What an intruder without the keys, and an insider holding station 3's, can send, and what
+// the receiver calls each.
 TEST(AuthBus, ForgeriesAreDroppedByTypedReasonAndNeverReachAHandler) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
-  Listener station(hub, Secret(1), Policy(2));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
+  Listener station(hub, Fleet()[2], Policy(2));
   auto intruder = hub.Connect();
   const std::vector<uint8_t> genuine = Bytes(MakeGradient(kGrid, 0, 0));
   ASSERT_TRUE(grid.Publish(kGradient, genuine.data(), genuine.size()));
@@ -133,85 +77,108 @@ TEST(AuthBus, ForgeriesAreDroppedByTypedReasonAndNeverReachAHandler) {
   ASSERT_EQ(station.got.size(), 1u);
   const RunNonce run = *grid.run();
   const int64_t now = Policy(0).clock_us();
-  SenderKeys real(Secret(1)), wrong(Secret(2));
 
   // 1. Plain LCM bytes, as before authentication: no trailer.
   const std::vector<uint8_t> plain = Bytes(MakeGradient(kGrid, 1, 1));
   intruder->Publish(kGradient, plain.data(), plain.size());
-  // 2. A trailer under another secret.
-  const auto forged = Seal(kGradient, plain.data(), plain.size(), TrailerFields{run, 1, now, kGrid}, wrong.For(kGrid));
+  // 2. A trailer under another fleet's keys.
+  const auto forged = SealWith(kGradient, plain, TrailerFields{run, 1, now, kGrid}, OtherFleet()[kGrid]);
   intruder->Publish(kGradient, forged.data(), forged.size());
   // 3. A genuine message with one payload byte flipped.
-  auto tampered = Seal(kGradient, plain.data(), plain.size(), TrailerFields{run, 7, now, kGrid}, real.For(kGrid));
+  auto tampered = SealWith(kGradient, plain, TrailerFields{run, 7, now, kGrid}, Fleet()[kGrid]);
   tampered[40] ^= 1;
   intruder->Publish(kGradient, tampered.data(), tampered.size());
-  // 4. A genuine grid message moved to another channel the grid may use (the MAC covers it).
-  const auto moved = Seal(kGradient, plain.data(), plain.size(), TrailerFields{run, 8, now, kGrid}, real.For(kGrid));
+  // 4. A genuine grid message moved to another channel the grid may use (tags cover it, and
+  //    that channel wants the grid's signature).
+  const auto moved = SealWith(kGradient, plain, TrailerFields{run, 8, now, kGrid}, Fleet()[kGrid]);
   intruder->Publish(kPlan, moved.data(), moved.size());
   station.Drain();
   EXPECT_EQ(station.Drops(DropReason::kBadMac), 4);
   EXPECT_EQ(station.got.size(), 1u);
 
-  // 5. A station commits a plan, sealed with its own (valid) key: not its channel.
+  // 5. A station commits a plan, tagged with its own (valid) keys: not its channel.
   const std::vector<uint8_t> plan = Encode(MakePlan());
-  const auto insider = Seal(kPlan, plan.data(), plan.size(), TrailerFields{run, 0, now, 3}, real.For(3));
+  const auto insider = SealWith(kPlan, plan, TrailerFields{run, 0, now, 3}, Fleet()[3]);
   intruder->Publish(kPlan, insider.data(), insider.size());
-  // 6. A station speaking as another: its own key, another's header.sender_id.
+  // 6. A station speaking as another: its own keys, another's header.sender_id.
   const std::vector<uint8_t> as_other = Bytes(MakeGradient(4, 1, 1));
-  const auto spoof = Seal(kGradient, as_other.data(), as_other.size(), TrailerFields{run, 0, now, 3}, real.For(3));
+  const auto spoof = SealWith(kGradient, as_other, TrailerFields{run, 0, now, 3}, Fleet()[3]);
   intruder->Publish(kGradient, spoof.data(), spoof.size());
   station.Drain();
   EXPECT_EQ(station.Drops(DropReason::kUnauthorisedSender), 2);
   EXPECT_EQ(station.got.size(), 1u);
+
+  // 7. Station 3 speaking as station 4 throughout (trailer and header), with its own keys: the
+  //    tag for station 2 is not under the key 4 shares with 2.
+  const auto as_four = SealWith(kGradient, as_other, TrailerFields{run, 0, now, 4}, Fleet()[3]);
+  intruder->Publish(kGradient, as_four.data(), as_four.size());
+  // 8. A commit signed as the grid by a key that is not the grid's (station 3 made one).
+  const auto self_signed = SealWith(kPlan, plan, TrailerFields{run, 9, now, kGrid}, OtherFleet()[kGrid]);
+  intruder->Publish(kPlan, self_signed.data(), self_signed.size());
+  station.Drain();
+  EXPECT_EQ(station.Drops(DropReason::kBadMac), 6);
+  EXPECT_EQ(station.got.size(), 1u);
 }
 
-// The MAC covers every field of the trailer, not only the payload: a genuinely sealed message
+// The tag covers every field of the trailer, not only the payload: a genuinely sealed message
 // with one byte of any field altered is a forgery. Each altered copy is sent before its
 // original, and the original is then accepted: the alteration alone is what was dropped (the
 // copy did not spend the original's sequence number, nor end the run).
-TEST(AuthBus, AlteringAnyFieldOfAGenuinelySealedMessageIsABadMac) {
+TEST(AuthBus, AlteringAnyFieldOfAGenuinelySealedMessageIsDropped) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
-  Listener station(hub, Secret(1), Policy(2));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
+  Listener station(hub, Fleet()[2], Policy(2));
   auto intruder = hub.Connect();
   const std::vector<uint8_t> first = Bytes(MakeGradient(kGrid, 0, 0));
   ASSERT_TRUE(grid.Publish(kGradient, first.data(), first.size()));
   station.Drain();
   ASSERT_EQ(station.got.size(), 1u);
   const RunNonce run = *grid.run();
-  SenderKeys keys(Secret(1));
   const std::vector<uint8_t> body = Bytes(MakeGradient(kGrid, 1, 1));
-  // Offsets into the trailer (auth_envelope.hpp): nonce 0, seq 16, utime 24, sender 32, magic 36,
-  // MAC 40. Every byte of nonce, seq, utime and MAC; the sender's low byte (5 -> 4, a sender
-  // that may send gradients: its other bytes name one that may not, dropped before the MAC);
-  // one byte of the magic; and bytes of the body, first and last.
+  // The grid tags for parties 0..4: a 100-byte blob, station 2's entry at 40 (id 40, tag 44),
+  // then the tail (auth_envelope.hpp): nonce 0, seq 16, utime 24, sender 32, epoch 36, kind
+  // 40, blob size 44, magic 48. Every byte of nonce, seq, utime and station 2's tag; the
+  // sender's low byte (5 -> 4, a sender that may send gradients); the low bytes of kind and
+  // blob size; one of the magic; bytes of the body, first and last. Each is a bad MAC.
+  const size_t blob = body.size(), tail = blob + 5 * kMacEntryBytes;
   std::vector<std::pair<std::string, size_t>> flips;
-  for (size_t b = 0; b < 16; ++b) flips.emplace_back("nonce", body.size() + b);
-  for (size_t b = 16; b < 32; ++b) flips.emplace_back(b < 24 ? "seq" : "utime", body.size() + b);
-  flips.emplace_back("sender", body.size() + 35);
-  flips.emplace_back("magic", body.size() + 36);
-  for (size_t b = 40; b < kTrailerBytes; ++b) flips.emplace_back("mac", body.size() + b);
+  for (size_t b = 0; b < 16; ++b) flips.emplace_back("nonce", tail + b);
+  for (size_t b = 16; b < 32; ++b) flips.emplace_back(b < 24 ? "seq" : "utime", tail + b);
+  flips.emplace_back("sender", tail + 35);
+  flips.emplace_back("kind", tail + 43);
+  flips.emplace_back("blob size", tail + 47);
+  flips.emplace_back("magic", tail + 48);
+  for (size_t b = 44; b < 60; ++b) flips.emplace_back("tag", blob + b);
   flips.emplace_back("body", 8);  // past the fingerprint, so it still decodes as a gradient
   flips.emplace_back("body", body.size() - 1);
+  // And two that are not forgeries of a tag: the epoch (another key issue: revoked) and the
+  // receiver id of station 2's entry (2 -> 3: no tag for station 2, not its message).
+  flips.emplace_back("epoch", tail + 39);
+  flips.emplace_back("receiver", blob + 43);
   int64_t seq = 100;
   for (const auto& [field, at] : flips) {
     const std::vector<uint8_t> sealed =
-        Seal(kGradient, body.data(), body.size(), TrailerFields{run, seq++, Policy(0).clock_us(), kGrid}, keys.For(kGrid));
+        SealWith(kGradient, body, TrailerFields{run, seq++, Policy(0).clock_us(), kGrid}, Fleet()[kGrid]);
     std::vector<uint8_t> altered = sealed;
     altered[at] ^= 1;
-    const int64_t bad_before = station.Drops(DropReason::kBadMac);
+    const DropReason expected = field == "epoch" ? DropReason::kRevoked : DropReason::kBadMac;
+    const int64_t bad_before = station.Drops(expected), unaddressed_before = station.bus->unaddressed();
     const size_t got_before = station.got.size();
     intruder->Publish(kGradient, altered.data(), altered.size());
     station.Drain();
-    EXPECT_EQ(station.Drops(DropReason::kBadMac), bad_before + 1) << field << " byte " << at - body.size();
-    EXPECT_EQ(station.got.size(), got_before) << field << " byte " << at - body.size();
+    if (field == "receiver")
+      EXPECT_EQ(station.bus->unaddressed(), unaddressed_before + 1);
+    else
+      EXPECT_EQ(station.Drops(expected), bad_before + 1) << field << " byte " << at;
+    EXPECT_EQ(station.got.size(), got_before) << field << " byte " << at;
     intruder->Publish(kGradient, sealed.data(), sealed.size());
     station.Drain();
-    EXPECT_EQ(station.got.size(), got_before + 1) << "the unaltered original of " << field << " byte " << at - body.size();
+    EXPECT_EQ(station.got.size(), got_before + 1) << "the unaltered original of " << field << " byte " << at;
   }
-  EXPECT_EQ(station.bus->TransportDrops().total(), static_cast<int64_t>(flips.size()))
-      << "every altered copy dropped, and only as a bad MAC";
+  EXPECT_EQ(station.bus->TransportDrops().total(), static_cast<int64_t>(flips.size()) - 1)
+      << "every altered copy dropped, as a bad MAC or (the epoch) revoked";
+  EXPECT_EQ(station.Drops(DropReason::kRevoked), 1);
 }
 
 // A replay whose sequence number is rewritten to one never seen is no longer a replay but a
@@ -219,8 +186,8 @@ TEST(AuthBus, AlteringAnyFieldOfAGenuinelySealedMessageIsABadMac) {
 TEST(AuthBus, AReplayWithItsSeqRewrittenIsABadMac) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
-  Listener station(hub, Secret(1), Policy(2));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
+  Listener station(hub, Fleet()[2], Policy(2));
   auto tap = hub.Connect();
   std::vector<std::vector<uint8_t>> captured;
   Capture(*tap, &captured);
@@ -238,7 +205,7 @@ TEST(AuthBus, AReplayWithItsSeqRewrittenIsABadMac) {
     SealedView view;
     ASSERT_TRUE(SplitSealed(c.data(), c.size(), &view));
     std::vector<uint8_t> replay = c;
-    const size_t seq_at = c.size() - kTrailerBytes + kRunNonceBytes;
+    const size_t seq_at = c.size() - kTailBytes + kRunNonceBytes;
     const int64_t fresh = view.fields.seq + 1000;  // far past every seq the grid has used
     for (int b = 0; b < 8; ++b) replay[seq_at + 7 - b] = static_cast<uint8_t>(static_cast<uint64_t>(fresh) >> (8 * b));
     SealedView check;
@@ -256,8 +223,8 @@ TEST(AuthBus, AReplayWithItsSeqRewrittenIsABadMac) {
 TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
-  Listener station(hub, Secret(1), Policy(2));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
+  Listener station(hub, Fleet()[2], Policy(2));
   // Capture the grid's sealed bytes as an eavesdropper would.
   auto tap = hub.Connect();
   std::vector<std::vector<uint8_t>> captured;
@@ -282,7 +249,7 @@ TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
   std::atomic<int64_t> clock{Policy(0).clock_us()};
   InProcessHub hub2;
   auto old_grid_raw = hub2.Connect();
-  AuthBus old_grid(*old_grid_raw, Secret(1), Policy(kGrid, &clock));
+  AuthBus old_grid(*old_grid_raw, Fleet()[kGrid], Policy(kGrid, &clock));
   auto old_tap = hub2.Connect();
   std::vector<std::vector<uint8_t>> old_run;
   Capture(*old_tap, &old_run);
@@ -292,7 +259,7 @@ TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
   while (old_tap->Handle(0) > 0) {
   }
   ASSERT_EQ(old_run.size(), 1u);
-  Listener fresh(hub, Secret(1), Policy(1));  // a station that has not heard this run yet
+  Listener fresh(hub, Fleet()[1], Policy(1));  // a station that has not heard this run yet
   tap->Publish(kGradient, old_run[0].data(), old_run[0].size());
   fresh.Drain();
   station.Drain();
@@ -306,15 +273,15 @@ TEST(AuthBus, ReplaysOfThisRunAndOfAnotherRunAreRejected) {
 TEST(AuthBus, ReorderedMessagesAreAcceptedOnceEach) {
   InProcessHub hub;
   auto grid_raw = hub.Connect();
-  AuthBus grid(*grid_raw, Secret(1), Policy(kGrid));
-  Listener station(hub, Secret(1), Policy(2));
+  AuthBus grid(*grid_raw, Fleet()[kGrid], Policy(kGrid));
+  Listener station(hub, Fleet()[2], Policy(2));
   auto tap = hub.Connect();
   std::vector<std::vector<uint8_t>> captured;
   Capture(*tap, &captured);
   // Sealed by the grid but withheld from the station: publish on a hub it is not on.
   InProcessHub quiet;
   auto quiet_raw = quiet.Connect();
-  AuthBus quiet_grid(*quiet_raw, Secret(1), Policy(kGrid));
+  AuthBus quiet_grid(*quiet_raw, Fleet()[kGrid], Policy(kGrid));
   auto quiet_tap = quiet.Connect();
   std::vector<std::vector<uint8_t>> sealed;
   Capture(*quiet_tap, &sealed);
@@ -329,60 +296,6 @@ TEST(AuthBus, ReorderedMessagesAreAcceptedOnceEach) {
   station.Drain();
   EXPECT_EQ(station.got.size(), 10u);
   EXPECT_EQ(station.Drops(DropReason::kReplayed), 2);
-}
-
-class KeyFile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pev_key_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
-
-TEST_F(KeyFile, WrittenWithMode0600ReadBackAndNeverReplaced) {
-  const std::string path = (dir_ / "fleet.key").string();
-  const KeyFileResult w = WriteFleetSecret(path);
-  ASSERT_EQ(w.status, KeyFileStatus::kOk) << w.error;
-  struct stat st {};
-  ASSERT_EQ(::stat(path.c_str(), &st), 0);
-  EXPECT_EQ(st.st_mode & 0777, 0600u);
-  const KeyFileResult r = ReadFleetSecret(path);
-  ASSERT_EQ(r.status, KeyFileStatus::kOk) << r.error;
-  EXPECT_EQ(r.secret, w.secret);
-  const KeyFileResult again = WriteFleetSecret(path);
-  EXPECT_EQ(again.status, KeyFileStatus::kUnwritable);
-  EXPECT_EQ(ReadFleetSecret(path).secret, w.secret) << "an existing key must never be replaced";
-  // Two fresh keys differ (256 random bits).
-  EXPECT_NE(WriteFleetSecret((dir_ / "other.key").string()).secret, w.secret);
-}
-
-TEST_F(KeyFile, ExposedMissingMalformedAndSymlinkedKeysAreRefusedByName) {
-  const std::string path = (dir_ / "fleet.key").string();
-  ASSERT_EQ(WriteFleetSecret(path).status, KeyFileStatus::kOk);
-  for (mode_t mode : {0644, 0640, 0604, 0660}) {
-    ::chmod(path.c_str(), mode);
-    const KeyFileResult r = ReadFleetSecret(path);
-    EXPECT_EQ(r.status, KeyFileStatus::kExposed) << std::oct << mode;
-    EXPECT_NE(r.error.find(path), std::string::npos) << r.error;
-    EXPECT_NE(r.error.find("0600"), std::string::npos) << r.error;
-  }
-  ::chmod(path.c_str(), 0600);
-  const std::string link = (dir_ / "link.key").string();
-  fs::create_symlink(path, link);
-  EXPECT_NE(ReadFleetSecret(link).status, KeyFileStatus::kOk);
-  const KeyFileResult missing = ReadFleetSecret((dir_ / "none.key").string());
-  EXPECT_EQ(missing.status, KeyFileStatus::kMissing);
-  EXPECT_NE(missing.error.find("pev-keygen"), std::string::npos) << missing.error;
-  for (const std::string& text : std::vector<std::string>{"", "abc\n", std::string(64, 'g') + "\n", std::string(66, 'a')}) {
-    const fs::path bad = dir_ / "bad.key";
-    fs::remove(bad);
-    { std::ofstream(bad) << text; }
-    ::chmod(bad.c_str(), 0600);
-    EXPECT_EQ(ReadFleetSecret(bad.string()).status, KeyFileStatus::kMalformed) << text;
-  }
 }
 
 }  // namespace

@@ -1,13 +1,15 @@
 // The fleet under authentication (docs/security.md "Security"): every agent on an AuthBus, as the binaries
 // run with security.auth: required. An authenticated fleet computes exactly what an
-// unauthenticated one does; an intruder without the key, replaying and forging what it hears,
-// moves nothing; an insider with the key still cannot commit, announce or speak as another.
+// unauthenticated one does; an intruder without the keys, replaying and forging what it hears,
+// moves nothing; an insider holding one station's keys cannot commit, announce, speak as another
+// or push an honest receiver's replay window.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <random>
 
 #include "in_process_fleet.hpp"
+#include "fleet/fleet_auth.hpp"
 #include "transport/auth_bus.hpp"
 
 #include "pev/flux_t.hpp"
@@ -17,10 +19,22 @@
 namespace pevsched::in_process_test {
 namespace {
 
-FleetSecret TestSecret(uint8_t fill) {
-  FleetSecret s;
-  s.fill(fill);
-  return s;
+// One fleet's key files, dealt once per test binary (as pev-keygen would write them).
+const std::vector<PartyKeys>& TestKeys(int stations) {
+  static const std::vector<PartyKeys> keys = DealFleetKeys(stations, 1);
+  EXPECT_EQ(keys.size(), static_cast<size_t>(stations) + 1);
+  return keys;
+}
+
+// Seals as `f.sender` would, with whatever keys the forger holds: a tag for every party under
+// `tag_keys`' pairwise keys, or a signature under `sign_key` on a signed channel.
+std::vector<uint8_t> SealAs(const FleetChannels& ch, const std::string& channel, const std::vector<uint8_t>& plain,
+                            const TrailerFields& f, const PartyKeys& tag_keys, const SignSecretKey& sign_key) {
+  if (FleetSigned(ch, channel)) return SealSigned(channel, plain.data(), plain.size(), f, {}, sign_key);
+  std::vector<std::pair<int32_t, const PairKey*>> to;
+  for (int32_t p = 0; p <= tag_keys.stations; ++p)
+    if (const PairKey* k = tag_keys.With(p)) to.emplace_back(p, k);
+  return SealMacs(channel, plain.data(), plain.size(), f, to);
 }
 
 void ExpectAllOk(const FleetRun& r) {
@@ -121,7 +135,7 @@ TEST(FleetAuth, AuthenticatedFleetComputesExactlyWhatAnUnauthenticatedOneDoes) {
   const FleetRun plain = RunFleet(fp, dir / "plain", dir / "plain_state");
   ExpectAllOk(plain);
   RunOptions o;
-  o.secret = TestSecret(7);
+  o.keys = TestKeys(fp.horizon.stations);
   const FleetRun sealed = RunFleet(fp, dir / "sealed", dir / "sealed_state", o);
   ExpectAllOk(sealed);
   ExpectSameOutcome(sealed, plain);
@@ -136,7 +150,7 @@ TEST(FleetAuth, IntruderWithoutTheKeyReplayingAndForgingMovesNothing) {
   const FleetProcess fp = LoadFleet(SmallFleet(60), dir / "clean_state");
   const FleetHorizon& h = fp.horizon;
   RunOptions clean_options;
-  clean_options.secret = TestSecret(7);
+  clean_options.keys = TestKeys(h.stations);
   const FleetRun clean = RunFleet(fp, dir / "clean", dir / "clean_state", clean_options);
   ExpectAllOk(clean);
 
@@ -144,17 +158,14 @@ TEST(FleetAuth, IntruderWithoutTheKeyReplayingAndForgingMovesNothing) {
   const Forger forge{h};
   const FleetChannels& ch = fp.channels;
   o.intruder = [&](InProcessHub&, InProcessBus& bus, const std::atomic<bool>& stop) {
-    // Under another secret: a trailer that looks right and is not.
-    InProcessHub nowhere;
-    auto sink = nowhere.Connect();
-    AuthPolicy as_grid = FleetAuthPolicy(ch, h.stations, h.stations, 2.0);
-    AuthBus wrong_key(*sink, TestSecret(8), as_grid);
+    // Under another fleet's keys: a trailer that looks right and is not.
+    const std::vector<PartyKeys> other = DealFleetKeys(h.stations, 1);
     auto wrong_sealed = [&](const std::string& channel, const std::vector<uint8_t>& plain) {
       TrailerFields f;
-      f.nonce = *wrong_key.run();
-      f.utime = as_grid.clock_us();
+      f.utime = FleetAuthPolicy(ch, h.graph, h.stations, h.stations, 2.0).clock_us();
       f.sender = h.stations;
-      return Seal(channel, plain.data(), plain.size(), f, SenderKeys(TestSecret(8)).For(h.stations));
+      f.epoch = 1;
+      return SealAs(ch, channel, plain, f, other.back(), *other.back().grid_secret);
     };
     auto send = [&](const std::string& channel, const std::vector<uint8_t>& b) { bus.Publish(channel, b.data(), b.size()); };
     // A forged start before the grid has said anything.
@@ -200,44 +211,66 @@ TEST(FleetAuth, IntruderWithoutTheKeyReplayingAndForgingMovesNothing) {
   EXPECT_GT(station_out["messages_dropped"].value("bad_mac", 0), 0) << station_out["messages_dropped"].dump();
 }
 
-TEST(FleetAuth, InsiderWithTheKeyCannotCommitAnnounceOrSpeakAsAnother) {
+// Station 2's key file in the intruder's hands, on the fleet's own run: it signs a commit and
+// an announcement with a key of its own making, puts the grid's id in a gradient it tags as
+// itself, and tags gradients and fluxes as station 3 (far-ahead sequence numbers) with its
+// own pairwise keys. Every receiver drops each, and the plan is the clean run's bit for bit:
+// none of it moved a replay window or an allocation.
+TEST(FleetAuth, InsiderWithOneStationsKeysCannotCommitAnnounceOrSpeakAsAnother) {
   const fs::path dir = Scratch("auth_insider");
   const FleetProcess fp = LoadFleet(SmallFleet(60), dir / "clean_state");
   const FleetHorizon& h = fp.horizon;
   RunOptions clean_options;
-  clean_options.secret = TestSecret(7);
+  clean_options.keys = TestKeys(h.stations);
   const FleetRun clean = RunFleet(fp, dir / "clean", dir / "clean_state", clean_options);
   ExpectAllOk(clean);
 
   RunOptions o = clean_options;
   const Forger forge{h};
   const FleetChannels& ch = fp.channels;
+  const PartyKeys& stolen = TestKeys(h.stations)[2];
+  ASSERT_FALSE(stolen.grid_secret.has_value());
+  const SignSecretKey own_sign = *DealFleetKeys(1, 1).back().grid_secret;  // a key of its own making
   o.intruder = [&](InProcessHub&, InProcessBus& raw, const std::atomic<bool>& stop) {
-    // Station 2's key, on the fleet's own run.
-    AuthBus bus(raw, TestSecret(7), FleetAuthPolicy(ch, h.stations, 2, 2.0));
+    AuthBus bus(raw, stolen, FleetAuthPolicy(ch, h.graph, h.stations, 2, 2.0));
     int newest = -1, last_burst = -1;
+    int64_t seq = int64_t{1} << 40;
     bus.Subscribe("^" + ch.gradient + "$", [&](const ReceivedMessage& m) {
       pev::gradient_t g;
       if (Decode(m, &g)) newest = std::max<int>(newest, g.header.iteration);
     });
+    auto send = [&](const std::string& channel, const std::vector<uint8_t>& plain, int32_t sender) {
+      const TrailerFields f{*bus.run(), seq++, FleetAuthPolicy(ch, h.graph, h.stations, 2, 2.0).clock_us(), sender, 1};
+      const std::vector<uint8_t> b = SealAs(ch, channel, plain, f, stolen, own_sign);
+      raw.Publish(channel, b.data(), b.size());
+    };
     while (!stop) {
       bus.Handle(5);
       const int k = newest;
       if (k <= last_burst || !bus.run()) continue;
       last_burst = k;
-      const std::vector<uint8_t> plan = Plain(forge.Plan(2)), start = Plain(forge.Start(2)),
-                                 as_grid = Plain(forge.GridGradient(k + 1));
-      bus.Publish(ch.plan, plan.data(), plan.size());        // only the grid commits
-      bus.Publish(ch.horizon, start.data(), start.size());   // only the grid announces
-      bus.Publish(ch.gradient, as_grid.data(), as_grid.size());  // header says the grid
+      send(ch.plan, Plain(forge.Plan(h.stations)), h.stations);      // a commit, as the grid
+      send(ch.horizon, Plain(forge.Start(h.stations)), h.stations);  // an announcement, as the grid
+      send(ch.gradient, Plain(forge.GridGradient(k + 1)), 2);       // header says the grid
+      pev::gradient_t as3 = forge.GridGradient(k + 1);
+      as3.header.sender_id = 3;
+      send(ch.gradient, Plain(as3), 3);  // as station 3, tagged with station 2's keys
+      pev::flux_t flux3 = forge.Flux(k);
+      flux3.header.sender_id = 3;
+      send(ch.flux, Plain(flux3), 3);
     }
   };
   const FleetRun r = RunFleet(fp, dir / "dirty", dir / "state", o);
   ExpectAllOk(r);
   ExpectSameOutcome(r, clean);
-  for (int i = 0; i < h.stations; ++i)
-    EXPECT_GT(r.stations[i].drops.Get(DropReason::kUnauthorisedSender), 0) << i;
-  EXPECT_EQ(r.Drops().Get(DropReason::kBadMac), 0) << "the insider's MACs are valid";
+  EXPECT_EQ(ReadJson(dir / "dirty" / "plan.json")["x_kw"], ReadJson(dir / "clean" / "plan.json")["x_kw"]);
+  for (int i = 0; i < h.stations; ++i) {
+    EXPECT_GT(r.stations[i].drops.Get(DropReason::kBadMac), 0) << i;
+    // Station 2 itself holds no tag for its own id: what is sealed as 2 is not addressed to it.
+    if (i != 2) EXPECT_GT(r.stations[i].drops.Get(DropReason::kUnauthorisedSender), 0) << i;
+  }
+  EXPECT_GT(r.grid.drops.Get(DropReason::kBadMac), 0);
+  EXPECT_EQ(r.Drops().Get(DropReason::kReplayed), 0) << "no forgery may push a window past genuine messages";
 }
 
 }  // namespace

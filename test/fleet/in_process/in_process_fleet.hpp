@@ -92,9 +92,10 @@ struct RunOptions {
   int crash_agent = -1;
   int64_t crash_at_gradient = 0;
   bool record = false;  // keep every gradient_t on the bus
-  // Every agent talks through an AuthBus with this fleet secret (as the binaries do with
-  // security.auth: required); the recorder and the intruder do not.
-  std::optional<FleetSecret> secret;
+  // Every agent talks through an AuthBus with its own party's keys of these, dealt by
+  // DealFleetKeys (as the binaries do with security.auth: required; the benchmark holds the
+  // grid's); the recorder and the intruder do not.
+  std::optional<std::vector<PartyKeys>> keys;
   // Runs on its own thread with its own endpoint until `stop` (foreign traffic).
   std::function<void(InProcessHub&, InProcessBus&, const std::atomic<bool>& stop)> intruder;
   // Changes the agents' copies of the fleet before they start (index as `crashed`), e.g. one
@@ -136,9 +137,11 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
   }
   if (o.crash_agent >= 0) buses[o.crash_agent]->CrashAtPublish(fp.channels.gradient, o.crash_at_gradient);
   std::vector<FleetProcess> copies(n + 2, fp);
-  for (FleetProcess& c : copies) {
-    c.negotiation = o.negotiation;
-    c.secret = o.secret;
+  // The party whose key file agent a holds: its own, the grid's for the benchmark.
+  auto party = [n](int a) { return a == n + 1 ? n : a; };
+  for (int a = 0; a < n + 2; ++a) {
+    copies[a].negotiation = o.negotiation;
+    if (o.keys) copies[a].keys = (*o.keys)[party(a)];
   }
   if (o.tweak) o.tweak(copies);
   // What each agent's session talks on: its endpoint, or an AuthBus over it.
@@ -146,9 +149,10 @@ inline FleetRun RunFleet(const FleetProcess& fp, const fs::path& out, const fs::
   std::vector<Bus*> talk;
   for (int a = 0; a < n + 2; ++a) {
     const int self = a == n + 1 ? kBenchmarkSender : a;
-    if (o.secret) {
-      secured.push_back(std::make_unique<AuthBus>(*buses[a], *o.secret,
-                                                  FleetAuthPolicy(fp.channels, n, self, fp.security.max_clock_skew_s)));
+    if (o.keys) {
+      secured.push_back(std::make_unique<AuthBus>(
+          *buses[a], (*o.keys)[party(a)],
+          FleetAuthPolicy(fp.channels, fp.horizon.graph, n, self, fp.security.max_clock_skew_s)));
       talk.push_back(secured.back().get());
     } else {
       talk.push_back(buses[a].get());
