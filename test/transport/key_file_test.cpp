@@ -136,11 +136,13 @@ TEST_F(KeyFile, ExposedMissingMalformedAndSymlinkedFilesAreRefusedByName) {
   EXPECT_NE(missing.error.find("pev-keygen"), std::string::npos) << missing.error;
   // Broken copies of a good file: each names the line at fault.
   const std::string good = Slurp(path);
+  std::string after_last = ":";  // the line after the good file's last
+  after_last.append(std::to_string(std::count(good.begin(), good.end(), '\n') + 1));
   const std::vector<std::pair<std::string, std::string>> broken = {
       {"", ":1"}, {"pevsched-keys 1\n", ":1"},
       {good.substr(0, good.find("epoch")) + "epoch x\n", ":4"},
-      {good + "pair 0 abc\n", ":" + std::to_string(std::count(good.begin(), good.end(), '\n') + 1)},
-      {good + "colour red\n", ":" + std::to_string(std::count(good.begin(), good.end(), '\n') + 1)}};
+      {good + "pair 0 abc\n", after_last},
+      {good + "colour red\n", after_last}};
   for (const auto& [text, line] : broken) {
     const fs::path bad = dir_ / "bad.key";
     fs::remove(bad);
