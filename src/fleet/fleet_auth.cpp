@@ -30,8 +30,8 @@ std::vector<int32_t> FleetAudience(const FleetChannels& ch, const Graph& graph, 
     if (ids.empty() || ids.back() != grid) ids.push_back(grid);  // sorted: the grid is last
     return ids;
   }
-  for (int32_t p = 0; p <= grid; ++p)
-    if (p != self) ids.push_back(p);
+  for (int32_t p = 0; p <= grid; ++p)  // ourselves too: only the grid holds a key with itself
+    ids.push_back(p);
   return ids;
 }
 

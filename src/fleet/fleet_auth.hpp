@@ -24,7 +24,8 @@ bool FleetMaySend(const FleetChannels& channels, int stations, const std::string
 // The channels only the grid's key signs: the announcement, the commit, the benchmark.
 bool FleetSigned(const FleetChannels& channels, const std::string& channel);
 // Whom `self`'s messages on `channel` are for: a station's gradients and fluxes, its neighbours
-// in `graph` and the grid agent (who else hears them discards them); everything else, everyone.
+// in `graph` and the grid agent (who else hears them discards them); everything else, every
+// party (the grid's own messages to itself are the benchmark's, which holds the grid's file).
 std::vector<int32_t> FleetAudience(const FleetChannels& channels, const Graph& graph, int32_t self,
                                    const std::string& channel);
 

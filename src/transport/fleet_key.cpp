@@ -108,8 +108,8 @@ bool ParseLine(const std::string& line, PartyKeys* k, std::string* what) {
     k->grid_secret = s;
   } else if (key == "pair") {
     PairKey p;
-    if (!(in >> a >> hex) || a < 0 || a > k->stations || a == k->party || !FromHex(hex, &p))
-      return *what = "pair expected another party's id 0..stations and 64 hex digits", false;
+    if (!(in >> a >> hex) || a < 0 || a > k->stations || (a == k->party && !k->IsGrid()) || !FromHex(hex, &p))
+      return *what = "pair expected another party's id 0..stations (the grid: or its own) and 64 hex digits", false;
     k->pair[static_cast<size_t>(a)] = p;
   } else if (key == "revoked") {
     while (in >> a) k->revoked.push_back(static_cast<int32_t>(a));
@@ -164,6 +164,9 @@ std::vector<PartyKeys> DealFleetKeys(int32_t stations, uint32_t epoch) {
   }
   all.back().grid_secret = sk;
   sodium_memzero(sk.data(), sk.size());
+  // The grid's key with itself: its own messages, checked by the benchmark, which holds its file.
+  all.back().pair.back().emplace();
+  randombytes_buf(all.back().pair.back()->data(), all.back().pair.back()->size());
   for (size_t a = 0; a < all.size(); ++a)
     for (size_t b = a + 1; b < all.size(); ++b) {
       PairKey key;

@@ -1,8 +1,8 @@
 #pragma once
 // Each party's key file (docs/security.md "Keys"): what one station, or the grid, needs to
 // authenticate, and nothing another party's secrets. pev-keygen writes one directory per fleet:
-//   grid.key       the grid's Ed25519 signing key, its pairwise key with every station, the
-//                  revocation list
+//   grid.key       the grid's Ed25519 signing key, its pairwise key with every station (and
+//                  one with itself, for the benchmark), the revocation list
 //   station_I.key  station I's pairwise keys (one per other party, each shared with that party
 //                  alone) and the grid's public key
 // Every file: the key epoch and the fleet's size. Text, a key and its value a line, in a file
@@ -21,7 +21,9 @@ struct PartyKeys {
   uint32_t epoch = 1;    // the issue: messages sealed under another epoch's files are refused
   SignPublicKey grid_public{};
   std::optional<SignSecretKey> grid_secret;  // the grid's file only
-  std::vector<std::optional<PairKey>> pair;  // index: the other party 0..n; none with ourselves
+  // Index: the other party 0..n. None with ourselves, but for the grid: its own messages are
+  // for the benchmark too, which holds the grid's file.
+  std::vector<std::optional<PairKey>> pair;
   std::vector<int32_t> revoked;              // the grid's file only: station ids it refuses
 
   bool IsGrid() const { return party == stations; }

@@ -136,12 +136,13 @@ TEST(AuthBus, AlteringAnyFieldOfAGenuinelySealedMessageIsDropped) {
   ASSERT_EQ(station.got.size(), 1u);
   const RunNonce run = *grid.run();
   const std::vector<uint8_t> body = Bytes(MakeGradient(kGrid, 1, 1));
-  // The grid tags for parties 0..4: a 100-byte blob, station 2's entry at 40 (id 40, tag 44),
+  // The grid tags for parties 0..5 (itself too, for the benchmark): a 120-byte blob, station
+  // 2's entry at 40 (id 40, tag 44),
   // then the tail (auth_envelope.hpp): nonce 0, seq 16, utime 24, sender 32, epoch 36, kind
   // 40, blob size 44, magic 48. Every byte of nonce, seq, utime and station 2's tag; the
   // sender's low byte (5 -> 4, a sender that may send gradients); the low bytes of kind and
   // blob size; one of the magic; bytes of the body, first and last. Each is a bad MAC.
-  const size_t blob = body.size(), tail = blob + 5 * kMacEntryBytes;
+  const size_t blob = body.size(), tail = blob + 6 * kMacEntryBytes;
   std::vector<std::pair<std::string, size_t>> flips;
   for (size_t b = 0; b < 16; ++b) flips.emplace_back("nonce", tail + b);
   for (size_t b = 16; b < 32; ++b) flips.emplace_back(b < 24 ? "seq" : "utime", tail + b);

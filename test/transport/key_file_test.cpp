@@ -88,7 +88,7 @@ TEST_F(KeyFile, EachPartysFileHoldsItsOwnSecretsAndNoOneElses) {
             << "the key of {" << a << ", " << b << "} in party " << p << "'s file";
         if (p == 0) distinct.insert(Hex(ka->data(), ka->size()));
       }
-    EXPECT_EQ(read[p].With(p), nullptr) << "no key with oneself";
+    EXPECT_EQ(read[p].With(p) != nullptr, p == n) << "no key with oneself, but the grid's (for the benchmark)";
   }
   EXPECT_EQ(distinct.size(), static_cast<size_t>((n + 1) * n / 2)) << "every pair's key drawn afresh";
   const KeyFileResult again = WriteFleetKeyDir(Dir(), n, 3);

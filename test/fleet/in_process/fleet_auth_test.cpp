@@ -267,7 +267,9 @@ TEST(FleetAuth, InsiderWithOneStationsKeysCannotCommitAnnounceOrSpeakAsAnother) 
   for (int i = 0; i < h.stations; ++i) {
     EXPECT_GT(r.stations[i].drops.Get(DropReason::kBadMac), 0) << i;
     // Station 2 itself holds no tag for its own id: what is sealed as 2 is not addressed to it.
-    if (i != 2) EXPECT_GT(r.stations[i].drops.Get(DropReason::kUnauthorisedSender), 0) << i;
+    if (i != 2) {
+      EXPECT_GT(r.stations[i].drops.Get(DropReason::kUnauthorisedSender), 0) << i;
+    }
   }
   EXPECT_GT(r.grid.drops.Get(DropReason::kBadMac), 0);
   EXPECT_EQ(r.Drops().Get(DropReason::kReplayed), 0) << "no forgery may push a window past genuine messages";
