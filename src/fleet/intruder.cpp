@@ -106,7 +106,8 @@ struct InsiderSeal {
 };
 
 // One burst of the insider's attempts on run `run` of horizon h: each must be dropped.
-int64_t InsiderBurst(Bus& bus, InsiderSeal& seal, const RunNonce& run, int64_t fleet, int64_t h, int k, int slots) {
+int64_t InsiderBurst(Bus& bus, InsiderSeal& seal, const RunNonce& run, int64_t fleet, int64_t h, int k, int slots,
+                     bool as_itself) {
   const PartyKeys& keys = seal.keys;
   const int grid = keys.stations, other = (keys.party + 1) % keys.stations;
   auto send = [&](const std::string& channel, const std::vector<uint8_t>& b) { bus.Publish(channel, b.data(), b.size()); };
@@ -121,7 +122,10 @@ int64_t InsiderBurst(Bus& bus, InsiderSeal& seal, const RunNonce& run, int64_t f
   f.header = g.header;
   f.slots = slots;
   send("PEV_FLUX", seal.Tagged("PEV_FLUX", Plain(f), run, other));
-  return 5;
+  if (!as_itself) return 5;
+  g.header.sender_id = keys.party;
+  send("PEV_GRADIENT", seal.Tagged("PEV_GRADIENT", Plain(g), run, keys.party));
+  return 6;
 }
 
 // The run a genuine message belongs to: its run nonce when sealed, else its horizon.
@@ -205,7 +209,7 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
     bus.Publish("PEV_FLUX", junk.data(), junk.size() / 2);
     stats->junk += 2;
     if (insider && run.nonces_seen.count(run.current) > 0)
-      stats->insider_forged += InsiderBurst(bus, *insider, run.current, f, h, k, n);
+      stats->insider_forged += InsiderBurst(bus, *insider, run.current, f, h, k, n, o.speak_as_itself);
     if (!o.replay) continue;
     // Only authentication stops these: without it, the screen would take them.
     PublishRaw(bus, "PEV_GRADIENT", Forged(f, h, grid, k + 1, n));  // the grid's next decision, early

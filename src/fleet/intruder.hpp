@@ -32,6 +32,9 @@ struct IntruderOptions {
   // a commit as the grid with a key of its own making, tags a commit as itself, and tags a
   // gradient and a flux as the next station (far-ahead sequence numbers) with its own keys.
   std::optional<PartyKeys> stolen;
+  // With `stolen`: also a gradient as that station itself each burst (what a revoked
+  // station's files would still seal, to be refused by name).
+  bool speak_as_itself = false;
 };
 
 struct IntruderStats {

@@ -87,17 +87,29 @@ TEST_F(FleetInsider, StationsKeysCannotAnnounceCommitSpeakAsAnotherOrReplay) {
   EXPECT_EQ(s["timed_out_rounds"].get<int64_t>(), 0) << "no forgery held up a genuine message";
 }
 
-// The grid's file revokes station 4: the grid refuses what it sends (counted) and signs the
-// list into its announcement; station 4 falls silent and the horizon goes on without it.
+// The grid's file revokes station 4: the grid signs the list into its announcement; station 4
+// falls silent and the horizon goes on without it; what station 4's files still seal (an
+// intruder holding them, speaking as 4) is refused by name, at the grid and the stations.
 TEST_F(FleetInsider, ARevokedStationIsRefusedAndTheHorizonCommitsWithoutIt) {
   const fs::path out = *dir_ / "revoked", state = *dir_ / "revoked_state";
   const std::string keys = (state / "keys").string();
   fs::create_directories(state);
   ASSERT_EQ(WriteFleetKeyDir(keys, kStations, 1).status, KeyFileStatus::kOk);
   ASSERT_EQ(RevokeStation(PartyKeyFile(keys, kStations, kStations), 4).status, KeyFileStatus::kOk);
+  std::atomic<bool> done{false};
+  IntruderStats stats;
+  IntruderOptions o{"udpm://239.255.76.67:24950?ttl=0", kStations, false};
+  o.stolen = ReadPartyKeys(PartyKeyFile(keys, 4, kStations)).keys;
+  o.speak_as_itself = true;
+  std::thread intruder([&] { RunIntruder(o, done, &stats); });
   const ShellRun r = RunHorizon(out, 24950, kFleet + " --state " + state.string());
+  done = true;
+  intruder.join();
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(stats.insider_forged, 0);
   const nlohmann::json s = ReadJson(out / "summary.json");
+  EXPECT_GT(s["messages_dropped"].value("revoked", 0), 0) << s["messages_dropped"].dump();
+  EXPECT_GT(ReadJson(out / "grid.json")["messages_dropped"].value("revoked", 0), 0);
   EXPECT_TRUE(s["committed"].get<bool>());
   EXPECT_NE(s["exit_codes"]["station_4"].get<int>(), 0);
   for (int i = 0; i < kStations; ++i)
@@ -108,19 +120,29 @@ TEST_F(FleetInsider, ARevokedStationIsRefusedAndTheHorizonCommitsWithoutIt) {
   std::cout << "revoked: exit codes " << s["exit_codes"].dump() << ", dropped " << s["messages_dropped"].dump() << "\n";
 }
 
-// Station 0 tells its neighbours z and fluxes scaled by 1.5 (computing honestly underneath).
-// The plan still commits within the hard limits; how far it moved the others is printed (and
+// The busiest station of the clean run (the largest planned energy: one with something to lie
+// about) tells its neighbours z and fluxes scaled by 1.5, computing honestly underneath. The
+// plan still commits within the hard limits; how far it moved the others is printed (and
 // recorded in docs/security.md).
 TEST_F(FleetInsider, AStationLyingOnItsOwnEdgesMovesThePlanButNotPastTheLimits) {
   const fs::path out = *dir_ / "lying";
-  const ShellRun r = RunHorizon(out, 24850, kFleet + " --state " + (*dir_ / "lying_state").string() + " --test-lie 0:1.5");
+  int liar = 0;
+  double most = -1.0;
+  for (int i = 0; i < kStations; ++i) {
+    double energy = 0.0;
+    for (const auto& v : Clean("plan.json")["x_kw"][i]) energy += v.get<double>();
+    if (energy > most) most = energy, liar = i;
+  }
+  const ShellRun r = RunHorizon(out, 24850, kFleet + " --state " + (*dir_ / "lying_state").string() +
+                                                " --test-lie " + std::to_string(liar) + ":1.5");
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json s = ReadJson(out / "summary.json");
   ASSERT_TRUE(s["committed"].get<bool>()) << s.dump();
   const nlohmann::json plan = ReadJson(out / "plan.json"), clean = Clean("plan.json");
   ExpectWithinHardLimits(plan);
   double moved_max = 0.0, moved_l1 = 0.0, clean_l1 = 0.0;
-  for (int i = 1; i < kStations; ++i) {
+  for (int i = 0; i < kStations; ++i) {
+    if (i == liar) continue;
     const nlohmann::json st = ReadJson(out / ("station_" + std::to_string(i) + ".json"));
     EXPECT_GE(st["planned_kw"].get<double>(), 0.0) << i;
     EXPECT_LE(st["planned_kw"].get<double>(), 11.0) << i;
@@ -132,7 +154,7 @@ TEST_F(FleetInsider, AStationLyingOnItsOwnEdgesMovesThePlanButNotPastTheLimits) 
     }
   }
   EXPECT_GT(moved_l1, 0.0) << "the lie moved nothing: it tested nothing";
-  std::cout << "lying station 0 (x1.5): the other stations' allocations moved by at most " << moved_max
+  std::cout << "lying station " << liar << " (x1.5): the other stations' allocations moved by at most " << moved_max
             << " kW in a slot, " << moved_l1 / std::max(clean_l1, 1e-12) << " of their clean L1 total; relative gap "
             << s["relative_gap"] << " against " << Clean("summary.json")["relative_gap"] << " clean\n";
   RecordProperty("moved_max_kw", std::to_string(moved_max));
