@@ -125,7 +125,8 @@ int64_t InsiderBurst(Bus& bus, InsiderSeal& seal, const RunNonce& run, int64_t f
   if (!as_itself) return 5;
   g.header.sender_id = keys.party;
   send("PEV_GRADIENT", seal.Tagged("PEV_GRADIENT", Plain(g), run, keys.party));
-  return 6;
+  send("PEV_PROBLEM", seal.Tagged("PEV_PROBLEM", Plain(g), run, keys.party));  // refused before it is decoded
+  return 7;
 }
 
 // The run a genuine message belongs to: its run nonce when sealed, else its horizon.
@@ -145,6 +146,7 @@ bool RunIntruder(const IntruderOptions& o, const std::atomic<bool>& stop, Intrud
   LcmGroupBus bus(groups->GradientUrl(grid));
   if (!bus.good()) return false;
   bus.Route("PEV_FLUX", groups->FluxUrl(0));  // junk fluxes on station 0's group
+  bus.Route("PEV_PROBLEM", groups->HomeUrl());  // the insider's, where the grid hears problems
   RunTracker run;
   int newest_iteration = -1, last_burst = -1;
   std::vector<std::vector<uint8_t>> heard, to_replay;

@@ -31,9 +31,10 @@ struct IntruderOptions {
   // An insider: one station's stolen key file. Each burst then also signs an announcement and
   // a commit as the grid with a key of its own making, tags a commit as itself, and tags a
   // gradient and a flux as the next station (far-ahead sequence numbers) with its own keys.
-  std::optional<PartyKeys> stolen;
-  // With `stolen`: also a gradient as that station itself each burst (what a revoked
-  // station's files would still seal, to be refused by name).
+  std::optional<PartyKeys> stolen = std::nullopt;
+  // With `stolen`: also a gradient (on its neighbours' group) and a message on the problem
+  // channel (on the home group, which the grid hears) as that station itself each burst:
+  // what a revoked station's files would still seal, to be refused by name.
   bool speak_as_itself = false;
 };
 

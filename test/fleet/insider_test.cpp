@@ -112,8 +112,11 @@ TEST_F(FleetInsider, ARevokedStationIsRefusedAndTheHorizonCommitsWithoutIt) {
   EXPECT_GT(ReadJson(out / "grid.json")["messages_dropped"].value("revoked", 0), 0);
   EXPECT_TRUE(s["committed"].get<bool>());
   EXPECT_NE(s["exit_codes"]["station_4"].get<int>(), 0);
-  for (int i = 0; i < kStations; ++i)
-    if (i != 4) EXPECT_EQ(s["exit_codes"]["station_" + std::to_string(i)].get<int>(), 0) << i;
+  for (int i = 0; i < kStations; ++i) {
+    if (i != 4) {
+      EXPECT_EQ(s["exit_codes"]["station_" + std::to_string(i)].get<int>(), 0) << i;
+    }
+  }
   const nlohmann::json plan = ReadJson(out / "plan.json");
   for (const auto& v : plan["x_kw"][4]) EXPECT_EQ(v.get<double>(), 0.0);
   ExpectWithinHardLimits(plan);
@@ -128,9 +131,10 @@ TEST_F(FleetInsider, AStationLyingOnItsOwnEdgesMovesThePlanButNotPastTheLimits) 
   const fs::path out = *dir_ / "lying";
   int liar = 0;
   double most = -1.0;
+  const nlohmann::json clean_plan = Clean("plan.json");
   for (int i = 0; i < kStations; ++i) {
     double energy = 0.0;
-    for (const auto& v : Clean("plan.json")["x_kw"][i]) energy += v.get<double>();
+    for (const auto& v : clean_plan["x_kw"][i]) energy += v.get<double>();
     if (energy > most) most = energy, liar = i;
   }
   const ShellRun r = RunHorizon(out, 24850, kFleet + " --state " + (*dir_ / "lying_state").string() +
