@@ -9,6 +9,7 @@
 #                        [--pause-station I|grid --pause-after-s T --pause-for-s D]
 #                        [--starve-in-turns D [--pause-after-s T]] [--no-plots] [--set key=value]...
 #                        [--ttl N] [--netns-grid NS --netns-stations NS1,NS2,...] [--log lean|full]
+#                        [--test-lie I:FACTOR]
 # OUT/pids names the pid of each service once all are started.
 # --starve-in-turns: T s after the start (default 1), freezes (SIGSTOP) the grid for D s, then
 # each station in turn, then the grid again, one at a time (SIGCONT before the next).
@@ -50,6 +51,7 @@ while [ $# -gt 0 ]; do
     --netns-grid) usage_value run_horizon $# "$1"; netns_grid="$2"; shift 2 ;;
     --netns-stations) usage_value run_horizon $# "$1"; IFS=, read -r -a netns_stations <<< "$2"; shift 2 ;;
     --log) usage_value run_horizon $# "$1"; log_mode="$2"; shift 2 ;;
+    --test-lie) usage_value run_horizon $# "$1"; lie_station="${2%%:*}"; lie_factor="${2#*:}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage_unknown run_horizon "$1" ;;
   esac
@@ -61,10 +63,11 @@ state="${state:-$out/state}"
 [ -f "$config" ] || { echo "run_horizon: --config: expected a fleet config file, got '$config'" >&2; exit 2; }
 describe=$(relay_errors run_horizon "$bin/pev-grid" --config "$config" --horizon "${horizon:--1}" --state "$state" "${sets[@]}" --describe) || exit 2
 mkdir -p "$out"  # only once the arguments are known good: a refusal writes nothing
-# The fleet secret (docs/security.md "Security"): a fresh one for a state directory that has none.
-mkdir -p "$state"
-[ -e "$state/fleet.key" ] || "$bin/pev-keygen" "$state/fleet.key" 2>/dev/null || { echo "run_horizon: cannot create $state/fleet.key" >&2; exit 2; }
 stations=$(printf '%s' "$describe" | python3 -c 'import json,sys; print(json.load(sys.stdin)["stations"])')
+# The fleet's key files (docs/security.md "Keys"): fresh ones for a state directory that has none.
+mkdir -p "$state"
+[ -e "$state/keys/grid.key" ] || "$bin/pev-keygen" --stations "$stations" "$state/keys" 2>/dev/null ||
+  { echo "run_horizon: cannot create the key files in $state/keys" >&2; exit 2; }
 for flag in kill pause; do
   who="${flag}_station"; who="${!who}"
   if [ -n "$who" ] && ! { [ "$who" = grid ] || { [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -lt "$stations" ]; }; }; then
@@ -96,7 +99,8 @@ for _ in $(seq 600); do grep -q "ready" "$out/benchmark.log" 2>/dev/null && brea
 "${on_grid[@]}" "$bin/pev-grid" "${common[@]}" "${extra[@]}" > "$out/grid.log" 2>&1 & pids[grid]=$!
 for i in $(seq 0 $((stations - 1))); do
   on_station "$i"
-  "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
+  lie=(); [ "$i" = "${lie_station:-}" ] && lie=(--test-lie "$lie_factor")  # an insider lying on its edges (tests)
+  "${on[@]}" "$bin/pev-station" "${common[@]}" "${extra[@]}" "${lie[@]}" --station "$i" > "$out/station_$i.log" 2>&1 &
   pids[station_$i]=$!
 done
 # Who runs as which pid, "NAME PID" a line (NAME: grid, benchmark, station_I), for a driver that
