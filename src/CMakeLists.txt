@@ -79,3 +79,10 @@ file(GLOB PEV_OCPP_SOURCES CONFIGURE_DEPENDS ocpp/*.cpp)
 add_library(pevsched_ocpp STATIC ${PEV_OCPP_SOURCES})
 target_include_directories(pevsched_ocpp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pevsched_ocpp PUBLIC nlohmann_json::nlohmann_json)
+
+# The grid signal (docs/openadr.md): OpenADR 3 events to per-slot caps and prices, pure (no
+# network, files or clock).
+file(GLOB PEV_GRID_SIGNAL_SOURCES CONFIGURE_DEPENDS grid_signal/*.cpp)
+add_library(pevsched_grid_signal STATIC ${PEV_GRID_SIGNAL_SOURCES})
+target_include_directories(pevsched_grid_signal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_grid_signal PUBLIC nlohmann_json::nlohmann_json fmt::fmt)

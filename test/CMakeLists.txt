@@ -212,3 +212,9 @@ file(GLOB PEV_OCPP_TESTS CONFIGURE_DEPENDS ocpp/*_test.cpp)
 if(PEV_OCPP_TESTS)
   pev_test(ocpp_tests SOURCES ${PEV_OCPP_TESTS} LIBS pevsched_ocpp)
 endif()
+
+# The grid signal (src/grid_signal): OpenADR 3 events onto slots, against hand-computed schedules.
+file(GLOB PEV_GRID_SIGNAL_TESTS CONFIGURE_DEPENDS grid_signal/*_test.cpp)
+if(PEV_GRID_SIGNAL_TESTS)
+  pev_test(grid_signal_tests SOURCES ${PEV_GRID_SIGNAL_TESTS} LIBS pevsched_grid_signal)
+endif()

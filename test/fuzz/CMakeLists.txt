@@ -88,3 +88,6 @@ pev_fuzzer(fuzz_state_json RUNS_SCALE 20 SOURCES fuzz_state_json.cpp LIBS pevsch
 # OCPP-J frames (src/ocpp): both versions on every input; seeds are the specs' examples and
 # malformed frames (test/fuzz/corpus/fuzz_ocpp_frame/).
 pev_fuzzer(fuzz_ocpp_frame SOURCES fuzz_ocpp_frame.cpp LIBS pevsched_ocpp)
+# OpenADR 3 events (src/grid_signal): the event reader and the expansion onto slots; seeds are
+# hand-written events, good and bad (test/fuzz/corpus/fuzz_openadr_events/).
+pev_fuzzer(fuzz_openadr_events SOURCES fuzz_openadr_events.cpp LIBS pevsched_grid_signal)
