@@ -4,3 +4,7 @@ foreach(service station grid benchmark)
   target_link_libraries(pev-${service} PRIVATE pevsched_fleet CLI11::CLI11)
 endforeach()
 target_link_libraries(pev-benchmark PRIVATE pevsched_centralised)
+
+# The grid-signal client beside pev-grid (docs/openadr.md "pev-signals").
+add_executable(pev-signals signals/main.cpp)
+target_link_libraries(pev-signals PRIVATE pevsched_openadr pevsched_pev CLI11::CLI11)

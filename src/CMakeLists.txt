@@ -27,9 +27,20 @@ target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pev
 
 # PEV model: data/ (loaders), scenario/ (clock, tariffs, P(t), sessions), config/ (the fleet
 # config), horizon/ (the horizon builder, pure maths), state/ (charger model, MPC state files).
+# The grid signal (docs/openadr.md): OpenADR 3 events to per-slot caps and prices, pure (no
+# network, files or clock).
+file(GLOB PEV_GRID_SIGNAL_SOURCES CONFIGURE_DEPENDS grid_signal/*.cpp)
+add_library(pevsched_grid_signal STATIC ${PEV_GRID_SIGNAL_SOURCES})
+target_include_directories(pevsched_grid_signal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_grid_signal PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+
+# The signal file between pev-signals and the horizons (docs/openadr.md "The signal file").
+add_library(pevsched_signal_file STATIC signal_file/signal_file.cpp)
+target_link_libraries(pevsched_signal_file PUBLIC pevsched_grid_signal pevsched_config pevsched_io)
+
 file(GLOB_RECURSE PEV_PEV_SOURCES CONFIGURE_DEPENDS pev/*.cpp)
 add_library(pevsched_pev STATIC ${PEV_PEV_SOURCES})
-target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
+target_link_libraries(pevsched_pev PUBLIC pevsched_core pevsched_config pevsched_io pevsched_signal_file nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
 target_link_libraries(pevsched_sim PUBLIC pevsched_pev)
@@ -80,9 +91,11 @@ add_library(pevsched_ocpp STATIC ${PEV_OCPP_SOURCES})
 target_include_directories(pevsched_ocpp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pevsched_ocpp PUBLIC nlohmann_json::nlohmann_json)
 
-# The grid signal (docs/openadr.md): OpenADR 3 events to per-slot caps and prices, pure (no
-# network, files or clock).
-file(GLOB PEV_GRID_SIGNAL_SOURCES CONFIGURE_DEPENDS grid_signal/*.cpp)
-add_library(pevsched_grid_signal STATIC ${PEV_GRID_SIGNAL_SOURCES})
-target_include_directories(pevsched_grid_signal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pevsched_grid_signal PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+# The OpenADR 3 client (docs/openadr.md "The client"): HTTP(S) on Boost.Beast with a hard
+# deadline, OAuth2 client credentials, paged /events, /reports; and pev-signals' signal file.
+find_package(OpenSSL REQUIRED)
+file(GLOB PEV_OPENADR_SOURCES CONFIGURE_DEPENDS openadr/*.cpp)
+add_library(pevsched_openadr STATIC ${PEV_OPENADR_SOURCES})
+target_include_directories(pevsched_openadr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_openadr PUBLIC pevsched_grid_signal pevsched_io nlohmann_json::nlohmann_json fmt::fmt
+                      OpenSSL::SSL OpenSSL::Crypto Threads::Threads)

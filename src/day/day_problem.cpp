@@ -21,7 +21,8 @@ DayProblem BuildDayProblem(const FleetInputs& in, int64_t k0, int64_t k1) {
   p.slots = T;
   p.a = Eigen::VectorXd::Ones(m + 1);
   p.b.resize(T);
-  for (int t = 0; t < T; ++t) p.b[t] = AvailablePowerKw(c.supply, in.data.house_loads, c.clock, k0 + t);
+  const std::vector<double> supply = SupplyKw(c.supply, in.data, c.clock, k0, T);
+  for (int t = 0; t < T; ++t) p.b[t] = supply[t];
   p.active.assign(static_cast<size_t>(m + 1) * T, 0);
   for (int a = 0; a < m; ++a) {
     const Session& s = in.sessions[day.session_of_agent[a]];

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "pev/scenario/grid_power.hpp"
 #include "pev/scenario/tariff.hpp"
 
 namespace pevsched {
@@ -78,6 +79,11 @@ std::string DayCsv(const FleetInputs& in, const DayProblem& day, const DaySchedu
   std::string out = "slot,local_time,available_kw,fleet_kw,uncontrolled_kw,centralised_mpc_kw,offline_kw";
   for (const std::string& name : tariffs) out += ",price_" + name + "_per_kwh";
   for (int i = 0; i < f.stations; ++i) out += fmt::format(",station_{}_kw", i);
+  // grid.signals: openadr3: where each slot's P(t) and grid price came from (docs/openadr.md).
+  const bool signalled = in.data.grid_signal.enabled;
+  const SlotSignal signal = signalled ? SignalOnSlots(in.data.grid_signal, in.config.clock, f.first_slot, f.slots)
+                                      : SlotSignal{};
+  if (signalled) out += ",signal_cap_source,signal_cap_event,signal_price_event";
   for (const auto& peer : s.peers) out += ",peer_" + peer.first + "_kw";
   out += "\n";
   for (int t = 0; t < f.slots; ++t) {
@@ -88,6 +94,8 @@ std::string DayCsv(const FleetInputs& in, const DayProblem& day, const DaySchedu
     for (const std::string& name : tariffs)
       out += fmt::format(",{:.6g}", PricePerKwh(in.data, name, in.config.clock, k));
     for (int i = 0; i < f.stations; ++i) out += fmt::format(",{:.6g}", f.power_kw(i, t));
+    if (signalled)
+      out += fmt::format(",{},{},{}", CapSourceName(signal.cap_source[t]), signal.cap_event[t], signal.price_event[t]);
     for (const auto& peer : s.peers) out += fmt::format(",{}", FleetKw(peer.second, t));
     out += "\n";
   }

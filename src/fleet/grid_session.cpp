@@ -17,12 +17,14 @@ namespace pevsched {
 nlohmann::json PlanJson(const FleetHorizon& h, const PlanResult& plan) {
   std::vector<std::vector<double>> x;
   for (int i = 0; i < h.stations; ++i) x.emplace_back(plan.x.row(i).data(), plan.x.row(i).data() + h.problem.slots);
-  return {{"horizon", h.horizon_id}, {"committed", plan.committed}, {"reason", plan.reason},
+  nlohmann::json j = {{"horizon", h.horizon_id}, {"committed", plan.committed}, {"reason", plan.reason},
           {"balance_error_rel", plan.balance_error_rel}, {"projection_kw", plan.projection_kw},
           {"projection_total_kw", plan.projection_total_kw}, {"x_kw", x},
           {"s_kw", std::vector<double>(plan.x.row(h.stations).data(), plan.x.row(h.stations).data() + h.problem.slots)},
           {"available_kw", std::vector<double>(h.problem.b.data(), h.problem.b.data() + h.problem.slots)},
           {"missing_stations", plan.missing}};
+  if (!h.cap_source.empty()) j["signal"] = HorizonSignalJson(h);  // grid.signals: openadr3
+  return j;
 }
 
 namespace {

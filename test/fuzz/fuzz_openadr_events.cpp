@@ -40,7 +40,7 @@ void CheckEvents(const nlohmann::json& list, const EventRules& rules) {
   for (double now : {1685966400.0, 1685966400.0 + 1e4}) {
     const SlotSignal s = ExpandSignal(batch.events, policy, slots, 900.0, 1685966400.0, now);
     for (size_t t = 0; t < slots.size(); ++t) {
-      Check(std::isfinite(s.cap_kw[t]) && s.cap_kw[t] >= 0.0 && s.cap_kw[t] <= policy.default_cap_kw ||
+      Check((std::isfinite(s.cap_kw[t]) && s.cap_kw[t] >= 0.0 && s.cap_kw[t] <= policy.default_cap_kw) ||
                 s.cap_source[t] == CapSource::kEvent,
             "a slot's cap is the default, the safe cap or an event's");
       Check(!s.stale || s.cap_kw[t] <= policy.safe_cap_kw, "stale caps are at most the safe cap");

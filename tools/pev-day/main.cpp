@@ -134,7 +134,10 @@ int Report(Args a) {
   const auto start = std::chrono::steady_clock::now();
   const std::string progress_path = a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress;
   ReconcileWithDay(&a, progress_path);
-  const FleetInputs in = LoadFleetInputs(LoadFleetConfig(a.config, a.overrides));
+  FleetInputs in = LoadFleetInputs(LoadFleetConfig(a.config, a.overrides));
+  // A signalled day is scored against its events as last fetched, not judged stale by the time
+  // pev-day runs (docs/openadr.md "Scoring a signalled day").
+  in.data.grid_signal.now_unix_s = in.data.grid_signal.fetched_unix_s;
   if (a.k0 < 0 || a.k1 < a.k0) throw ConfigError("command line", 0, "--from/--to", "0 <= from <= to");
   if (!a.peer_inputs.empty()) return WritePeerInputs(in, a);
   const RecordedHorizons recorded = ReadRecordedHorizons(progress_path, a.k0, a.k1);

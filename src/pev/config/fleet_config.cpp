@@ -134,8 +134,8 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   for (double v : priority)
     if (!(v >= 0) || !std::isfinite(v)) n.Fail("departure_priority", "expected finite values >= 0");
   for (const auto& t : tariffs)
-    if (t != kDayAheadTariff && !c->data.tariffs.count(t))
-      n.Fail("tariff", "expected nl_day_ahead or a tariff of data.tariffs, got '" + t + "'");
+    if (t != kDayAheadTariff && t != kGridSignalTariff && !c->data.tariffs.count(t))
+      n.Fail("tariff", "expected nl_day_ahead, grid_signal or a tariff of data.tariffs, got '" + t + "'");
   const std::string penalty = n.String("penalty", ToString(c->station_penalty.kind));
   if (penalty == "hinge") c->station_penalty.kind = PenaltyKind::kHinge;
   else if (penalty == "squared_hinge") c->station_penalty.kind = PenaltyKind::kSquaredHinge;
@@ -175,6 +175,10 @@ void ReadGridSection(const ConfigNode& n, FleetConfig* c) {
   if (households < 0) n.Fail("households", "expected an integer >= 0");
   n.RequireAtMost("households", static_cast<double>(households), limits::kMaxHouseholds, "");
   c->supply.households = static_cast<int>(households);
+  const std::string signals = n.String("signals", "file");
+  if (signals == "openadr3") c->signals = SignalSource::kOpenAdr3;
+  else if (signals != "file")
+    n.Fail("signals", "expected 'file' (P(t) from transformer_kw and the house loads) or 'openadr3', got '" + signals + "'");
   n.RejectUnknownKeys();
   std::string error;
   if (!c->supply.IsValid(&error)) n.Fail("", error);
@@ -196,6 +200,23 @@ void ReadSessionsSection(const ConfigNode& n, FleetConfig* c) {
   n.RejectUnknownKeys();
   std::string error;
   if (!s.IsValid(&error)) n.Fail("", error);
+}
+
+// openadr: is read with grid.signals: openadr3 and refused without it; so is a station on the
+// grid_signal tariff.
+void ReadSignalSections(const ConfigNode& root, FleetConfig* c) {
+  const bool openadr = c->signals == SignalSource::kOpenAdr3;
+  if (openadr != root.Has("openadr"))
+    root.Fail("openadr", openadr ? "required with grid.signals: openadr3" : "only read with grid.signals: openadr3");
+  for (const StationSpec& s : c->station_specs)
+    if (s.tariff == kGridSignalTariff && !openadr)
+      root.Child("station").Fail("tariff", "grid_signal needs grid.signals: openadr3");
+  if (!openadr) return;
+  const ConfigNode n = root.Child("openadr");
+  ReadOpenAdrSection(n, &c->openadr);
+  const std::string& fallback = c->openadr.fallback_tariff;
+  if (fallback != kDayAheadTariff && !c->data.tariffs.count(fallback))
+    n.Fail("fallback_tariff", "expected nl_day_ahead or a tariff of data.tariffs, got '" + fallback + "'");
 }
 
 RunSpec ReadRun(const ConfigNode& n, const DynamicsOptions& defaults) {
@@ -255,6 +276,7 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
                                          : ConfigNode::Parse("station: {}", file, {}).Child("station"),
                      &c);
   if (root.Has("grid")) ReadGridSection(root.Child("grid"), &c);
+  ReadSignalSections(root, &c);
   c.sampling.seed = DefaultSeed(c.seed, SeedStream::kSampling);
   if (root.Has("sessions")) ReadSessionsSection(root.Child("sessions"), &c);
 

@@ -16,6 +16,7 @@
 #include "core/noise/noise_model.hpp"
 #include "core/problem/agent_cost.hpp"
 #include "core/termination/termination.hpp"
+#include "grid_signal/signal_options.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
 #include "pev/scenario/grid_power.hpp"
 #include "pev/data/pev_data.hpp"
@@ -69,6 +70,8 @@ struct FleetConfig {
   // grid:
   GridAgentCost grid;             // mode, quadratic (κ or ε), sigma_g
   GridSupplyOptions supply;       // transformer_kw, households
+  SignalSource signals = SignalSource::kFile;  // grid.signals: file | openadr3
+  OpenAdrOptions openadr;         // openadr: (read with grid.signals: openadr3)
   // sessions: (pev-scenario's sampler)
   SessionSamplingOptions sampling;
   // network: (graph among the stations; the grid agent is a hub linked to each)
@@ -101,6 +104,9 @@ FleetConfig LoadFleetConfig(const std::string& file, const std::vector<std::stri
 // The same from an already parsed root (pev-sim); `file` is read again for the hash, and
 // relative paths resolve against its directory.
 FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file);
+
+// The openadr: section (pev/config/openadr_config.cpp). Throws ConfigError.
+void ReadOpenAdrSection(const ConfigNode& n, OpenAdrOptions* o);
 
 // Everything a horizon is built from.
 struct FleetInputs {

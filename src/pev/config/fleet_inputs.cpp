@@ -1,4 +1,5 @@
 // FleetConfig::IsValid and LoadFleetInputs: the checks that tie a fleet config to its data.
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -23,7 +24,7 @@ bool FleetConfig::IsValid(std::string* error) const {
     if (!(s.eta > 0 && s.eta <= 1)) return fail("station: eta must be in (0, 1]");
     if (!(s.gamma > 0)) return fail("station: gamma must be > 0");
     if (!(s.energy_weight >= 0)) return fail("station: energy_weight must be >= 0");
-    if (s.tariff != kDayAheadTariff && !data.tariffs.count(s.tariff))
+    if (s.tariff != kDayAheadTariff && s.tariff != kGridSignalTariff && !data.tariffs.count(s.tariff))
       return fail("station: unknown tariff '" + s.tariff + "'");
   }
   if (!(station_penalty.weight > 0)) return fail("station: penalty_weight must be > 0");
@@ -44,6 +45,11 @@ FleetInputs LoadFleetInputs(const FleetConfig& config) {
   FleetInputs in;
   in.config = config;
   in.data = LoadFleetData(config.data);
+  if (config.signals == SignalSource::kOpenAdr3) {
+    // The one clock reading of a horizon: staleness is judged when its inputs are loaded.
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    in.data.grid_signal = LoadSignal(config.openadr, now);
+  }
   std::string error;
   if (!CheckSamplingData(config.sampling, in.data, &error))
     throw ConfigError(config.config_file, 0, "sessions.charger_kind", error);

@@ -1,6 +1,7 @@
 #pragma once
 // The real data a fleet scenario is built from (config/data, see its SOURCES.md), as plain
 // structs. pev_data.hpp loads them; everything else only reads them.
+#include "signal_file/signal_file.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -99,9 +100,10 @@ struct FleetData {
   HouseLoads house_loads;
   ElaadDistributions elaad;
   std::vector<EvModel> ev_models;  // in the JSON's order
+  LoadedSignal grid_signal;        // grid.signals: openadr3 (docs/openadr.md)
 
   bool HasTariff(const std::string& name) const {
-    return name == kDayAheadTariff || tou.count(name) != 0;
+    return name == kDayAheadTariff || tou.count(name) != 0 || (name == kGridSignalTariff && grid_signal.enabled);
   }
 };
 

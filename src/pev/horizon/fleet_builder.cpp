@@ -89,7 +89,15 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   p.slots = T;
   p.a = Eigen::VectorXd::Ones(n + 1);
   p.b.resize(T);
-  for (int t = 0; t < T; ++t) p.b[t] = AvailablePowerKw(config.supply, data.house_loads, config.clock, k + t);
+  const std::vector<double> supply = SupplyKw(config.supply, data, config.clock, k, T);
+  for (int t = 0; t < T; ++t) p.b[t] = supply[t];
+  if (data.grid_signal.enabled) {  // the record of where P(t) and the grid price came from
+    const SlotSignal signal = SignalOnSlots(data.grid_signal, config.clock, k, T);
+    out.signal_stale = signal.stale;
+    for (int t = 0; t < T; ++t) out.cap_source.push_back(CapSourceName(signal.cap_source[t]));
+    out.cap_event = signal.cap_event;
+    out.price_event = signal.price_event;
+  }
   p.active.assign(static_cast<size_t>(n + 1) * T, 0);
   out.session_of_station.assign(n, -1);
   out.target_sessions.assign(n, {});
@@ -167,6 +175,11 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   out.config_hash = config.config_hash;
   *h = std::move(out);
   return true;
+}
+
+nlohmann::json HorizonSignalJson(const FleetHorizon& h) {
+  return {{"stale", h.signal_stale}, {"cap_source", h.cap_source}, {"cap_event", h.cap_event},
+          {"price_event", h.price_event}};
 }
 
 FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "pev/config/fleet_config.hpp"
 #include "pev/data/fleet_data.hpp"
 #include "pev/horizon/fleet_horizon.hpp"
@@ -39,6 +41,10 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data,
 FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data,
                                const std::vector<Session>& sessions, const FleetState& state,
                                int64_t k);
+
+// A signalled horizon's per-slot record (FleetHorizon::cap_source ...) for plan.json:
+// {stale, cap_source[], cap_event[], price_event[]}.
+nlohmann::json HorizonSignalJson(const FleetHorizon& h);
 
 // Sessions of `station` a horizon [k, k+slots) knows of (see above), in arrival order (indices
 // into sessions).

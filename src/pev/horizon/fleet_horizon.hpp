@@ -67,6 +67,11 @@ struct FleetHorizon : AllocationInstance {
   // Per station, the sessions its cost's targets stand for, in target order (indices into
   // sessions; see pev/fleet_builder.hpp).
   std::vector<std::vector<int>> target_sessions;
+  // grid.signals: openadr3 (docs/openadr.md): per slot where P(t) came from ("event",
+  // "default", "safe"), the event that set it and the event that set the grid price ("" none).
+  // Empty with grid.signals: file.
+  bool signal_stale = false;
+  std::vector<std::string> cap_source, cap_event, price_event;
 };
 
 }  // namespace pevsched

@@ -42,4 +42,26 @@ double AvailablePowerKw(const GridSupplyOptions& grid, const HouseLoads& loads,
   return grid.transformer_kw - BaseLoadKw(loads, grid.households, clock, slot);
 }
 
+double SlotStartUtcS(const ScenarioClock& clock, int64_t slot) {
+  const LocalTime t = clock.At(slot);
+  const int64_t minutes = static_cast<int64_t>(t.date.time_since_epoch().count()) * 1440 + t.minute_of_day -
+                          AmsterdamUtcOffsetMinutes(t);
+  return static_cast<double>(minutes) * 60.0;
+}
+
+SlotSignal SignalOnSlots(const LoadedSignal& signal, const ScenarioClock& clock, int64_t k, int T) {
+  std::vector<double> starts(static_cast<size_t>(T));
+  for (int t = 0; t < T; ++t) starts[t] = SlotStartUtcS(clock, k + t);
+  return ExpandSignal(signal.events, signal.policy, starts, kSlotMinutes * 60.0, signal.fetched_unix_s,
+                      signal.now_unix_s);
+}
+
+std::vector<double> SupplyKw(const GridSupplyOptions& grid, const FleetData& data, const ScenarioClock& clock,
+                             int64_t k, int T) {
+  if (data.grid_signal.enabled) return SignalOnSlots(data.grid_signal, clock, k, T).cap_kw;
+  std::vector<double> out(static_cast<size_t>(T));
+  for (int t = 0; t < T; ++t) out[t] = AvailablePowerKw(grid, data.house_loads, clock, k + t);
+  return out;
+}
+
 }  // namespace pevsched

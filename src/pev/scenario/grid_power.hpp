@@ -3,6 +3,7 @@
 // load (docs/design.md §3.2). Pure functions of FleetData.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pev/data/fleet_data.hpp"
 #include "pev/scenario/scenario_clock.hpp"
@@ -29,5 +30,17 @@ double BaseLoadKw(const HouseLoads& loads, int households, const ScenarioClock& 
 // P = transformer_kw - base load (kW); may be negative when the houses alone overload it.
 double AvailablePowerKw(const GridSupplyOptions& grid, const HouseLoads& loads,
                         const ScenarioClock& clock, int64_t slot);
+
+// UTC seconds since the epoch at the start of absolute slot `slot` (the local clock is
+// Amsterdam's, pev/scenario/scenario_clock.hpp).
+double SlotStartUtcS(const ScenarioClock& clock, int64_t slot);
+
+// The grid signal on slots k..k+T-1 (docs/openadr.md "From events to slots").
+SlotSignal SignalOnSlots(const LoadedSignal& signal, const ScenarioClock& clock, int64_t k, int T);
+
+// P(k..k+T-1), the one rule every horizon and the day's scoring use: the signalled import cap
+// with grid.signals: openadr3 (data.grid_signal enabled), else AvailablePowerKw.
+std::vector<double> SupplyKw(const GridSupplyOptions& grid, const FleetData& data, const ScenarioClock& clock,
+                             int64_t k, int T);
 
 }  // namespace pevsched

@@ -1,4 +1,7 @@
 #include "pev/scenario/tariff.hpp"
+#include "pev/scenario/grid_power.hpp"
+
+#include <cmath>
 
 #include <limits>
 
@@ -36,6 +39,11 @@ double PricePerKwh(const FleetData& data, const std::string& tariff, const Scena
                    int64_t slot) {
   const LocalTime t = clock.At(slot);
   if (tariff == kDayAheadTariff) return DayAheadPricePerKwh(data.day_ahead, t);
+  if (tariff == kGridSignalTariff && data.grid_signal.enabled) {
+    // The signal's PRICE where one is in force, else the fallback tariff (docs/openadr.md).
+    const double price = SignalOnSlots(data.grid_signal, clock, slot, 1).price_per_kwh[0];
+    return std::isnan(price) ? PricePerKwh(data, data.grid_signal.fallback_tariff, clock, slot) : price;
+  }
   const auto it = data.tou.find(tariff);
   if (it == data.tou.end()) return std::numeric_limits<double>::quiet_NaN();
   return TouPricePerKwh(it->second, t);
