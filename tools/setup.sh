@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pevsched needs, only those that are missing, as root or
-# through sudo. Safe to run again. Also the multicast route LCM needs and the repo's Python
-# venv (.venv, PyPI's lcm).
+# through sudo. Safe to run again. Also the multicast route LCM needs, the repo's Python
+# venv (.venv, PyPI's lcm) and the OpenADR 3 VTN the openadr tests run against (built once
+# into a cache, docs/openadr.md "Testing against a real VTN").
 #   tools/setup.sh [--help]
 set -euo pipefail
 source "$(dirname "$0")/lib/usage.sh"
@@ -16,6 +17,7 @@ packages=(
   python3 python3-matplotlib python3-venv iproute2
   python3-pandas python3-requests python3-tz python3-typing-extensions python3-sklearn
   clang libfuzzer-14-dev libclang-rt-14-dev
+  libboost-dev libssl-dev postgresql
 )
 
 missing=()
@@ -51,4 +53,20 @@ if ! cmp -s "$requirements" "$venv/pinned.txt" || ! "$venv/bin/python" -c 'impor
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$requirements"
   cp "$requirements" "$venv/pinned.txt"
+fi
+
+# openleadr-vtn 0.2.8 (crates.io) for test/openadr, built once into PEV_VTN_CACHE and reused
+# while its binary is there. cargo install needs a Rust toolchain (rustup's; Debian 12's cargo
+# is too old for this crate); it took 9-10 minutes on a quiet 2-core machine, 45+ under load.
+vtn_cache="${PEV_VTN_CACHE:-/var/cache/pevsched/vtn}"
+if [ ! -x "$vtn_cache/bin/openleadr-vtn" ]; then
+  cargo="$(command -v cargo || echo "$HOME/.cargo/bin/cargo")"
+  if [ -x "$cargo" ]; then
+    echo "setup: building openleadr-vtn 0.2.8 into $vtn_cache (once; about 10 minutes)"
+    as_root mkdir -p "$vtn_cache"
+    as_root "$cargo" install openleadr-vtn --version 0.2.8 --features internal-oauth --root "$vtn_cache"
+  else
+    echo "setup: no cargo (install Rust with rustup): the OpenAdrVtn tests will fail until" \
+         "openleadr-vtn is in $vtn_cache/bin" >&2
+  fi
 fi

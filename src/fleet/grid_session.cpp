@@ -11,6 +11,7 @@
 #include "core/problem/optimality_gap.hpp"
 #include "fleet/problem_messages.hpp"
 #include "io/output_dir.hpp"
+#include "pev/horizon/fleet_builder.hpp"
 
 namespace pevsched {
 

@@ -80,9 +80,12 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 }
 
 // An edited copy of fleet.yaml in a temp dir, its data paths made absolute (same lines).
+// A second edit (from2 -> to2) when the error needs two places changed.
 void ExpectError(const std::string& name, const std::string& from, const std::string& to,
-                 const std::string& key, const std::string& line_needle) {
+                 const std::string& key, const std::string& line_needle, const std::string& from2 = "",
+                 const std::string& to2 = "") {
   std::string text = Replace(testing::ReadText(testing::FleetYaml()), from, to);
+  if (!from2.empty()) text = Replace(text, from2, to2);
   text = Replace(text, "  dir: data\n", "  dir: " + testing::DataDir().string() + "\n");
   text = Replace(text, "sessions_file: data/", "sessions_file: " + testing::DataDir().string() + "/");
   const auto path = testing::TempDir("fleet_" + name) / "fleet.yaml";
@@ -134,6 +137,66 @@ TEST(FleetConfig, DefaultsWithOnlyAFleetSection) {
   EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
   EXPECT_EQ(c.lcm.channel_prefix, "PEV_");
   EXPECT_EQ(c.dynamics_label, "accel-sign/edge");
+}
+
+}  // namespace
+}  // namespace pevsched
+
+namespace pevsched {
+namespace {
+
+// grid.signals: openadr3 and its openadr: section (docs/config.md, docs/openadr.md): each bad
+// key named with its file and line, in fleet.yaml edited at the grid: and lcm: sections.
+const std::string kGridLine = "  mode: capacity              # P is a cap; unused headroom s >= 0 is free\n";
+const std::string kSignalled = "  mode: capacity\n  signals: openadr3\n";
+const std::string kSection =
+    "openadr:\n  url: http://127.0.0.1:31102\n  program: feeder\n  client_id: c\n  client_secret: s\n"
+    "  signal_file: /tmp/sig.json\n  default_cap_kw: 150\n  safe_cap_kw: 60\n";
+
+TEST(FleetConfig, OpenAdrKeysAreCheckedWithFileLineAndKey) {
+  ExpectError("signals", kGridLine, "  mode: capacity\n  signals: vtn\n", "grid.signals", "signals: vtn");
+  ExpectError("tariff_needs_signal", "tariff: [nl_day_ahead, sce_tou_ev_4,", "tariff: [grid_signal, sce_tou_ev_4,",
+              "station.tariff", "tariff: [grid_signal");
+  const std::vector<std::tuple<std::string, std::string, std::string, std::string>> bad = {
+      {"url", "url: http://127.0.0.1:31102", "url: ftp://x", "openadr.url"},
+      {"poll", "safe_cap_kw: 60", "safe_cap_kw: 60\n  poll_interval_s: -1", "openadr.poll_interval_s"},
+      {"stale", "safe_cap_kw: 60", "safe_cap_kw: 60\n  stale_after_s: 5", "openadr.stale_after_s"},
+      {"cap", "safe_cap_kw: 60", "safe_cap_kw: -60", "openadr.safe_cap_kw"},
+      {"unknown", "safe_cap_kw: 60", "safe_cap_kw: 60\n  safe_kw: 1", "openadr.safe_kw"},
+      {"fallback", "safe_cap_kw: 60", "safe_cap_kw: 60\n  fallback_tariff: tou_x", "openadr.fallback_tariff"},
+      {"price", "safe_cap_kw: 60", "safe_cap_kw: 60\n  price_min_per_kwh: 9", "openadr.price_max_per_kwh"},
+  };
+  for (const auto& [name, from, to, key] : bad) {
+    const std::string section = Replace(kSection, from, to);
+    const std::string needle = key.substr(key.find('.') + 1) == "price_max_per_kwh" ? "openadr:" : key.substr(8) + ":";
+    ExpectError("openadr_" + name, "lcm:", section + "lcm:", key, needle, kGridLine, kSignalled);
+  }
+}
+
+TEST(FleetConfig, OpenAdrSectionNeedsTheSignalAndTheSignalItsSection) {
+  for (const auto& [name, from, to] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"missing", kGridLine, kSignalled}, {"unasked", "lcm:", kSection + "lcm:"}}) {
+    std::string text = Replace(testing::ReadText(testing::FleetYaml()), from, to);
+    text = Replace(text, "  dir: data\n", "  dir: " + testing::DataDir().string() + "\n");
+    text = Replace(text, "sessions_file: data/", "sessions_file: " + testing::DataDir().string() + "/");
+    const auto path = testing::TempDir("fleet_openadr_" + name) / "fleet.yaml";
+    testing::WriteText(path, text);
+    try {
+      LoadFleetConfig(path.string(), {});
+      ADD_FAILURE() << "no error for " << name;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path.string());
+      EXPECT_EQ(e.key(), "openadr") << e.what();
+    }
+  }
+  const FleetConfig c = LoadFleetConfig(testing::FleetYaml(), {"grid.signals=openadr3", "openadr.url=http://h:1/v",
+                                                               "openadr.program=feeder", "openadr.client_id=c",
+                                                               "openadr.client_secret=s", "openadr.signal_file=/tmp/x",
+                                                               "openadr.default_cap_kw=150", "openadr.safe_cap_kw=60"});
+  EXPECT_EQ(c.signals, SignalSource::kOpenAdr3);
+  EXPECT_EQ(c.openadr.rules.program_id, "feeder");
+  EXPECT_EQ(c.openadr.policy.default_cap_kw, 150.0);
+  EXPECT_EQ(c.openadr.policy.safe_cap_kw, 60.0);
 }
 
 }  // namespace
