@@ -5,6 +5,6 @@ foreach(service station grid benchmark)
 endforeach()
 target_link_libraries(pev-benchmark PRIVATE pevsched_centralised)
 
-# The grid-signal client beside pev-grid (docs/openadr.md "pev-signals").
+# The grid-signal client beside pev-grid (docs/openadr.md "The signal path").
 add_executable(pev-signals signals/main.cpp)
 target_link_libraries(pev-signals PRIVATE pevsched_openadr pevsched_pev CLI11::CLI11)

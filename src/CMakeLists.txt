@@ -34,7 +34,7 @@ add_library(pevsched_grid_signal STATIC ${PEV_GRID_SIGNAL_SOURCES})
 target_include_directories(pevsched_grid_signal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pevsched_grid_signal PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
 
-# The signal file between pev-signals and the horizons (docs/openadr.md "The signal file").
+# The signal file between pev-signals and the horizons (docs/openadr.md "The signal path").
 add_library(pevsched_signal_file STATIC signal_file/signal_file.cpp)
 target_link_libraries(pevsched_signal_file PUBLIC pevsched_grid_signal pevsched_config pevsched_io)
 
@@ -91,7 +91,7 @@ add_library(pevsched_ocpp STATIC ${PEV_OCPP_SOURCES})
 target_include_directories(pevsched_ocpp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pevsched_ocpp PUBLIC nlohmann_json::nlohmann_json)
 
-# The OpenADR 3 client (docs/openadr.md "The client"): HTTP(S) on Boost.Beast with a hard
+# The OpenADR 3 client (docs/openadr.md "The signal path"): HTTP(S) on Boost.Beast with a hard
 # deadline, OAuth2 client credentials, paged /events, /reports; and pev-signals' signal file.
 find_package(OpenSSL REQUIRED)
 file(GLOB PEV_OPENADR_SOURCES CONFIGURE_DEPENDS openadr/*.cpp)

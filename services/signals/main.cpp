@@ -1,4 +1,4 @@
-// pev-signals: the grid-signal client beside pev-grid (docs/openadr.md "pev-signals"). Polls an
+// pev-signals: the grid-signal client beside pev-grid (docs/openadr.md "The signal path"). Polls an
 // OpenADR 3 VTN for the configured program's events every openadr.poll_interval_s, each poll
 // bounded by openadr.timeout_s, and writes the signal file atomically after each; with --state,
 // POSTs a report of each slot the fleet committed. Horizons read the file and never wait on

@@ -1,5 +1,5 @@
 #pragma once
-// pev-signals' work (docs/openadr.md "pev-signals"): one poll of the VTN into the signal file,
+// pev-signals' work (docs/openadr.md "The signal path"): one poll of the VTN into the signal file,
 // and the report of each committed slot.
 #include <cstdint>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// An OpenADR 3 VEN's side of a VTN (docs/openadr.md "The client"): an OAuth2 client-credentials
+// An OpenADR 3 VEN's side of a VTN (docs/openadr.md "The signal path"): an OAuth2 client-credentials
 // bearer token, the configured program's events with paging, and reports. Every call of a poll
 // shares one deadline, so a VTN that is down or slow costs at most the timeout.
 #include <chrono>

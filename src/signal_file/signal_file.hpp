@@ -1,5 +1,5 @@
 #pragma once
-// The signal file (docs/openadr.md "The signal file"): pev-signals writes it atomically after
+// The signal file (docs/openadr.md "The signal path"): pev-signals writes it atomically after
 // every poll, every horizon reads it. It holds the events in force (the last good version of
 // each), when the VTN last answered, and what the last poll refused.
 #include <cstdint>
