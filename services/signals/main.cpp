@@ -24,37 +24,32 @@ double NowUnixS() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// Reports the slot of STATE/grid.json once every station has applied it, or once a newer
-// horizon commits (then with the stations that had applied it).
+// Reports each slot every station has applied, once, against the event whose cap was in
+// force there (else the first event in force).
 class SlotReporter {
  public:
   SlotReporter(const FleetConfig& c, std::string state_dir) : config_(c), state_dir_(std::move(state_dir)) {}
 
   void Step(VtnClient& vtn, const SignalFile& file) {
-    const auto now = ReadCommittedSlot(state_dir_, config_.stations, file);
-    if (!now) return;
-    if (pending_ && pending_->slot != now->slot && pending_->slot > reported_) Post(vtn, *pending_);
-    pending_ = now;
-    if (now->slot > reported_ && now->stations_applied == now->stations) Post(vtn, *now);
-  }
-
- private:
-  void Post(VtnClient& vtn, const CommittedSlotReport& r) {
-    reported_ = r.slot;
-    std::string error;
-    if (r.event_id.empty()) {
-      std::cerr << fmt::format("pev-signals: slot {} not reported: no event in force to report on\n", r.slot);
-    } else if (!vtn.PostReport(ReportJson(r, config_.fleet_id, SlotStartUtcS(config_.clock, r.slot)), &error)) {
-      std::cerr << "pev-signals: slot " << r.slot << " report failed: " << error << "\n";
-    } else {
-      std::cerr << fmt::format("pev-signals: reported slot {}: planned {:.3f} kW, applied {:.3f} kW ({}/{} stations)\n",
-                               r.slot, r.planned_kw, r.applied_kw, r.stations_applied, r.stations);
+    LoadedSignal signal = LoadSignal(config_.openadr, file.fetched_unix_s);  // the events as fetched: never stale
+    for (CommittedSlotReport& r : SlotsToReport(state_dir_, config_.stations, reported_)) {
+      reported_ = r.slot;
+      r.event_id = SignalOnSlots(signal, config_.clock, r.slot, 1).cap_event[0];
+      if (r.event_id.empty() && !file.events.empty()) r.event_id = file.events.front().value("id", std::string());
+      std::string error;
+      if (r.event_id.empty())
+        std::cerr << fmt::format("pev-signals: slot {} not reported: no event in force to report on\n", r.slot);
+      else if (!vtn.PostReport(ReportJson(r, config_.fleet_id, SlotStartUtcS(config_.clock, r.slot)), &error))
+        std::cerr << "pev-signals: slot " << r.slot << " report failed: " << error << "\n";
+      else
+        std::cerr << fmt::format("pev-signals: reported slot {}: planned {:.3f} kW, applied {:.3f} kW\n", r.slot,
+                                 r.planned_kw, r.applied_kw);
     }
   }
 
+ private:
   const FleetConfig& config_;
   std::string state_dir_;
-  std::optional<CommittedSlotReport> pending_;
   int64_t reported_ = -1;
 };
 

@@ -59,8 +59,11 @@ bool ParseIsoDuration(const std::string& text, double* seconds, std::string* err
     bool time_part;
     double seconds;
   };
-  static constexpr Unit kUnits[] = {{'W', false, 604800.0}, {'D', false, 86400.0},
-                                    {'H', true, 3600.0},    {'M', true, 60.0}, {'S', true, 1.0}};
+  // Years and months count only when zero: openleadr-vtn writes every duration in full,
+  // "P0Y0M0DT2H0M0S".
+  static constexpr Unit kUnits[] = {{'Y', false, 0.0},      {'M', false, 0.0},  {'W', false, 604800.0},
+                                    {'D', false, 86400.0},  {'H', true, 3600.0}, {'M', true, 60.0},
+                                    {'S', true, 1.0}};
   size_t pos = 1, next_unit = 0;
   bool in_time = false, any = false, last_was_fraction = false;
   double total = 0.0;
@@ -77,7 +80,7 @@ bool ParseIsoDuration(const std::string& text, double* seconds, std::string* err
     bool fractional = false;
     if (!ReadNumber(text, &pos, &value, &fractional) || pos >= text.size()) return Fail(error, expected);
     const char letter = text[pos++];
-    if (!in_time && (letter == 'Y' || letter == 'M'))
+    if (!in_time && (letter == 'Y' || letter == 'M') && value != 0.0)
       return Fail(error, expected + " (years and months have no fixed length)");
     size_t u = next_unit;
     while (u < std::size(kUnits) && (kUnits[u].letter != letter || kUnits[u].time_part != in_time)) ++u;

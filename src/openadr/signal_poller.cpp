@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -37,31 +38,57 @@ bool PollOnce(VtnClient& vtn, const EventRules& rules, double now_unix_s, Signal
   return true;
 }
 
-std::optional<CommittedSlotReport> ReadCommittedSlot(const std::string& state_dir, int stations,
-                                                      const SignalFile& file) {
+namespace {
+
+// The plan in force at slot k in a station file's "plans" (horizon -> row): the newest row
+// starting at or before k, its power at k (0 past its end); nullopt without one.
+std::optional<double> PlannedAt(const nlohmann::json& plans, int64_t k) {
+  int64_t best = -1;
+  double power = 0.0;
+  if (!plans.is_object()) return std::nullopt;
+  for (const auto& [key, row] : plans.items()) {
+    const int64_t h = std::stoll(key);
+    if (h > k || h <= best || !row.is_array()) continue;
+    best = h;
+    const auto at = static_cast<size_t>(k - h);
+    power = at < row.size() && row[at].is_number() ? row[at].get<double>() : 0.0;
+  }
+  if (best < 0) return std::nullopt;
+  return power;
+}
+
+}  // namespace
+
+std::vector<CommittedSlotReport> SlotsToReport(const std::string& state_dir, int stations, int64_t after) {
   namespace fs = std::filesystem;
-  const nlohmann::json grid = ReadJson(fs::path(state_dir) / "grid.json");
-  if (!grid.is_object() || !grid.value("committed", false) || !grid.contains("horizon")) return std::nullopt;
-  CommittedSlotReport r;
-  r.slot = grid["horizon"].get<int64_t>();
-  r.stations = stations;
-  for (const auto& row : grid.value("x_kw", nlohmann::json::array()))
-    if (row.is_array() && !row.empty() && row[0].is_number()) r.planned_kw += row[0].get<double>();
-  const nlohmann::json signal = grid.value("signal", nlohmann::json::object());
-  const nlohmann::json cap_event = signal.value("cap_event", nlohmann::json::array());
-  if (!cap_event.empty() && cap_event[0].is_string()) r.event_id = cap_event[0].get<std::string>();
-  if (r.event_id.empty() && !file.events.empty()) r.event_id = file.events.front().value("id", std::string());
-  const std::string key = std::to_string(r.slot);
+  std::map<int64_t, CommittedSlotReport> slots;  // every slot after `after` some station applied
+  std::vector<nlohmann::json> files;
   for (int i = 0; i < stations; ++i) {
-    const nlohmann::json s = ReadJson(fs::path(state_dir) / fmt::format("station_{}.json", i));
-    if (!s.is_object() || !s.contains("committed") || !s["committed"].contains(key)) continue;
-    const nlohmann::json& slot = s["committed"][key];
-    if (slot.is_object() && slot.contains("power_kw") && slot["power_kw"].is_number()) {
+    files.push_back(ReadJson(fs::path(state_dir) / fmt::format("station_{}.json", i)));
+    const nlohmann::json& s = files.back();
+    if (!s.is_object() || !s.contains("committed") || !s["committed"].is_object()) return {};
+    for (const auto& [key, slot] : s["committed"].items()) {
+      const int64_t k = std::stoll(key);
+      if (k <= after || !slot.is_object() || !slot.contains("power_kw") || !slot["power_kw"].is_number()) continue;
+      CommittedSlotReport& r = slots[k];
+      r.slot = k;
+      r.stations = stations;
       r.applied_kw += slot["power_kw"].get<double>();
       ++r.stations_applied;
     }
   }
-  return r;
+  std::vector<CommittedSlotReport> out;
+  for (auto& [k, r] : slots) {
+    if (r.stations_applied != stations) break;  // a station has not applied k yet: wait for it
+    bool planned = true;
+    for (const nlohmann::json& s : files) {
+      const auto p = PlannedAt(s.value("plans", nlohmann::json::object()), k);
+      planned = planned && p.has_value();
+      if (p) r.planned_kw += *p;
+    }
+    if (planned) out.push_back(r);  // older slots whose plans the files no longer keep are skipped
+  }
+  return out;
 }
 
 nlohmann::json ReportJson(const CommittedSlotReport& r, int64_t fleet_id, double start_unix_s) {

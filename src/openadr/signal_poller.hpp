@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "openadr/vtn_client.hpp"
 #include "signal_file/signal_file.hpp"
@@ -16,18 +17,18 @@ namespace pevsched {
 // polls_failed and last_error change, so the last good signal stays. Returns whether the VTN answered.
 bool PollOnce(VtnClient& vtn, const EventRules& rules, double now_unix_s, SignalFile* file);
 
-// The slot a horizon committed, from STATE/grid.json and the stations' files.
+// A slot every station has applied, from the stations' state files (pev/state/station_state.hpp).
 struct CommittedSlotReport {
   int64_t slot = -1;
-  double planned_kw = 0.0;   // sum over stations of the committed plan's slot 0
+  double planned_kw = 0.0;   // sum over stations of the plan in force's power at the slot
   double applied_kw = 0.0;   // sum of what the stations recorded applying in that slot
   int stations_applied = 0, stations = 0;
-  std::string event_id;      // the event whose cap was in force, else the first event in force
+  std::string event_id;      // set by the caller: the event whose cap was in force
 };
 
-// Reads STATE/grid.json and STATE/station_<i>.json; nullopt when there is no committed plan yet.
-std::optional<CommittedSlotReport> ReadCommittedSlot(const std::string& state_dir, int stations,
-                                                      const SignalFile& file);
+// Every slot after `after` that all `stations` have applied and whose plan in force their files
+// still keep, oldest first; it stops at the first slot a station has not applied yet.
+std::vector<CommittedSlotReport> SlotsToReport(const std::string& state_dir, int stations, int64_t after);
 
 // The /reports body for a slot starting at `start_unix_s`.
 nlohmann::json ReportJson(const CommittedSlotReport& r, int64_t fleet_id, double start_unix_s);

@@ -24,10 +24,12 @@ TEST(Iso8601, DurationsInSeconds) {
   EXPECT_EQ(Duration("PT0.5H"), 1800.0);
   EXPECT_EQ(Duration("PT0,25H"), 900.0);
   EXPECT_EQ(Duration("P1D"), 86400.0);
+  EXPECT_EQ(Duration("P0Y0M0DT2H0M0S"), 7200.0);  // as openleadr-vtn writes PT2H
+  EXPECT_EQ(Duration("P0Y0M1DT0H15M0S"), 86400.0 + 900.0);
 }
 
 TEST(Iso8601, MalformedDurationsAreRefusedWithTheText) {
-  for (const char* bad : {"", "P", "PT", "15M", "PT15", "PTM", "P1H", "PT1D", "PT15M1H", "P1M", "P1Y", "PT1.5H2M",
+  for (const char* bad : {"", "P", "PT", "15M", "PT15", "PTM", "P1H", "PT1D", "PT15M1H", "P1M", "P1Y", "P0Y1M", "P1Y0M", "PT1.5H2M",
                           "PT-5M", "PT15MX", "P1DT", "PT1HT2M", "PT.5H", "PT5.H", "P1W1W"}) {
     double s = 0.0;
     std::string error;

@@ -80,9 +80,9 @@ def run_day_case(vtn, work, root, bin_dir):
     reports = vtn.ok("GET", "/reports")
     mine = [x for x in reports if x.get("reportName") == f"slot {K1}"]
     check(len(mine) == 1, f"one report of slot {K1}: {reports}")
-    grid = json.loads((vtn_out / "state" / "grid.json").read_text())
-    planned = sum(row[0] for row in grid["x_kw"])
-    applied = sum(float(x) for x in [vtn_rows[-1][f"station_{i}_kw"] for i in range(8)])
+    stations = [json.loads((vtn_out / "state" / f"station_{i}.json").read_text()) for i in range(8)]
+    planned = sum(st["plans"][str(K1)][0] for st in stations)  # horizon K1's committed plan, slot K1
+    applied = sum(float(vtn_rows[-1][f"station_{i}_kw"]) for i in range(8))  # day.csv: what was applied
     values = {p["type"]: p["values"][0] for p in mine[0]["resources"][0]["intervals"][0]["payloads"]}
     check(abs(values["PLANNED_DEMAND"] - planned) <= 1e-9, f"planned {values} against plan.json's {planned}")
     check(abs(values["DEMAND"] - applied) <= 1e-5, f"applied {values} against day.csv's {applied}")

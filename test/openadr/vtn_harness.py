@@ -145,14 +145,14 @@ class Vtn:
         self.ok("POST", f"/users/{user['id']}", {"client_id": client_id, "client_secret": secret})
 
     def add_program(self, name):
-        return self.ok("POST", "/programs", {"programName": name})["id"]
+        return self.ok("POST", "/programs", {"objectType": "PROGRAM", "programName": name})["id"]
 
     def add_event(self, event):
         return self.ok("POST", "/events", event)["id"]
 
 
 def cap_event(program_id, name, start, duration, caps, units="KW", payload_type="IMPORT_CAPACITY_LIMIT"):
-    return {"programID": program_id, "eventName": name, "priority": None,
+    return {"objectType": "EVENT", "programID": program_id, "eventName": name, "priority": None,
             "intervalPeriod": {"start": start, "duration": duration},
             "payloadDescriptors": [{"objectType": "EVENT_PAYLOAD_DESCRIPTOR", "payloadType": payload_type,
                                     "units": units}],

@@ -95,7 +95,7 @@ def case_bad_payloads(vtn, work):
     price["payloadDescriptors"][0].update({"units": "KWH", "currency": "EUR"})
     bad[vtn.add_event(price)] = "PRICE 50 EUR/kWh"
     status, answer = vtn.request("POST", "/events", cap_event(pid, "dur", "2023-06-05T15:30:00Z", "PT15", [5]))
-    check(status == 400, f"the VTN itself refuses a malformed duration: {status} {answer}")
+    check(status in (400, 422), f"the VTN itself refuses a malformed duration: {status} {answer}")
     f, err = poll(vtn.url, work)
     check([e["id"] for e in f["events"]] == [good], f"only the good event is in force: {f['events']}")
     named = {r["id"]: r["why"] for r in f["rejected"]}
