@@ -4,6 +4,7 @@
 // POSTs a report of each slot the fleet committed. Horizons read the file and never wait on
 // the network.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 

@@ -2,7 +2,9 @@
 // name file, line and key), defaults, overrides and the config hash.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <tuple>
 #include <sstream>
 
 #include "config/config_error.hpp"
@@ -157,20 +159,19 @@ TEST(FleetConfig, OpenAdrKeysAreCheckedWithFileLineAndKey) {
   ExpectError("signals", kGridLine, "  mode: capacity\n  signals: vtn\n", "grid.signals", "signals: vtn");
   ExpectError("tariff_needs_signal", "tariff: [nl_day_ahead, sce_tou_ev_4,", "tariff: [grid_signal, sce_tou_ev_4,",
               "station.tariff", "tariff: [grid_signal");
-  const std::vector<std::tuple<std::string, std::string, std::string, std::string>> bad = {
-      {"url", "url: http://127.0.0.1:31102", "url: ftp://x", "openadr.url"},
-      {"poll", "safe_cap_kw: 60", "safe_cap_kw: 60\n  poll_interval_s: -1", "openadr.poll_interval_s"},
-      {"stale", "safe_cap_kw: 60", "safe_cap_kw: 60\n  stale_after_s: 5", "openadr.stale_after_s"},
-      {"cap", "safe_cap_kw: 60", "safe_cap_kw: -60", "openadr.safe_cap_kw"},
-      {"unknown", "safe_cap_kw: 60", "safe_cap_kw: 60\n  safe_kw: 1", "openadr.safe_kw"},
-      {"fallback", "safe_cap_kw: 60", "safe_cap_kw: 60\n  fallback_tariff: tou_x", "openadr.fallback_tariff"},
-      {"price", "safe_cap_kw: 60", "safe_cap_kw: 60\n  price_min_per_kwh: 9", "openadr.price_max_per_kwh"},
+  const std::string cap = "safe_cap_kw: 60";
+  // name, from, to, the key named, the line it is on
+  const std::vector<std::array<std::string, 5>> bad = {
+      {"url", "url: http://127.0.0.1:31102", "url: ftp://x", "openadr.url", "url: ftp://x"},
+      {"poll", cap, cap + "\n  poll_interval_s: -1", "openadr.poll_interval_s", "poll_interval_s:"},
+      {"stale", cap, cap + "\n  stale_after_s: 5", "openadr.stale_after_s", "stale_after_s:"},
+      {"cap", cap, "safe_cap_kw: -60", "openadr.safe_cap_kw", "safe_cap_kw:"},
+      {"unknown", cap, cap + "\n  safe_kw: 1", "openadr.safe_kw", "safe_kw:"},
+      {"fallback", cap, cap + "\n  fallback_tariff: tou_x", "openadr.fallback_tariff", "fallback_tariff:"},
+      {"price", cap, cap + "\n  price_max_per_kwh: -20", "openadr.price_max_per_kwh", "price_max_per_kwh:"},
   };
-  for (const auto& [name, from, to, key] : bad) {
-    const std::string section = Replace(kSection, from, to);
-    const std::string needle = key.substr(key.find('.') + 1) == "price_max_per_kwh" ? "openadr:" : key.substr(8) + ":";
-    ExpectError("openadr_" + name, "lcm:", section + "lcm:", key, needle, kGridLine, kSignalled);
-  }
+  for (const auto& [name, from, to, key, needle] : bad)
+    ExpectError("openadr_" + name, "lcm:", Replace(kSection, from, to) + "lcm:", key, needle, kGridLine, kSignalled);
 }
 
 TEST(FleetConfig, OpenAdrSectionNeedsTheSignalAndTheSignalItsSection) {

@@ -1,7 +1,7 @@
 // grid.signals' openadr: section (docs/config.md "config/fleet.yaml keys"): read strictly, every
 // error naming the file, the line and the key.
 #include <cmath>
-#include <filesystem>
+#include <utility>
 
 #include "config/limits.hpp"
 #include "pev/config/fleet_config.hpp"
@@ -40,9 +40,10 @@ void ReadOpenAdrSection(const ConfigNode& n, OpenAdrOptions* o) {
     if (!n.Has(key)) n.Fail(key, "required with grid.signals: openadr3");
   o->url = n.String("url");
   o->token_url = n.String("token_url", "");
-  for (const auto& [key, value] : {std::pair{"url", o->url}, {"token_url", o->token_url}})
-    if (!value.empty() && value.rfind("http://", 0) != 0 && value.rfind("https://", 0) != 0)
-      n.Fail(key, "expected a URL http://host[:port][/path] or https://..., got '" + value + "'");
+  const std::pair<const char*, const std::string*> urls[] = {{"url", &o->url}, {"token_url", &o->token_url}};
+  for (const auto& [key, value] : urls)
+    if (!value->empty() && value->rfind("http://", 0) != 0 && value->rfind("https://", 0) != 0)
+      n.Fail(key, "expected a URL http://host[:port][/path] or https://..., got '" + *value + "'");
   o->program = n.String("program");
   o->rules.program_id = o->program;
   o->signal_file = n.String("signal_file");
