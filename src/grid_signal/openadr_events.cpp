@@ -129,7 +129,8 @@ bool ReadEvent(const json& event, const EventRules& rules, SignalEvent* out, std
     SignalInterval interval;
     double own_start = next_start, own_duration = duration_s;
     if (const json* p = Member(in, "intervalPeriod"))
-      if (!ReadPeriod(*p, &own_start, &own_duration, why)) return (*why = fmt::format("interval {}: {}", i, *why)), false;
+      if (!ReadPeriod(*p, &own_start, &own_duration, why))
+        return (*why = fmt::format("interval {}: {}", i, *why)), false;
     if (std::isnan(own_start) || std::isnan(own_duration))
       return (*why = fmt::format("interval {}: no start or duration, its own or the event's", i)), false;
     interval.start_s = own_start;

@@ -27,7 +27,9 @@ bool PollOnce(VtnClient& vtn, const EventRules& rules, double now_unix_s, Signal
     file->last_error = error;
     return false;
   }
-  const EventBatch batch = ReadEvents(events, rules);
+  EventRules by_id = rules;  // the VTN lists events by its own id of the program
+  by_id.program_id = vtn.program_id();
+  const EventBatch batch = ReadEvents(events, by_id);
   file->events = MergeWithLastGood(batch, file->events);
   file->rejected = batch.rejected;
   file->rejected_total += static_cast<int64_t>(batch.rejected.size());

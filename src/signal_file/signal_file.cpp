@@ -60,7 +60,9 @@ LoadedSignal LoadSignal(const OpenAdrOptions& options, double now_unix_s) {
   if (!std::filesystem::exists(options.signal_file)) return s;
   const SignalFile f = ReadSignalFile(options.signal_file);
   s.fetched_unix_s = f.fetched_unix_s;
-  const EventBatch batch = ReadEvents(nlohmann::json(f.events), options.rules);
+  EventRules by_id = options.rules;  // the events name the program by the VTN's id for it
+  by_id.program_id = f.program_id;
+  const EventBatch batch = ReadEvents(nlohmann::json(f.events), by_id);
   if (!batch.rejected.empty())
     throw ConfigError(options.signal_file, 0, "events." + batch.rejected.front().id,
                       "an event in force fails the config's rules: " + batch.rejected.front().why);

@@ -13,7 +13,8 @@ inline nlohmann::json CapDescriptor(const std::string& units = "KW") {
   return {{"objectType", "EVENT_PAYLOAD_DESCRIPTOR"}, {"payloadType", "IMPORT_CAPACITY_LIMIT"}, {"units", units}};
 }
 inline nlohmann::json PriceDescriptor(const std::string& currency = "EUR", const std::string& units = "KWH") {
-  return {{"objectType", "EVENT_PAYLOAD_DESCRIPTOR"}, {"payloadType", "PRICE"}, {"units", units}, {"currency", currency}};
+  return {{"objectType", "EVENT_PAYLOAD_DESCRIPTOR"}, {"payloadType", "PRICE"}, {"units", units},
+          {"currency", currency}};
 }
 inline nlohmann::json Payload(const std::string& type, const nlohmann::json& value) {
   return {{"type", type}, {"values", nlohmann::json::array({value})}};

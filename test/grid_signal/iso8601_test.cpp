@@ -29,7 +29,8 @@ TEST(Iso8601, DurationsInSeconds) {
 }
 
 TEST(Iso8601, MalformedDurationsAreRefusedWithTheText) {
-  for (const char* bad : {"", "P", "PT", "15M", "PT15", "PTM", "P1H", "PT1D", "PT15M1H", "P1M", "P1Y", "P0Y1M", "P1Y0M", "PT1.5H2M",
+  for (const char* bad : {"", "P", "PT", "15M", "PT15", "PTM", "P1H", "PT1D", "PT15M1H", "P1M", "P1Y", "P0Y1M", "P1Y0M",
+                          "PT1.5H2M",
                           "PT-5M", "PT15MX", "P1DT", "PT1HT2M", "PT.5H", "PT5.H", "P1W1W"}) {
     double s = 0.0;
     std::string error;

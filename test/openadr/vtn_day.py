@@ -64,7 +64,7 @@ def run_day_case(vtn, work, root, bin_dir):
     # The same cut known in advance from a file (written here, not by pev-signals).
     known = work / "signal_file.json"
     known.write_text(json.dumps({
-        "source": "openadr3", "program": "feeder", "program_id": "known", "fetched_unix_s": time.time(),
+        "source": "openadr3", "program": "feeder", "program_id": "feeder", "fetched_unix_s": time.time(),
         "events": [dict(cap_event("feeder", "evening cut", "2023-06-05T15:30:00Z", "PT2H", [CUT]), id=event_id)],
         "rejected": [], "rejected_total": 0, "polls_ok": 1, "polls_failed": 0, "last_error": ""}))
     file_summary, file_rows, _ = day(root, bin_dir, work, "file", sets + signals_config(vtn.url, "feeder", known))

@@ -195,7 +195,7 @@ TEST(FleetConfig, OpenAdrSectionNeedsTheSignalAndTheSignalItsSection) {
                                                                "openadr.client_secret=s", "openadr.signal_file=/tmp/x",
                                                                "openadr.default_cap_kw=150", "openadr.safe_cap_kw=60"});
   EXPECT_EQ(c.signals, SignalSource::kOpenAdr3);
-  EXPECT_EQ(c.openadr.rules.program_id, "feeder");
+  EXPECT_EQ(c.openadr.program, "feeder");
   EXPECT_EQ(c.openadr.policy.default_cap_kw, 150.0);
   EXPECT_EQ(c.openadr.policy.safe_cap_kw, 60.0);
 }

@@ -45,7 +45,6 @@ void ReadOpenAdrSection(const ConfigNode& n, OpenAdrOptions* o) {
     if (!value->empty() && value->rfind("http://", 0) != 0 && value->rfind("https://", 0) != 0)
       n.Fail(key, "expected a URL http://host[:port][/path] or https://..., got '" + *value + "'");
   o->program = n.String("program");
-  o->rules.program_id = o->program;
   o->signal_file = n.String("signal_file");
   if (n.Has("credentials_file")) {
     if (n.Has("client_id") || n.Has("client_secret"))
