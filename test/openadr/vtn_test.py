@@ -85,6 +85,9 @@ def case_bad_payloads(vtn, work):
     vtn.add_ven_user("pevsched", "pevsched-secret")
     pid = vtn.add_program("feeder")
     good = vtn.add_event(cap_event(pid, "good", "2023-06-05T15:30:00Z", "PT2H", [25]))
+    # 50 more good ones, so the 55 events take two pages of the VTN's 50.
+    fillers = [vtn.add_event(cap_event(pid, f"filler {i}", "2030-01-01T00:00:00Z", "PT15M", [100]))
+               for i in range(50)]
     bad = {
         vtn.add_event(cap_event(pid, "negative", "2023-06-05T15:30:00Z", "PT1H", [-5])): "IMPORT_CAPACITY_LIMIT -5 kW",
         vtn.add_event(cap_event(pid, "simple", "2023-06-05T15:30:00Z", "PT1H", [1], payload_type="SIMPLE")):
@@ -97,20 +100,22 @@ def case_bad_payloads(vtn, work):
     status, answer = vtn.request("POST", "/events", cap_event(pid, "dur", "2023-06-05T15:30:00Z", "PT15", [5]))
     check(status in (400, 422), f"the VTN itself refuses a malformed duration: {status} {answer}")
     f, err = poll(vtn.url, work)
-    check([e["id"] for e in f["events"]] == [good], f"only the good event is in force: {f['events']}")
+    check(sorted(e["id"] for e in f["events"]) == sorted([good] + fillers),
+          f"the good events of both pages, and only they, are in force: {[e['id'] for e in f['events']]}")
     named = {r["id"]: r["why"] for r in f["rejected"]}
     check(f["rejected_total"] == len(bad), f"each bad event counted once: {f['rejected_total']}")
     for eid, words in bad.items():
         check(words in named.get(eid, ""), f"event {eid} refused for {words!r}: {named.get(eid)}")
         check(f"refused event {eid}: " in err, f"pev-signals names {eid}: {err}")
-    before = f["events"][0]
+    before = next(e for e in f["events"] if e["id"] == good)
     edited = vtn.ok("GET", f"/events/{good}")
     edited["intervals"][0]["payloads"][0]["values"] = [-25]
     for key in ("id", "createdDateTime", "modificationDateTime"):
         edited.pop(key, None)
     vtn.ok("PUT", f"/events/{good}", edited)
     f, _ = poll(vtn.url, work)
-    check(f["events"] == [before], "the good event's bad edit is refused and its last good version stays")
+    check(next(e for e in f["events"] if e["id"] == good) == before,
+          "the good event's bad edit is refused and its last good version stays")
     check(any(r["id"] == good for r in f["rejected"]), "and the edit is named")
 
 
