@@ -65,6 +65,9 @@ if [ ! -x "$vtn_cache/bin/openleadr-vtn" ]; then
     echo "setup: building openleadr-vtn 0.2.8 into $vtn_cache (once; about 10 minutes)"
     as_root mkdir -p "$vtn_cache"
     as_root "$cargo" install openleadr-vtn --version 0.2.8 --features internal-oauth --root "$vtn_cache"
+    # Its migrations beside it: test/openadr applies the two that PostgreSQL 15 refuses.
+    src_dir="$(ls -d "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/openleadr-vtn-0.2.8 | head -1)"
+    as_root cp -r "$src_dir/migrations" "$vtn_cache/"
   else
     echo "setup: no cargo (install Rust with rustup): the OpenAdrVtn tests will fail until" \
          "openleadr-vtn is in $vtn_cache/bin" >&2

@@ -19,7 +19,7 @@ PG_BIN = pathlib.Path("/usr/lib/postgresql/15/bin")
 # client bl-client, secret bl-client (argon2 hash from openleadr-vtn's fixtures/users.sql).
 BOOTSTRAP_SQL = """
 INSERT INTO "user" (id, reference, description, scopes, created, modified) VALUES ('bl-client', 'bl-client-ref',
- null, '{"read_all", "write_vens_bl", "write_programs", "write_events", "write_users", "write_subscriptions_bl"}',
+ null, '{"read_all", "write_programs", "write_events", "write_users"}',
  now(), now());
 INSERT INTO user_credentials (user_id, client_id, client_secret) VALUES ('bl-client', 'bl-client',
  '$argon2id$v=19$m=16,t=2,p=1$MWt1QVNFdHdlZVJhNEZzUA$Rmkguwgaz+A2GWIaDRtv8w');
@@ -44,7 +44,10 @@ def as_postgres(cmd, **kw):
     """PostgreSQL refuses to run as root: its commands run as the postgres user then."""
     if os.geteuid() == 0:
         cmd = ["runuser", "-u", "postgres", "--"] + cmd
-    return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if r.returncode != 0:
+        raise Fail(f"{' '.join(cmd[:6])}... exited {r.returncode}: {r.stderr[-2000:]}")
+    return r
 
 
 class Vtn:
@@ -58,6 +61,13 @@ class Vtn:
         self.token = None
 
     def __enter__(self):
+        try:
+            return self.set_up()
+        except BaseException:
+            self.__exit__()  # __exit__ does not run when __enter__ raises: stop what started
+            raise
+
+    def set_up(self):
         self.pgdata.mkdir()
         if os.geteuid() == 0:
             shutil.chown(self.dir, "postgres")
@@ -67,6 +77,7 @@ class Vtn:
                      f"-p {self.pg_port} -k {self.pgdata} -c listen_addresses=127.0.0.1", "start"])
         self.psql("CREATE DATABASE vtn;", db="postgres")
         self.start()
+        self.finish_migrations()
         self.psql(BOOTSTRAP_SQL)
         self.token = self.get_token("bl-client", "bl-client")
         return self
@@ -77,6 +88,22 @@ class Vtn:
                        [str(PG_BIN / "pg_ctl"), "-D", str(self.pgdata), "-m", "immediate", "stop"],
                        capture_output=True)
         shutil.rmtree(self.dir, ignore_errors=True)
+
+    def finish_migrations(self):
+        """openleadr-vtn 0.2.8's migration 20260506070840 (and a later one) select from a subquery
+        without an alias, which PostgreSQL 16 allows and Debian 12's 15 refuses: the VTN logs the
+        failure, keeps the schema before it and serves on. The rest are applied here with the alias
+        added (the VTN tries again at each start and fails the same way, harmlessly)."""
+        done = as_postgres(["psql", "-h", "127.0.0.1", "-p", str(self.pg_port), "-U", "postgres", "-d", "vtn",
+                            "-At", "-c", "SELECT max(version) FROM _sqlx_migrations WHERE success"]).stdout.strip()
+        migrations = self.exe.parent.parent / "migrations"
+        if not migrations.is_dir():
+            raise Fail(f"no {migrations} (the VTN's migrations): run {SETUP}")
+        for f in sorted(migrations.glob("*.sql")):
+            if f.name.split("_")[0].isdigit() and int(f.name.split("_")[0]) > int(done or 0):
+                sql = f.read_text().replace("FROM (SELECT unnest(_scopes) AS scope)",
+                                            "FROM (SELECT unnest(_scopes) AS scope) AS s")
+                self.psql(sql)
 
     def psql(self, sql, db="vtn"):
         as_postgres(["psql", "-h", "127.0.0.1", "-p", str(self.pg_port), "-U", "postgres", "-d", db,
