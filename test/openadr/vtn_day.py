@@ -75,7 +75,7 @@ def run_day_case(vtn, work, root, bin_dir):
               f"{key}: the VTN's day and the file's differ")
 
     # The report back of the last committed slot, read back from the VTN by the operator.
-    r = run_signals(bin_dir, root, signals_config(vtn.url, "feeder", sig), state=vtn_out / "state")
+    r = run_signals(bin_dir, root, sets + signals_config(vtn.url, "feeder", sig), state=vtn_out / "state")
     check(f"reported slot {K1}:" in r.stderr, f"pev-signals reports slot {K1}: {r.stderr}")
     reports = vtn.ok("GET", "/reports")
     mine = [x for x in reports if x.get("reportName") == f"slot {K1}"]
