@@ -10,3 +10,7 @@ target_link_libraries(pev-charger PRIVATE pevsched_charger CLI11::CLI11)
 # pev-declare: a session's departure and energy for pev-charger (docs/ocpp.md "Declarations").
 add_executable(pev-declare charger/declare_main.cpp)
 target_link_libraries(pev-declare PRIVATE pevsched_charger CLI11::CLI11)
+
+# The grid-signal client beside pev-grid (docs/openadr.md "The signal path").
+add_executable(pev-signals signals/main.cpp)
+target_link_libraries(pev-signals PRIVATE pevsched_openadr pevsched_charging CLI11::CLI11)

@@ -25,6 +25,17 @@ add_library(pevsched_sim STATIC ${PEV_SIM_SOURCES})
 target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pevsched_config pevsched_io
                       nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
 
+# The grid signal (docs/openadr.md): OpenADR 3 events to per-slot caps and prices, pure (no
+# network, files or clock).
+file(GLOB PEV_GRID_SIGNAL_SOURCES CONFIGURE_DEPENDS grid_signal/*.cpp)
+add_library(pevsched_grid_signal STATIC ${PEV_GRID_SIGNAL_SOURCES})
+target_include_directories(pevsched_grid_signal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_grid_signal PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+
+# The signal file between pev-signals and the horizons (docs/openadr.md "The signal path").
+add_library(pevsched_signal_file STATIC signal_file/signal_file.cpp)
+target_link_libraries(pevsched_signal_file PUBLIC pevsched_grid_signal pevsched_config pevsched_io)
+
 # The charging model (the PEVs, stations, tariffs and feeder), floor by floor: model/ (the plain
 # types: sessions, stations, plan rows, FleetData, the scenario clock), data/ (the strict CSV
 # reader and the loaders of config/data), scenario/ (tariffs, P(t), the session sampler and
@@ -32,7 +43,7 @@ target_link_libraries(pevsched_sim PUBLIC pevsched_core pevsched_centralised pev
 # arrive), config/ (the fleet config), horizon/ (FleetHorizon and its builder, the top). A floor includes only floors below it.
 file(GLOB_RECURSE PEV_CHARGING_SOURCES CONFIGURE_DEPENDS charging/*.cpp)
 add_library(pevsched_charging STATIC ${PEV_CHARGING_SOURCES})
-target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io nlohmann_json::nlohmann_json
+target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io pevsched_signal_file nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
 target_link_libraries(pevsched_sim PUBLIC pevsched_charging)
@@ -99,3 +110,12 @@ if(NOT PEV_FUZZ)
   target_link_libraries(pevsched_charger PUBLIC pevsched_ocpp pevsched_config pevsched_io Boost::boost
                         OpenSSL::SSL OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
 endif()
+
+# The OpenADR 3 client (docs/openadr.md "The signal path"): HTTP(S) on Boost.Beast with a hard
+# deadline, OAuth2 client credentials, paged /events, /reports; and pev-signals' signal file.
+find_package(OpenSSL REQUIRED)
+file(GLOB PEV_OPENADR_SOURCES CONFIGURE_DEPENDS openadr/*.cpp)
+add_library(pevsched_openadr STATIC ${PEV_OPENADR_SOURCES})
+target_include_directories(pevsched_openadr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_openadr PUBLIC pevsched_grid_signal pevsched_io nlohmann_json::nlohmann_json fmt::fmt
+                      OpenSSL::SSL OpenSSL::Crypto Threads::Threads)

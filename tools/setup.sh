@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pevsched needs, only those that are missing, as root or
-# through sudo. Safe to run again. Also the multicast route LCM needs and the repo's Python
-# venv (.venv, PyPI's lcm).
-#   tools/setup.sh [--help]
+# through sudo. Safe to run again. Also the multicast route LCM needs, the repo's Python
+# venv (.venv, PyPI's lcm, acnportal, ocpp); with --vtn also the OpenADR 3 VTN the openadr
+# tests run against (built once into a cache, docs/openadr.md "Testing against a real VTN"):
+# tools/run_tests.sh asks for it, tools/run_main.sh does not.
+#   tools/setup.sh [--vtn] [--help]
 set -euo pipefail
 source "$(dirname "$0")/lib/usage.sh"
-case "${1:-}" in -h|--help) usage; exit 0 ;; esac
+with_vtn=0
+case "${1:-}" in
+  -h|--help) usage; exit 0 ;;
+  --vtn) with_vtn=1; shift ;;
+esac
 [ $# -eq 0 ] || usage_unknown setup "$1"
 
 packages=(
@@ -17,6 +23,7 @@ packages=(
   python3 python3-matplotlib python3-venv iproute2
   python3-pandas python3-requests python3-tz python3-typing-extensions python3-sklearn
   clang libfuzzer-14-dev libclang-rt-14-dev
+  libboost-dev libssl-dev postgresql
 )
 
 missing=()
@@ -52,4 +59,29 @@ if ! cmp -s "$requirements" "$venv/pinned.txt" || ! "$venv/bin/python" -c 'impor
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$requirements"
   cp "$requirements" "$venv/pinned.txt"
+fi
+
+# openleadr-vtn 0.2.8 (crates.io) for test/openadr, built once into PEV_VTN_CACHE and reused
+# while its binary is there. cargo install needs a Rust toolchain (rustup's; Debian 12's cargo
+# is too old for this crate). A test peer, not a product: built at opt-level 1 without LTO,
+# which roughly halves the build of the default release profile (9-10 minutes on a quiet
+# 2-core machine, far more under load).
+vtn_cache="${PEV_VTN_CACHE:-/var/cache/pevsched/vtn}"
+if [ "$with_vtn" = 1 ] && [ ! -x "$vtn_cache/bin/openleadr-vtn" ]; then
+  cargo="$(command -v cargo || echo "$HOME/.cargo/bin/cargo")"
+  if [ -x "$cargo" ]; then
+    echo "setup: building openleadr-vtn 0.2.8 into $vtn_cache (once)"
+    start=$SECONDS
+    as_root mkdir -p "$vtn_cache"
+    as_root env CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
+      CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
+      "$cargo" install --locked openleadr-vtn --version 0.2.8 --features internal-oauth --root "$vtn_cache"
+    # Its migrations beside it: test/openadr applies the two that PostgreSQL 15 refuses.
+    src_dir="$(ls -d "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/openleadr-vtn-0.2.8 | head -1)"
+    as_root cp -r "$src_dir/migrations" "$vtn_cache/"
+    echo "setup: openleadr-vtn built in $((SECONDS - start)) s"
+  else
+    echo "setup: no cargo (install Rust with rustup): the OpenAdrVtn tests will fail until" \
+         "openleadr-vtn is in $vtn_cache/bin" >&2
+  fi
 fi

@@ -47,7 +47,7 @@ expect(CLEAN, 0, ["0 problem(s)"], "clean tree")  # a function of 2 + 56 + 2 = 6
 expect({**CLEAN, "core/noise/up.cpp": '#include "core/problem/problem.hpp"\n'}, 1,
        ["core/noise (floor 0) includes core/problem/problem.hpp"], "upward include")
 expect({**CLEAN, "gap/a.hpp": '#include "day/b.hpp"\n', "day/b.hpp": "#pragma once\n"}, 1,
-       ["gap (floor 13) includes day/b.hpp of day (floor 13)"], "same-floor include")
+       ["gap (floor 14) includes day/b.hpp of day (floor 14)"], "same-floor include")
 expect({**CLEAN, "newroom/x.cpp": "int x;\n"}, 1, ["room newroom has no floor"], "unfloored room")
 expect({**CLEAN, "io/big.cpp": "int x;\n" * 401}, 1, ["src/io/big.cpp: 401 lines, over 400"], "long file")
 expect({**CLEAN, "io/fn.cpp": "// a comment { with a brace\n" + function("Long", 57)}, 1,

@@ -22,6 +22,7 @@
 #include "charging/data/pev_data.hpp"
 #include "charging/model/scenario_clock.hpp"
 #include "charging/scenario/session_sampler.hpp"
+#include "grid_signal/signal_options.hpp"
 
 namespace pevsched {
 
@@ -73,6 +74,8 @@ struct FleetConfig {
   // grid:
   GridAgentCost grid;             // mode, quadratic (κ or ε), sigma_g
   GridSupplyOptions supply;       // transformer_kw, households
+  SignalSource signals = SignalSource::kFile;  // grid.signals: file | openadr3
+  OpenAdrOptions openadr;         // openadr: (read with grid.signals: openadr3)
   // sessions: (pev-scenario's sampler)
   SessionSamplingOptions sampling;
   // network: (graph among the stations; the grid agent is a hub linked to each)
@@ -105,6 +108,9 @@ FleetConfig LoadFleetConfig(const std::string& file, const std::vector<std::stri
 // The same from an already parsed root (pev-sim); `file` is read again for the hash, and
 // relative paths resolve against its directory.
 FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file);
+
+// The openadr: section (pev/config/openadr_config.cpp). Throws ConfigError.
+void ReadOpenAdrSection(const ConfigNode& n, OpenAdrOptions* o);
 
 // Everything a horizon is built from.
 struct FleetInputs {

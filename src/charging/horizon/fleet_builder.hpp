@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "charging/config/fleet_config.hpp"
 #include "charging/model/fleet_data.hpp"
 #include "charging/horizon/fleet_horizon.hpp"
@@ -42,6 +44,10 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data,
 FleetHorizon BuildFleetHorizon(const FleetConfig& config, const FleetData& data,
                                const std::vector<Session>& sessions, const FleetState& state,
                                int64_t k);
+
+// A signalled horizon's per-slot record (FleetHorizon::cap_source ...) for plan.json:
+// {stale, cap_source[], cap_event[], price_event[]}.
+nlohmann::json HorizonSignalJson(const FleetHorizon& h);
 
 // Sessions of `station` a horizon [k, k+slots) knows of (see above), in arrival order (indices
 // into sessions).
