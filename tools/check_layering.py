@@ -40,9 +40,8 @@ MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 60
 # path (relative to src/) or "path:function" -> why it may be longer.
 EXCEPTIONS = {
-    "fleet/intruder.cpp:RunIntruder": "pending: the insider work rewrites it (issue 23)",
-    "charging/horizon/fleet_builder.cpp:BuildFleetHorizon": "pending: the forecast mode rewrites it (issue 19)",
-    "charging/config/fleet_config.cpp:ReadFleetConfig": "pending: the forecast mode adds its keys (issue 19)",
+    "fleet/intruder.cpp:RunIntruder": "the test intruder's one loop (recorder, then one burst of every attack per "
+                                      "fleet iteration); not yet split into its attacks",
 }
 
 SOURCE_EXTENSIONS = (".cpp", ".hpp", ".h", ".inc")

@@ -253,6 +253,24 @@ void ReadSimOnlySections(const ConfigNode& root, FleetConfig* c) {
   }
 }
 
+void ReadLcmSection(const ConfigNode& lcm, FleetConfig* c) {
+  c->lcm.url = lcm.String("url", c->lcm.url);
+  c->lcm.channel_prefix = lcm.String("channel_prefix", c->lcm.channel_prefix);
+  c->lcm.agent_groups = lcm.Bool("agent_groups", c->lcm.agent_groups);
+  lcm.RejectUnknownKeys();
+}
+
+void ReadSecuritySection(const ConfigNode& sec, FleetConfig* c) {
+  const std::string auth = sec.String("auth", c->security.auth_required ? "required" : "off");
+  if (auth != "required" && auth != "off") sec.Fail("auth", "required or off");
+  c->security.auth_required = auth == "required";
+  c->security.key_dir = sec.String("key_dir", c->security.key_dir);
+  c->security.max_clock_skew_s = sec.Double("max_clock_skew_s", c->security.max_clock_skew_s);
+  if (!(c->security.max_clock_skew_s > 0.0 && c->security.max_clock_skew_s <= 3600.0))
+    sec.Fail("max_clock_skew_s", "a number of seconds in (0, 3600]");
+  sec.RejectUnknownKeys();
+}
+
 }  // namespace
 
 const char* ToString(ArrivalInfo info) {
@@ -316,24 +334,8 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file) {
   }
   if (root.Has("termination")) c.termination = ReadTermination(root.Child("termination"));
   ReadSimOnlySections(root, &c);
-  if (root.Has("lcm")) {
-    const ConfigNode lcm = root.Child("lcm");
-    c.lcm.url = lcm.String("url", c.lcm.url);
-    c.lcm.channel_prefix = lcm.String("channel_prefix", c.lcm.channel_prefix);
-    c.lcm.agent_groups = lcm.Bool("agent_groups", c.lcm.agent_groups);
-    lcm.RejectUnknownKeys();
-  }
-  if (root.Has("security")) {
-    const ConfigNode sec = root.Child("security");
-    const std::string auth = sec.String("auth", c.security.auth_required ? "required" : "off");
-    if (auth != "required" && auth != "off") sec.Fail("auth", "required or off");
-    c.security.auth_required = auth == "required";
-    c.security.key_dir = sec.String("key_dir", c.security.key_dir);
-    c.security.max_clock_skew_s = sec.Double("max_clock_skew_s", c.security.max_clock_skew_s);
-    if (!(c.security.max_clock_skew_s > 0.0 && c.security.max_clock_skew_s <= 3600.0))
-      sec.Fail("max_clock_skew_s", "a number of seconds in (0, 3600]");
-    sec.RejectUnknownKeys();
-  }
+  if (root.Has("lcm")) ReadLcmSection(root.Child("lcm"), &c);
+  if (root.Has("security")) ReadSecuritySection(root.Child("security"), &c);
   root.RejectUnknownKeys();
   std::string error;
   if (!c.IsValid(&error)) root.Fail("", error);

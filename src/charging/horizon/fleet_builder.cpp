@@ -83,11 +83,13 @@ std::vector<int> SessionsInHorizon(const std::vector<Session>& sessions, int sta
   return out;
 }
 
-bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
-                       const FleetState& state, int64_t k, FleetHorizon* h, std::string* error) {
+namespace {
+
+// What the builder cannot start from, named.
+bool CheckFleetInputs(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                      const FleetState& state, std::string* error) {
   if (!config.IsValid(error)) return false;
   const int n = config.stations;
-  const int T = config.slots;
   if (!state.delivered_kwh.empty() && state.delivered_kwh.size() != sessions.size())
     return Fail(error, fmt::format("fleet state has {} delivered energies for {} sessions",
                                    state.delivered_kwh.size(), sessions.size()));
@@ -97,33 +99,38 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
     if (!data.HasTariff(spec.tariff)) return Fail(error, "no data for tariff '" + spec.tariff + "'");
   if (config.supply.households > 0 && data.house_loads.houses.empty()) return Fail(error, "no house loads");
   if (data.day_ahead.index.empty()) return Fail(error, "no day-ahead prices");
+  return true;
+}
 
-  FleetHorizon out;
-  out.fleet_id = config.fleet_id;
-  out.horizon_id = k;
-  out.stations = n;
-  Problem& p = out.problem;
-  p.slots = T;
-  p.a = Eigen::VectorXd::Ones(n + 1);
+// b = P(t) over the horizon, and the record of where P(t) and the grid price came from.
+void SetSupply(const FleetConfig& config, const FleetData& data, int64_t k, FleetHorizon* out) {
+  const int T = config.slots;
+  Problem& p = out->problem;
   p.b.resize(T);
   const std::vector<double> supply = SupplyKw(config.supply, data, config.clock, k, T);
   for (int t = 0; t < T; ++t) p.b[t] = supply[t];
-  if (data.grid_signal.enabled) {  // the record of where P(t) and the grid price came from
-    const SlotSignal signal = SignalOnSlots(data.grid_signal, config.clock, k, T);
-    out.signal_stale = signal.stale;
-    for (int t = 0; t < T; ++t) out.cap_source.push_back(CapSourceName(signal.cap_source[t]));
-    out.cap_event = signal.cap_event;
-    out.price_event = signal.price_event;
-  }
+  if (!data.grid_signal.enabled) return;
+  const SlotSignal signal = SignalOnSlots(data.grid_signal, config.clock, k, T);
+  out->signal_stale = signal.stale;
+  for (int t = 0; t < T; ++t) out->cap_source.push_back(CapSourceName(signal.cap_source[t]));
+  out->cap_event = signal.cap_event;
+  out->price_event = signal.price_event;
+}
+
+// The n station costs (with their masks and the sessions they stand for), then the grid agent's.
+bool SetCosts(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+              const FleetState& state, int64_t k, FleetHorizon* out, std::string* error) {
+  const int n = config.stations, T = config.slots;
+  Problem& p = out->problem;
   p.active.assign(static_cast<size_t>(n + 1) * T, 0);
-  out.session_of_station.assign(n, -1);
-  out.target_sessions.assign(n, {});
+  out->session_of_station.assign(n, -1);
+  out->target_sessions.assign(n, {});
   for (int i = 0; i < n; ++i) {
     const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T, config.arrivals);
     p.costs.push_back(StationCost(config, data, config.station_specs[i], sessions, in_horizon, state, k,
                                   p.active.data() + static_cast<size_t>(i) * T));
-    out.target_sessions[i] = in_horizon;
-    out.session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, pev/charging
+    out->target_sessions[i] = in_horizon;
+    out->session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, charging/state
   }
   if (config.arrivals == ArrivalInfo::kForecast) ApplyForecastHedge(config, data, sessions, k, &p);
   GridAgentCost grid = config.grid;
@@ -134,61 +141,94 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
     const auto& price = std::get<PevStationCost>(p.costs[i]).price_per_kwh;
     if (!price.allFinite()) return Fail(error, fmt::format("station {}: tariff gives no price in the horizon", i));
   }
-  if (!p.IsValid(error)) return false;
+  return p.IsValid(error);
+}
 
-  // x0: each station's row of the last plan committed before k, shifted to k and zero where it
-  // takes no part (warm start), or x = 0; the grid agent holds the rest, s = P - sum x, so the
-  // start balances exactly whatever the plans were.
-  out.x0 = AgentMatrix::Zero(n + 1, T);
-  if (config.warm_start && !state.plan_before.empty()) {
-    if (state.plan_before.size() != static_cast<size_t>(n))
-      return Fail(error, fmt::format("fleet state has {} plan rows for {} stations", state.plan_before.size(), n));
-    for (int i = 0; i < n; ++i) {
-      out.warm_started |= state.plan_before[i].horizon >= 0;
-      for (int t = 0; t < T; ++t)
-        if (p.IsActive(i, t)) out.x0(i, t) = state.plan_before[i].PowerAt(k + t);
+// x0: each station's row of the last plan committed before k, shifted to k and zero where it
+// takes no part (warm start), or x = 0; the grid agent holds the rest, s = P - sum x, so the
+// start balances exactly whatever the plans were. Returns false only on a malformed state.
+bool SetWarmStart(const FleetConfig& config, const FleetState& state, int64_t k, FleetHorizon* out,
+                  std::string* error) {
+  const int n = config.stations, T = config.slots;
+  const Problem& p = out->problem;
+  out->x0 = AgentMatrix::Zero(n + 1, T);
+  if (!config.warm_start || state.plan_before.empty()) return true;
+  if (state.plan_before.size() != static_cast<size_t>(n))
+    return Fail(error, fmt::format("fleet state has {} plan rows for {} stations", state.plan_before.size(), n));
+  for (int i = 0; i < n; ++i) {
+    out->warm_started |= state.plan_before[i].horizon >= 0;
+    for (int t = 0; t < T; ++t)
+      if (p.IsActive(i, t)) out->x0(i, t) = state.plan_before[i].PowerAt(k + t);
+  }
+  return true;
+}
+
+// A session no plan provided for (a cold start, or an EV that arrived since) starts spread
+// evenly over its window at the power that would fill it, within its EV's limit: the
+// dynamics then only have to move energy along the prices and the cap, instead of carrying
+// all of it from the grid agent one sign step at a time. Returns whether such a session with
+// energy to receive exists (the warm start knows nothing of it).
+bool FillNewSessions(const FleetConfig& config, FleetHorizon* out) {
+  bool new_session = false;
+  const Problem& p = out->problem;
+  for (int i = 0; config.fill_start && i < config.stations; ++i) {
+    const auto& cost = std::get<PevStationCost>(p.costs[i]);
+    for (const EnergyTarget& target : cost.targets) {
+      int slots = 0;
+      double planned = 0.0;
+      for (int t = target.from_slot; t < target.to_slot; ++t)
+        if (p.IsActive(i, t)) ++slots, planned += out->x0(i, t);
+      if (slots == 0 || planned > 0.0) continue;
+      new_session = new_session || target.energy_kwh > 0.0;
+      const double fill = std::min(target.p_max_kw, target.energy_kwh / (cost.eta * cost.slot_h * slots));
+      for (int t = target.from_slot; t < target.to_slot; ++t)
+        if (p.IsActive(i, t)) out->x0(i, t) = fill;
     }
   }
-  // A session no plan provided for (a cold start, or an EV that arrived since) starts spread
-  // evenly over its window at the power that would fill it, within its EV's limit: the
-  // dynamics then only have to move energy along the prices and the cap, instead of carrying
-  // all of it from the grid agent one sign step at a time.
-  bool new_session = false;  // a session no plan covered: the warm start knows nothing of it
-  if (config.fill_start)
-    for (int i = 0; i < n; ++i) {
-      const auto& cost = std::get<PevStationCost>(p.costs[i]);
-      for (const EnergyTarget& target : cost.targets) {
-        int slots = 0;
-        double planned = 0.0;
-        for (int t = target.from_slot; t < target.to_slot; ++t)
-          if (p.IsActive(i, t)) ++slots, planned += out.x0(i, t);
-        if (slots == 0 || planned > 0.0) continue;
-        new_session = new_session || target.energy_kwh > 0.0;
-        const double fill = std::min(target.p_max_kw, target.energy_kwh / (cost.eta * cost.slot_h * slots));
-        for (int t = target.from_slot; t < target.to_slot; ++t)
-          if (p.IsActive(i, t)) out.x0(i, t) = fill;
-      }
-    }
-  for (int t = 0; t < T; ++t) out.x0(n, t) = p.b[t] - out.x0.col(t).head(n).sum();
+  return new_session;
+}
 
+// The graph with the grid hub, the noise, the dynamics and the termination of horizon k.
+bool SetNetworkAndRules(const FleetConfig& config, int64_t k, bool new_session, FleetHorizon* out,
+                        std::string* error) {
   GraphOptions graph = config.graph;
-  graph.nodes = n;
-  if (!MakeGraph(graph, &out.graph, error)) return false;
-  AddHub(&out.graph, config.hub_weight);
-  out.schedule = EdgeSchedule(out.graph, config.schedule);
-
-  out.noise = config.noise;
-  out.noise.seed = HorizonNoiseSeed(config.noise.seed, k);
-  out.dynamics = config.dynamics;
-  out.termination = config.termination;
+  graph.nodes = config.stations;
+  if (!MakeGraph(graph, &out->graph, error)) return false;
+  AddHub(&out->graph, config.hub_weight);
+  out->schedule = EdgeSchedule(out->graph, config.schedule);
+  out->noise = config.noise;
+  out->noise.seed = HorizonNoiseSeed(config.noise.seed, k);
+  out->dynamics = config.dynamics;
+  out->termination = config.termination;
   // A warm start is usually within the noise floor of the optimum already: a shorter budget
   // only has to absorb what changed (an arrival, a new slot at the end).
   // An EV that arrived since that plan has to find its place: it gets arrival_max_iterations.
-  if (out.warm_started && config.warm_max_iterations > 0) {
+  if (out->warm_started && config.warm_max_iterations > 0) {
     const int64_t budget = new_session && config.arrival_max_iterations > 0 ? config.arrival_max_iterations
                                                                              : config.warm_max_iterations;
-    out.termination.max_iterations = std::min(out.termination.max_iterations, budget);
+    out->termination.max_iterations = std::min(out->termination.max_iterations, budget);
   }
+  return true;
+}
+
+}  // namespace
+
+bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const std::vector<Session>& sessions,
+                       const FleetState& state, int64_t k, FleetHorizon* h, std::string* error) {
+  if (!CheckFleetInputs(config, data, sessions, state, error)) return false;
+  const int n = config.stations;
+  FleetHorizon out;
+  out.fleet_id = config.fleet_id;
+  out.horizon_id = k;
+  out.stations = n;
+  out.problem.slots = config.slots;
+  out.problem.a = Eigen::VectorXd::Ones(n + 1);
+  SetSupply(config, data, k, &out);
+  if (!SetCosts(config, data, sessions, state, k, &out, error)) return false;
+  if (!SetWarmStart(config, state, k, &out, error)) return false;
+  const bool new_session = FillNewSessions(config, &out);
+  for (int t = 0; t < config.slots; ++t) out.x0(n, t) = out.problem.b[t] - out.x0.col(t).head(n).sum();
+  if (!SetNetworkAndRules(config, k, new_session, &out, error)) return false;
   out.seed = HorizonSeed(config.seed, k);
   out.config_hash = config.config_hash;
   *h = std::move(out);
