@@ -53,8 +53,6 @@ NegotiationAgent::NegotiationAgent(const FleetHorizon& horizon, int self, Bus& b
   if (IsGrid()) balance0_ = BalanceErrorRel(p, h_.x0);
 }
 
-}
-
 void NegotiationAgent::PublishGradient(int64_t k, int8_t finished, const std::string& criterion) {
   pev::gradient_t g{};
   g.slots = T_;
