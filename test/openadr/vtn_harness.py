@@ -13,7 +13,7 @@ import urllib.error
 import urllib.parse
 import urllib.request
 
-SETUP = "tools/setup.sh (it builds openleadr-vtn 0.2.8 into /var/cache/pevsched/vtn, or $PEV_VTN_CACHE)"
+SETUP = "tools/setup.sh --vtn (it builds openleadr-vtn 0.2.8 into /var/cache/pevsched/vtn, or $PEV_VTN_CACHE)"
 PG_BIN = pathlib.Path("/usr/lib/postgresql/15/bin")
 # The first business-logic user, as the VTN's own fixtures insert it (its docs' set-up step):
 # client bl-client, secret bl-client (argon2 hash from openleadr-vtn's fixtures/users.sql).
