@@ -26,7 +26,30 @@ sys.path.insert(0, str(source / "tools" / "examples"))
 import read_log  # noqa: E402  (imports lcm and pev: the import test itself)
 from read_log import lcm, pev  # noqa: E402
 
-TRAILER_BYTES = 72  # docs/security.md "Security": the MAC trailer after every authenticated message
+# docs/security.md and src/transport/auth_envelope.hpp: every authenticated message ends with
+# blob | nonce (16) | seq (8) | utime (8) | sender (4) | epoch (4) | kind (4) | blob size (4) | "PVA2",
+# big-endian; kind 1: a blob of (receiver (4), tag (16)) entries, kind 2: signature (64),
+# revoked count (4) and that many ids (4 each). Read here from the spec, not from the code.
+TAIL = struct.Struct(">16sqqiIII4s")
+MAC_ENTRY_BYTES, SIGNATURE_BYTES = 20, 64
+
+
+def trailer_bytes(data):
+    """The length of a well-formed trailer at the end of `data`, or None."""
+    if len(data) < TAIL.size:
+        return None
+    _, _, _, _, _, kind, blob, magic = TAIL.unpack_from(data, len(data) - TAIL.size)
+    if magic != b"PVA2" or blob + TAIL.size > len(data):
+        return None
+    start = len(data) - TAIL.size - blob
+    if kind == 1 and blob % MAC_ENTRY_BYTES == 0 and blob > 0:
+        return blob + TAIL.size
+    if kind == 2 and blob >= SIGNATURE_BYTES + 4:
+        (revoked,) = struct.unpack_from(">I", data, start + SIGNATURE_BYTES)
+        return blob + TAIL.size if blob == SIGNATURE_BYTES + 4 + 4 * revoked else None
+    return None
+
+
 port = 26600
 scale = max(1, int(os.environ.get("PEV_TEST_TIME_SCALE", "1") or 1))
 failures = []
@@ -119,12 +142,12 @@ def decode_benchmark(data):
 def decode_log(path):
     """Every gradient by (iteration, sender), each copy of it (repeats carry the same state);
     every agent's (active, x0); the benchmark's x*. Checks each gradient's bytes are its payload
-    and the 72-byte trailer, nothing more or less."""
+    and a well-formed trailer, nothing more or less."""
     gradients, problems, x_star, bad_length = collections.defaultdict(list), {}, None, 0
     for channel, data in log_events(path):
         if channel == "PEV_GRADIENT":
             g = decode_gradient(data)
-            bad_length += g["end"] + TRAILER_BYTES != len(data)
+            bad_length += trailer_bytes(data) is None or g["end"] + trailer_bytes(data) != len(data)
             gradients[(g["header"]["iteration"], g["header"]["sender_id"])].append(g)
         elif channel == "PEV_PROBLEM":
             sender, active, x0 = decode_problem(data)
@@ -198,8 +221,8 @@ try:
     # decode() used the LCM payload and nothing else: re-encoding gives back exactly the bytes
     # before the trailer, whatever its type.
     bad_trailer = [type(m).__name__ for data, m in h.raw
-                   if len(data) - len(m.encode()) != TRAILER_BYTES or not data.startswith(m.encode())]
-    check(not bad_trailer, f"{len(bad_trailer)} messages not payload + {TRAILER_BYTES}-byte trailer: {bad_trailer[:5]}")
+                   if len(data) - len(m.encode()) != trailer_bytes(data) or not data.startswith(m.encode())]
+    check(not bad_trailer, f"{len(bad_trailer)} messages not payload + a well-formed trailer: {bad_trailer[:5]}")
 
     plan = h.committed_plan()
     check(plan is not None and grid["committed"], "no committed plan in the log, or the grid did not commit")
