@@ -12,7 +12,9 @@
 #                        [--test-lie I:FACTOR]
 # OUT/pids names the pid of each service once all are started.
 # --starve-in-turns: T s after the start (default 1), freezes (SIGSTOP) the grid for D s, then
-# each station in turn, then the grid again, one at a time (SIGCONT before the next).
+# each station in turn, then the grid again, one at a time (SIGCONT before the next); OUT/starved
+# names, a line each, every process frozen and resumed while it ran (a fast horizon ends before
+# the last turns).
 # --log: the horizon's LCM log (recorded by pev-logger) is lean by default: every 20th iteration
 # of the per-iteration traffic and the last 3 in full, everything else whole, which is all
 # pev-gap needs (docs/logging.md "pev-logger"); full keeps every message.
@@ -124,7 +126,7 @@ if [ -n "$starve_for" ]; then  # every process frozen in turn, one at a time
   ( sleep "${pause_after:-1}"
     for who in grid $(seq -f 'station_%g' 0 $((stations - 1))) grid; do
       kill -STOP "${pids[$who]}" 2>/dev/null || continue
-      sleep "$starve_for"; kill -CONT "${pids[$who]}" 2>/dev/null
+      sleep "$starve_for"; kill -CONT "${pids[$who]}" 2>/dev/null && echo "$who" >> "$out/starved"
     done ) &
   starver=$!
 fi
