@@ -213,4 +213,20 @@ inline void ExpectNobodyCalledTheGridSilent(const fs::path& dir, const nlohmann:
   }
 }
 
+// The feeder cap (Σ x ≤ max(P, 0)) and every charger's box [0, 11] kW in every slot of a plan.
+inline void ExpectWithinHardLimits(const nlohmann::json& plan) {
+  const auto& P = plan["available_kw"];
+  double scale = 1.0;
+  for (const auto& p : P) scale = std::max(scale, std::fabs(p.get<double>()));
+  for (size_t t = 0; t < P.size(); ++t) {
+    double load = 0.0;
+    for (const auto& row : plan["x_kw"]) {
+      EXPECT_GE(row[t].get<double>(), 0.0);
+      EXPECT_LE(row[t].get<double>(), 11.0);
+      load += row[t].get<double>();
+    }
+    EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
+  }
+}
+
 }  // namespace pevsched::fleet_test

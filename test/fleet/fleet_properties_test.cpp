@@ -126,18 +126,7 @@ TEST(FleetProperty2, LossAtTheDefaultRoundTimeoutRunsTheBudgetBalancedNearTheLos
     EXPECT_LE(PlanBalance(plan), 1e-9);
     // The hard limits hold in every slot of the committed plan under noise and loss: the
     // feeder cap (s >= 0 in capacity mode) and every station's box.
-    const auto& P = plan["available_kw"];
-    double scale = 1.0;
-    for (const auto& p : P) scale = std::max(scale, std::fabs(p.get<double>()));
-    for (size_t t = 0; t < P.size(); ++t) {
-      double load = 0.0;
-      for (const auto& row : plan["x_kw"]) {
-        EXPECT_GE(row[t].get<double>(), 0.0);
-        EXPECT_LE(row[t].get<double>(), 11.0);
-        load += row[t].get<double>();
-      }
-      EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
-    }
+    ExpectWithinHardLimits(plan);
     EXPECT_LE(std::fabs(s["relative_gap"].get<double>()), factor * clean_gap) << "loss-free gap " << clean_gap;
   }
 }

@@ -22,22 +22,6 @@ namespace {
 constexpr int kStations = 10;
 const std::string kFleet = " --set fleet.stations=10 --set 'fleet.sessions_file=\"\"'" + CommonSets(200) + " --no-plots";
 
-// The feeder cap (Σ x ≤ max(P, 0)) and every charger's box [0, 11] kW in every slot of a plan.
-void ExpectWithinHardLimits(const nlohmann::json& plan) {
-  const auto& P = plan["available_kw"];
-  double scale = 1.0;
-  for (const auto& p : P) scale = std::max(scale, std::fabs(p.get<double>()));
-  for (size_t t = 0; t < P.size(); ++t) {
-    double load = 0.0;
-    for (const auto& row : plan["x_kw"]) {
-      EXPECT_GE(row[t].get<double>(), 0.0);
-      EXPECT_LE(row[t].get<double>(), 11.0);
-      load += row[t].get<double>();
-    }
-    EXPECT_LE(load, std::max(P[t].get<double>(), 0.0) + 1e-9 * scale) << "slot " << t;
-  }
-}
-
 // The clean run every dirty one is compared with, in its own state directory (its keys too).
 class FleetInsider : public ::testing::Test {
  protected:
