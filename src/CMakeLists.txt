@@ -113,9 +113,13 @@ endif()
 
 # The OpenADR 3 client (docs/openadr.md "The signal path"): HTTP(S) on Boost.Beast with a hard
 # deadline, OAuth2 client credentials, paged /events, /reports; and pev-signals' signal file.
-find_package(OpenSSL REQUIRED)
-file(GLOB PEV_OPENADR_SOURCES CONFIGURE_DEPENDS openadr/*.cpp)
-add_library(pevsched_openadr STATIC ${PEV_OPENADR_SOURCES})
-target_include_directories(pevsched_openadr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pevsched_openadr PUBLIC pevsched_grid_signal pevsched_io nlohmann_json::nlohmann_json fmt::fmt
-                      OpenSSL::SSL OpenSSL::Crypto Threads::Threads)
+# Not in the fuzz build: no harness uses it (the events parser's is fuzz_openadr_events, on
+# pevsched_grid_signal), and its Asio coroutines need C++20 <coroutine>, which clang 14 with
+# libstdc++ 12 lacks.
+if(NOT PEV_FUZZ)
+  file(GLOB PEV_OPENADR_SOURCES CONFIGURE_DEPENDS openadr/*.cpp)
+  add_library(pevsched_openadr STATIC ${PEV_OPENADR_SOURCES})
+  target_include_directories(pevsched_openadr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pevsched_openadr PUBLIC pevsched_grid_signal pevsched_io nlohmann_json::nlohmann_json
+                        fmt::fmt OpenSSL::SSL OpenSSL::Crypto Threads::Threads)
+endif()
