@@ -73,9 +73,22 @@ if [ "$with_vtn" = 1 ] && [ ! -x "$vtn_cache/bin/openleadr-vtn" ]; then
     echo "setup: building openleadr-vtn 0.2.8 into $vtn_cache (once)"
     start=$SECONDS
     as_root mkdir -p "$vtn_cache"
-    as_root env CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
-      CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
-      "$cargo" install --locked openleadr-vtn --version 0.2.8 --features internal-oauth --root "$vtn_cache"
+    build() {
+      as_root env CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
+        CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
+        "$cargo" install --locked --features internal-oauth --root "$vtn_cache" "$@"
+    }
+    if ! build openleadr-vtn --version 0.2.8; then
+      # The crate's own Cargo.lock pins webpki-roots 1.0.11, which crates.io no longer serves
+      # (seen 2026-12-22: 1.0.10 and 1.0.12 only). Build a copy of the crate with that one
+      # entry moved to a 1.0.x release it serves and every other dependency as locked.
+      src_dir="$(ls -d "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/openleadr-vtn-0.2.8 | head -1)"
+      copy="$(mktemp -d)/openleadr-vtn-0.2.8"
+      cp -r "$src_dir" "$copy"
+      (cd "$copy" && "$cargo" update -p webpki-roots@1.0.11)
+      build --path "$copy"
+      rm -rf "$(dirname "$copy")"
+    fi
     # Its migrations beside it: test/openadr applies the two that PostgreSQL 15 refuses.
     src_dir="$(ls -d "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/openleadr-vtn-0.2.8 | head -1)"
     as_root cp -r "$src_dir/migrations" "$vtn_cache/"
