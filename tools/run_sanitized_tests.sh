@@ -24,7 +24,7 @@ tools/setup.sh
 cmake -S . -B "$build" -DPEV_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j2
 # Services under ASan run about 2-3x slower: tests that give a fleet a wall-clock budget scale
-# it by PEV_TEST_TIME_SCALE (test/fleet/fleet_harness.hpp and the tests that start fleets).
+# it by PEV_TEST_TIME_SCALE (test/support/fleet_harness.hpp and the tests that start fleets).
 export PEV_TEST_TIME_SCALE=${PEV_TEST_TIME_SCALE:-3}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "test_paths.hpp"
+#include "support/paths.hpp"
 
 namespace pevsched::testing {
 

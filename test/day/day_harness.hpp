@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "fleet/fleet_harness.hpp"
-#include "hand_charger.hpp"
+#include "support/fleet_harness.hpp"
+#include "support/hand_charger.hpp"
 
 namespace pevsched::fleet_test {
 
@@ -39,7 +39,7 @@ inline int PluggedAt(const std::vector<Ev>& evs, int station, int64_t k) {
   return -1;
 }
 
-// What station i's charger draws at slot k for `planned_kw`, by hand (test/hand_charger.hpp):
+// What station i's charger draws at slot k for `planned_kw`, by hand (test/support/hand_charger.hpp):
 // the EV plugged in there (the scenario's), the default fleet's charger (11 kW, eta 0.95), and
 // what `station_state` (the station's state file) says that EV received before k.
 inline double HandAppliedKw(const std::vector<Ev>& evs, const nlohmann::json& station_state, int station, int64_t k,

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "test_paths.hpp"
+#include "support/paths.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {

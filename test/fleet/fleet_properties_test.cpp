@@ -9,8 +9,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "fleet/applied_power.hpp"
-#include "fleet_harness.hpp"
+#include "support/applied_power.hpp"
+#include "support/fleet_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {

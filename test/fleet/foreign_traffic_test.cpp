@@ -8,7 +8,7 @@
 #include <atomic>
 #include <thread>
 
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 #include "fleet/intruder.hpp"
 
 namespace pevsched::fleet_test {

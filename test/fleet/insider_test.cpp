@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "fleet/intruder.hpp"
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 #include "transport/fleet_key.hpp"
 
 namespace pevsched::fleet_test {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {

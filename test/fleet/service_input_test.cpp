@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {

@@ -10,7 +10,7 @@
 #include <map>
 #include <string>
 
-#include "fleet_harness.hpp"
+#include "support/fleet_harness.hpp"
 
 namespace pevsched::fleet_test {
 namespace {

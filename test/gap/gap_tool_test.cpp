@@ -18,8 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "test_paths.hpp"
-#include "time_scale.hpp"
+#include "support/paths.hpp"
+#include "support/time_scale.hpp"
 
 #include "pev/benchmark_t.hpp"
 #include "pev/gradient_t.hpp"

@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "transport/event_log.hpp"
-#include "transport/process.hpp"
+#include "support/process.hpp"
 
 namespace pevsched::logger_test {
 

@@ -11,7 +11,7 @@
 #include "logger/disk_quota.hpp"
 #include "logger/log_naming.hpp"
 #include "logger/logger_cli.hpp"
-#include "transport/process.hpp"
+#include "support/process.hpp"
 
 namespace pevsched::logger {
 namespace {

@@ -10,7 +10,7 @@
 #include "logger/run_stats.hpp"
 #include "transport/event_log.hpp"
 #include "transport/messages.hpp"
-#include "transport/process.hpp"
+#include "support/process.hpp"
 
 namespace pevsched::logger {
 namespace {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "messages.hpp"
-#include "process.hpp"
+#include "support/process.hpp"
 #include "protocol/codec.hpp"
 #include "transport/lcm_bus.hpp"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "messages.hpp"
-#include "process.hpp"
+#include "support/process.hpp"
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/log_bus.hpp"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "messages.hpp"
-#include "process.hpp"
+#include "support/process.hpp"
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"

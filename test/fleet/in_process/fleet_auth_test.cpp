@@ -8,7 +8,7 @@
 #include <atomic>
 #include <random>
 
-#include "in_process_fleet.hpp"
+#include "support/in_process_fleet.hpp"
 #include "fleet/fleet_auth.hpp"
 #include "transport/auth_bus.hpp"
 

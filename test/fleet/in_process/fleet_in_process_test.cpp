@@ -13,8 +13,8 @@
 #include "centralised/ipopt_solver.hpp"
 #include "core/problem/hard_limits.hpp"
 #include "core/problem/optimality_gap.hpp"
-#include "fleet/applied_power.hpp"
-#include "in_process_fleet.hpp"
+#include "support/applied_power.hpp"
+#include "support/in_process_fleet.hpp"
 #include "charging/state/station_state.hpp"
 
 #include "pev/plan_t.hpp"
@@ -61,7 +61,7 @@ int64_t TimedOutRounds(const FleetRun& r) {
   return rounds;
 }
 
-// test/fleet/applied_power.hpp on an in-process run, with what each station reported.
+// test/support/applied_power.hpp on an in-process run, with what each station reported.
 int ExpectAppliedIsTheChargerOnThePlan(const FleetProcess& fp, const FleetRun& r, const fs::path& out,
                                        const fs::path& state) {
   std::vector<double> reported;

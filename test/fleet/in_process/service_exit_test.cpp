@@ -8,7 +8,7 @@
 
 #include "fleet/plan_builder.hpp"
 #include "fleet/fleet_publisher.hpp"
-#include "in_process_fleet.hpp"
+#include "support/in_process_fleet.hpp"
 #include "pev/plan_t.hpp"
 #include "charging/state/station_state.hpp"
 #include "protocol/codec.hpp"

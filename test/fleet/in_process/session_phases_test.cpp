@@ -14,7 +14,7 @@
 #include "fleet/grid_summary.hpp"
 #include "protocol/problem_messages.hpp"
 #include "fleet/station_phases.hpp"
-#include "in_process_fleet.hpp"
+#include "support/in_process_fleet.hpp"
 
 namespace pevsched::in_process_test {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // What every station applied at slot k of a committed horizon, in its state file, is the
 // charger on the committed plan's x(i, 0) as plan.json has it, recomputed by hand
-// (test/hand_charger.hpp) from the scenario's sessions and the energy the state file says each
+// (test/support/hand_charger.hpp) from the scenario's sessions and the energy the state file says each
 // got before k. For the in-process fleet and the real processes alike.
 #include <filesystem>
 #include <string>
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fleet/fleet_process.hpp"
-#include "hand_charger.hpp"
+#include "support/hand_charger.hpp"
 #include "charging/state/station_state.hpp"
 
 namespace pevsched::testing {

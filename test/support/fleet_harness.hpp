@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "test_paths.hpp"
-#include "time_scale.hpp"
+#include "support/paths.hpp"
+#include "support/time_scale.hpp"
 
 #include "protocol/active_slots.hpp"
 #include "transport/auth_envelope.hpp"
