@@ -2,8 +2,8 @@
 #   SERIAL: run alone (tests that start whole fleets would time each other out on two cores).
 #   DEPENDS: binaries the tests run as processes.
 # gtest_discover_tests passes only the first ENVIRONMENT entry on, so the source and binary
-# directories are also compiled in (under both spellings the suites use); the environment
-# still wins when set.
+# directories are also compiled in (test/support/paths.hpp reads them); the environment still
+# wins when set.
 function(pev_test name)
   cmake_parse_arguments(PT "SERIAL" "" "SOURCES;LIBS;DEPENDS" ${ARGN})
   add_executable(${name} ${PT_SOURCES})
@@ -11,8 +11,7 @@ function(pev_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
   target_compile_definitions(${name} PRIVATE
-                             PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}" PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin"
-                             PEV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PEV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+                             PEV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}" PEV_BIN_DIR_DEFAULT="${CMAKE_BINARY_DIR}/bin")
   if(PT_DEPENDS)
     add_dependencies(${name} ${PT_DEPENDS})
   endif()
@@ -42,9 +41,21 @@ if(PEV_CENTRALISED_TESTS)
   pev_test(centralised_tests SOURCES ${PEV_CENTRALISED_TESTS} LIBS pevsched_centralised)
 endif()
 
-file(GLOB PEV_SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp config/*_test.cpp)
+file(GLOB PEV_SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp)
 if(PEV_SIM_TESTS)
   pev_test(sim_tests SOURCES ${PEV_SIM_TESTS} LIBS pevsched_sim pevsched_centralised DEPENDS pev-sim)
+endif()
+
+# Strict YAML and JSON reading, input files, nearest-key suggestions (src/config).
+file(GLOB PEV_CONFIG_TESTS CONFIGURE_DEPENDS config/*_test.cpp)
+if(PEV_CONFIG_TESTS)
+  pev_test(config_tests SOURCES ${PEV_CONFIG_TESTS} LIBS pevsched_config)
+endif()
+
+# Atomic files, staged output directories, stop signals (src/io).
+file(GLOB PEV_IO_TESTS CONFIGURE_DEPENDS io/*_test.cpp)
+if(PEV_IO_TESTS)
+  pev_test(io_tests SOURCES ${PEV_IO_TESTS} LIBS pevsched_io nlohmann_json::nlohmann_json)
 endif()
 
 file(GLOB PEV_TRANSPORT_TESTS CONFIGURE_DEPENDS transport/*_test.cpp)
@@ -177,7 +188,7 @@ add_test(NAME Plots.StepsUnitsAndEmptyPlotsSayWhy
 
 # docs/testing.md's test-port table names every udpm port a test opens, and no stale row.
 add_test(NAME ReadmeTestPorts.EveryOpenedPortIsInTheTable
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/test_ports_test.py ${PROJECT_SOURCE_DIR})
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_ports_test.py ${PROJECT_SOURCE_DIR})
 
 # Every relative link of README.md and docs/*.md resolves, and every citation of a docs/ file and
 # section in the repo names one that exists; the checker itself reports each kind of break.

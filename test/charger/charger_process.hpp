@@ -19,6 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "support/paths.hpp"
+#include "support/process.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched::testing {
 
@@ -27,8 +29,7 @@ inline constexpr const char* kPassword = "sixteen-chars-pw-123";
 class ChargerRun {
  public:
   ChargerRun(const std::string& name, int port) : port_(port) {
-    dir_ = std::filesystem::temp_directory_path() / ("pevsched_charger_" + name + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
+    dir_ = Scratch("charger_" + name);
     std::filesystem::create_directories(dir_ / "state");
     std::ofstream(dir_ / "pw") << kPassword << "\n";
   }
@@ -59,13 +60,8 @@ class ChargerRun {
 
   // Starts pev-charger and waits until its port accepts (or it exits).
   bool Start(const std::string& args = "") {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const std::string cmd = "exec " + BinDir() + "/pev-charger --config " + (dir_ / "charger.yaml").string() +
-                              " --state-dir " + state().string() + " " + args + " 2>>" + (dir_ / "charger.log").string();
-      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    pid_ = StartShell("exec " + BinDir() + "/pev-charger --config " + (dir_ / "charger.yaml").string() +
+                      " --state-dir " + state().string() + " " + args + " 2>>" + (dir_ / "charger.log").string());
     for (int i = 0; i < 600; ++i) {  // a readiness wait, not a timed assertion
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {

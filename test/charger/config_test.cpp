@@ -7,6 +7,7 @@
 
 #include "charger/charger_config.hpp"
 #include "config/config_error.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched::charger {
 namespace {
@@ -14,8 +15,7 @@ namespace {
 class ChargerConfigTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("pevsched_ocpp_config_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
+    dir_ = testing::Scratch("ocpp_config");
     std::ofstream(dir_ / "pw") << "sixteen-chars-pw-123\n";
     std::ofstream(dir_ / "short") << "too-short\n";
   }

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using testing::Result;
+using testing::ShellRun;
 using testing::RunTool;
 
 constexpr int kStation = 1, kSlot = 70;  // the shipped scenario plugs an EV into station 1 at 16:30
@@ -37,14 +37,14 @@ int SessionAtSlot() {
 // A state directory whose station_1.json has `entry` for slot 70 (`plans` for plan rows), and
 // the line that holds the bad value.
 fs::path BadState(const std::string& name, const std::string& committed, const std::string& plans) {
-  const fs::path dir = testing::TempDir("cli_" + name) / "state";
+  const fs::path dir = testing::Scratch("cli_" + name) / "state";
   fs::create_directories(dir);
   testing::WriteText(dir / "station_1.json", "{\"station\": 1,\n\"committed\": {\n" + committed + "},\n\"plans\": {\n" +
                                                  plans + "}\n}\n");
   return dir;
 }
 
-void ExpectRefusedAndNothingWritten(const Result& r, const fs::path& state, const std::string& where,
+void ExpectRefusedAndNothingWritten(const ShellRun& r, const fs::path& state, const std::string& where,
                                     const std::string& key, const std::string& expected, const fs::path& out) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find((state / "station_1.json").string() + ":" + where), std::string::npos) << r.output;
@@ -64,7 +64,7 @@ TEST(BadInputCli, StationAndGridRefuseANegativeStateEnergy) {
   const fs::path out = state.parent_path() / "out";
   for (const std::string tool : {"pev-station", "pev-grid"}) {
     const std::string station = tool == "pev-station" ? " --station 0" : "";
-    const Result r = RunTool(tool, kFleet + "--state " + state.string() + " --out " + out.string() + station);
+    const ShellRun r = RunTool(tool, kFleet + "--state " + state.string() + " --out " + out.string() + station);
     ExpectRefusedAndNothingWritten(r, state, "4:16", "committed.70.energy_kwh", "expected a finite number in [0, ", out);
     EXPECT_EQ(testing::ReadText(state / "station_1.json"), before) << tool;
   }
@@ -78,7 +78,7 @@ TEST(BadInputCli, StationRefusesAPowerAboveTheCharger) {
                             ",\n \"power_kw\": 11893, \"energy_kwh\": 1}";
   const fs::path state = BadState("power", entry, "");
   const fs::path out = state.parent_path() / "out";
-  const Result r = RunTool("pev-station", kFleet + "--state " + state.string() + " --out " + out.string() + " --station 1");
+  const ShellRun r = RunTool("pev-station", kFleet + "--state " + state.string() + " --out " + out.string() + " --station 1");
   char range[64];
   std::snprintf(range, sizeof range, "in [0, %g] kW", limit);
   ExpectRefusedAndNothingWritten(r, state, "4:14", "committed.70.power_kw", range, out);
@@ -87,18 +87,18 @@ TEST(BadInputCli, StationRefusesAPowerAboveTheCharger) {
 TEST(BadInputCli, SimRefusesAWarmStartOf1e308) {
   const fs::path state = BadState("plan", "", "\"70\": [0, 1e308]\n");
   const fs::path out = state.parent_path() / "sim";
-  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --state " + state.string() + " --out " +
+  const ShellRun r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --state " + state.string() + " --out " +
                                       out.string() + " --no-plots --set fleet.horizon=71");
   ExpectRefusedAndNothingWritten(r, state, "5:11", "plans.70.1", "in [0, 11] kW", out);
 }
 
 TEST(BadInputCli, SimRefusesAnImpossibleScenarioRow) {
-  const fs::path dir = testing::TempDir("cli_scenario");
+  const fs::path dir = testing::Scratch("cli_scenario");
   std::string text = testing::ReadText(testing::DataDir() / "default_sessions.csv");
   text += "39,90,95,5000,75,11,Big Ask\n";  // 5000 kWh from a 75 kWh battery
   const int line = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
   testing::WriteText(dir / "sessions.csv", text);
-  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + (dir / "out").string() +
+  const ShellRun r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + (dir / "out").string() +
                                       " --no-plots --set fleet.sessions_file=" + (dir / "sessions.csv").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find((dir / "sessions.csv").string() + ":" + std::to_string(line) + ": key 'energy_kwh'"),
@@ -108,16 +108,16 @@ TEST(BadInputCli, SimRefusesAnImpossibleScenarioRow) {
 }
 
 TEST(BadInputCli, SimAndScenarioRefuseConfigValuesBeyondTheLimits) {
-  const fs::path dir = testing::TempDir("cli_config");
+  const fs::path dir = testing::Scratch("cli_config");
   for (const std::string set : {"dynamics.dt=1e308", "noise.std=1e308", "grid.transformer_kw=1e308", "fleet.stations=100000"}) {
     const std::string key = set.substr(0, set.find('='));
-    const Result sim = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + (dir / "out").string() +
+    const ShellRun sim = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + (dir / "out").string() +
                                           " --no-plots --set " + set);
     EXPECT_EQ(sim.code, 2) << set << ": " << sim.output;
     // The --set is named with its value (the file is not to blame).
     EXPECT_NE(sim.output.find("--set " + set + ": key '" + key + "': expected at most"), std::string::npos) << sim.output;
     EXPECT_FALSE(fs::exists(dir / "out")) << set;
-    const Result scenario = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " +
+    const ShellRun scenario = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " +
                                                     (dir / "s.csv").string() + " --set " + set);
     EXPECT_EQ(scenario.code, 2) << set << ": " << scenario.output;
     EXPECT_NE(scenario.output.find("key '" + key + "'"), std::string::npos) << scenario.output;

@@ -90,7 +90,7 @@ void ExpectError(const std::string& name, const std::string& from, const std::st
   if (!from2.empty()) text = Replace(text, from2, to2);
   text = Replace(text, "  dir: data\n", "  dir: " + testing::DataDir().string() + "\n");
   text = Replace(text, "sessions_file: data/", "sessions_file: " + testing::DataDir().string() + "/");
-  const auto path = testing::TempDir("fleet_" + name) / "fleet.yaml";
+  const auto path = testing::Scratch("fleet_" + name) / "fleet.yaml";
   testing::WriteText(path, text);
   try {
     LoadFleetConfig(path.string(), {});
@@ -130,7 +130,7 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
 }
 
 TEST(FleetConfig, DefaultsWithOnlyAFleetSection) {
-  const auto dir = testing::TempDir("fleet_min");
+  const auto dir = testing::Scratch("fleet_min");
   const auto path = dir / "fleet.yaml";
   testing::WriteText(path, "fleet:\n  stations: 3\n");
   const FleetConfig c = LoadFleetConfig(path.string(), {});
@@ -184,7 +184,7 @@ TEST(FleetConfig, OpenAdrSectionNeedsTheSignalAndTheSignalItsSection) {
     std::string text = Replace(testing::ReadText(testing::FleetYaml()), from, to);
     text = Replace(text, "  dir: data\n", "  dir: " + testing::DataDir().string() + "\n");
     text = Replace(text, "sessions_file: data/", "sessions_file: " + testing::DataDir().string() + "/");
-    const auto path = testing::TempDir("fleet_openadr_" + name) / "fleet.yaml";
+    const auto path = testing::Scratch("fleet_openadr_" + name) / "fleet.yaml";
     testing::WriteText(path, text);
     try {
       LoadFleetConfig(path.string(), {});

@@ -12,10 +12,7 @@
 #include "charging/horizon/fleet_builder.hpp"
 #include "charging/scenario/session_sampler.hpp"
 #include "charging/state/charging.hpp"
-
-#ifndef PEV_DEFAULT_SOURCE_DIR
-#error "the test build defines PEV_DEFAULT_SOURCE_DIR"
-#endif
+#include "support/paths.hpp"
 
 namespace pevsched {
 namespace {
@@ -24,7 +21,7 @@ constexpr int64_t kEvening = 64;  // 16:00, before the evening's arrivals
 
 const FleetInputs& Inputs(const std::string& arrivals) {
   static const FleetInputs forecast = LoadFleetInputs(LoadFleetConfig(
-      std::string(PEV_DEFAULT_SOURCE_DIR) + "/config/fleet.yaml",
+      testing::FleetYaml(),
       {"fleet.arrivals=forecast", "fleet.forecast_reserve_share=0.5", "fleet.forecast_congestion_eur_per_kwh=0.2"}));
   static const FleetInputs known = [] {
     FleetInputs in = forecast;

@@ -45,7 +45,7 @@ std::vector<StationSpec> Specs() {
 // fail at `needle` (the offending value's text) naming `key` and saying `expected`.
 void ExpectStateRefused(const std::string& name, const std::string& committed, const std::string& plans,
                         const std::string& needle, const std::string& key, const std::string& expected) {
-  const fs::path dir = testing::TempDir("bounds_" + name);
+  const fs::path dir = testing::Scratch("bounds_" + name);
   const std::string text = "{\n \"station\": 1,\n \"committed\": {\n" + committed + "\n },\n \"plans\": {" + plans + "}\n}\n";
   testing::WriteText(dir / "station_1.json", text);
   try {
@@ -62,7 +62,7 @@ void ExpectStateRefused(const std::string& name, const std::string& committed, c
 }
 
 TEST(StateBounds, AValidFileLoads) {
-  const fs::path dir = testing::TempDir("bounds_ok");
+  const fs::path dir = testing::Scratch("bounds_ok");
   // 7.4 kW for a slot stores at most 0.95 * 0.25 * 7.4 = 1.7575 kWh.
   testing::WriteText(dir / "station_1.json", R"({"station": 1, "committed": {"5": {"session": 1, "power_kw": 7.4,
     "energy_kwh": 1.75, "source": "plan"}, "4": {"session": -1, "power_kw": 0, "energy_kwh": 0}},
@@ -128,7 +128,7 @@ TEST(StateBounds, TheDeliveredEnergyCannotExceedTheRequest) {
   // With a 2 kWh request, a second slot of 1.75 kWh is more than the session asked for.
   std::vector<Session> sessions = kSessions;
   sessions[1].energy_kwh = 2.0;
-  const fs::path dir = testing::TempDir("bounds_request");
+  const fs::path dir = testing::Scratch("bounds_request");
   const std::string text = R"({"station": 1, "committed": {
 "5": {"session": 1, "power_kw": 7.4, "energy_kwh": 1.75},
 "6": {"session": 1, "power_kw": 7.4, "energy_kwh": 1.75}}})";
@@ -178,7 +178,7 @@ TEST(ScenarioBounds, ImpossibleSessionsAreRefused) {
 // Config values: out of their documented range, named by file, line and key.
 void ExpectConfigRefused(const std::string& from, const std::string& to, const std::string& key,
                          const std::string& expected) {
-  const fs::path dir = testing::TempDir("bounds_config");
+  const fs::path dir = testing::Scratch("bounds_config");
   std::string text = testing::ReadText(testing::FleetYaml());
   const size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;

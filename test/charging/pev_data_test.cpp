@@ -37,7 +37,7 @@ TEST(PevData, ShippedFilesLoadWithTheirShapes) {
 // Writes `text` as `name` in a temp dir, runs `load` and expects a ConfigError at `line`.
 template <class Load>
 void ExpectError(const std::string& name, const std::string& text, Load load, int line, const std::string& words) {
-  const auto path = testing::TempDir("data") / name;
+  const auto path = testing::Scratch("data") / name;
   testing::WriteText(path, text);
   try {
     load(path.string());
@@ -98,7 +98,7 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 
 TEST(PevData, BadTariffJsonNamesTheLineAndKey) {
   auto load = [](const std::string& p) { return LoadTouTariff(p, "t"); };
-  const auto dir = testing::TempDir("tariff_ok");
+  const auto dir = testing::Scratch("tariff_ok");
   testing::WriteText(dir / "ok.json", kTariff);
   EXPECT_EQ(LoadTouTariff((dir / "ok.json").string(), "t").schedules.size(), 2u);
   ExpectError("t1.json", Replace(kTariff, "[0, 12]", "[0, 12, 6]"), load, 5, "'schedule[0].times': expected ascending hours");

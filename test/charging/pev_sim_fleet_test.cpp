@@ -19,18 +19,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using testing::Result;
+using testing::ShellRun;
 using testing::RunTool;
 
 nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(testing::ReadText(p)); }
 
 TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
-  const fs::path out = testing::TempDir("sim_fleet") / "out";
+  const fs::path out = testing::Scratch("sim_fleet") / "out";
   // The default budget (3000), as a user runs it: the table of docs/pev-sim.md "PEV horizon in pev-sim"
   // promises 1e-2 from the start (fill start), 1e-3 within about 130 iterations, 1e-4 reached
   // (at 796) and a chattering floor of 1e-4…2e-3 (8e-4 at the end); a 10x worse floor, a
   // start that is not the fill start or a slower approach fails here.
-  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() + " --no-plots");
+  const ShellRun r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() + " --no-plots");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "trajectory.csv", "problem.json", "states.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -70,20 +70,20 @@ TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
 }
 
 TEST(PevSimFleet, HorizonOverride) {
-  const fs::path out = testing::TempDir("sim_fleet_k") / "out";
-  const Result r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() +
+  const fs::path out = testing::Scratch("sim_fleet_k") / "out";
+  const ShellRun r = RunTool("pev-sim", "--config " + testing::FleetYaml() + " --out " + out.string() +
                                       " --no-plots --set fleet.horizon=72 --set termination.max_iterations=50");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(ReadJson(out / "summary.json")["fleet"]["horizon"], 72);
 }
 
 TEST(PevSimFleet, BadFleetKeyExitsTwoNamingFileLineAndKey) {
-  const fs::path dir = testing::TempDir("sim_fleet_bad");
+  const fs::path dir = testing::Scratch("sim_fleet_bad");
   std::string text = testing::ReadText(testing::FleetYaml());
   text.replace(text.find("  stations: 40\n"), 15, "  stations: 40\n  horizon_slot: 3\n");
   const fs::path cfg = dir / "fleet.yaml";
   testing::WriteText(cfg, text);
-  const Result r = RunTool("pev-sim", "--config " + cfg.string() + " --out " + (dir / "out").string());
+  const ShellRun r = RunTool("pev-sim", "--config " + cfg.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
   const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("horizon_slot"), '\n'));
   EXPECT_NE(r.output.find(cfg.string() + ":" + std::to_string(line)), std::string::npos) << r.output;
@@ -92,8 +92,8 @@ TEST(PevSimFleet, BadFleetKeyExitsTwoNamingFileLineAndKey) {
 }
 
 TEST(PevSimFleet, ScenarioGeneratorReproducesTheShippedSessions) {
-  const fs::path out = testing::TempDir("scenario") / "sessions.csv";
-  Result r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string());
+  const fs::path out = testing::Scratch("scenario") / "sessions.csv";
+  ShellRun r = RunTool("pev-scenario", "--config " + testing::FleetYaml() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto fresh = testing::NaiveCsvRows(out);
   const auto shipped = testing::NaiveCsvRows(testing::DataDir() / "default_sessions.csv");

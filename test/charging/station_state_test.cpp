@@ -36,7 +36,7 @@ TEST(StationState, KeepsTheNewestPlanBeforeKWhileKIsRerun) {
 }
 
 TEST(StationState, RoundTripsThroughItsFile) {
-  const fs::path dir = testing::TempDir("station_state");
+  const fs::path dir = testing::Scratch("station_state");
   StationState s;
   s.station = 3;
   s.committed[7] = {2, 3.5, 0.83125, "plan"};
@@ -60,7 +60,7 @@ TEST(StationState, RoundTripsThroughItsFile) {
 }
 
 TEST(StationState, ACorruptFileIsBadInputNamingIt) {
-  const fs::path dir = testing::TempDir("station_state_bad");
+  const fs::path dir = testing::Scratch("station_state_bad");
   std::ofstream(dir / "station_1.json") << R"({"station": 1, "committed": {"x7": {"session": 0, "power_kw": 1, "energy_kwh": 1}}})";
   try {
     LoadStationState(dir.string(), 1, kSessions, kSpecs[1]);

@@ -10,18 +10,14 @@
 #include <fstream>
 
 #include "config/config_error.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pev_day_progress_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using testing::Scratch;
 
 // A day.json for slots 64..67 with `next` as next_slot's JSON text (omitted when empty), on line 6.
 fs::path Write(const std::string& name, const std::string& next, const std::string& horizons = "{}") {

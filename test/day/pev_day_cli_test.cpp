@@ -16,47 +16,26 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/files.hpp"
 #include "support/paths.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using pevsched::testing::BinDir;
+using pevsched::testing::FleetYaml;
+using pevsched::testing::ReadJson;
+using pevsched::testing::Scratch;
+using pevsched::testing::Shell;
+using pevsched::testing::ShellRun;
 using pevsched::testing::SourceDir;
 
 constexpr int kFrom = 64, kTo = 75;
 const std::string kSets =
     " --set fleet.stations=8 --set fleet.slots=16 --set 'fleet.sessions_file=\"\"' --set termination.max_iterations=300"
     " --set grid.transformer_kw=80";  // congested: the three baselines differ
-
-struct ShellRun {
-  int code = -1;
-  std::string output;
-};
-
-ShellRun Shell(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  ShellRun r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pev_day_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string FleetYaml() { return SourceDir() + "/config/fleet.yaml"; }
 
 // The in-process day, shared by the tests: its OUT/state holds the station files and day.json.
 const fs::path& Day() {

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "day/day_harness.hpp"
+#include "support/process.hpp"
 
 namespace pevsched::fleet_test {
 namespace {
@@ -220,12 +221,8 @@ TEST(RunDay, EveryCommittedPlanBalances) {
 TEST(RunDay, KilledMidHorizonAndRestartedEndsAsTheUninterruptedDay) {
   const fs::path dir = Scratch("day_killed");
   const std::string cmd = DayCommand(dir, 28200);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setsid();  // its own process group: the kill takes the driver and the whole fleet
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  // Its own process group: the kill takes the driver and the whole fleet.
+  const pid_t pid = pevsched::testing::StartShell(cmd, /*own_group=*/true);
   // Kill as soon as horizon kFrom + 5 has a station done and the rest may still be running.
   const int victim = kFrom + 5;
   const fs::path mark = dir / "horizons" / std::to_string(victim) / "station_0.json";

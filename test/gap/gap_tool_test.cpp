@@ -18,7 +18,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/files.hpp"
 #include "support/paths.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 #include "support/time_scale.hpp"
 
 #include "pev/benchmark_t.hpp"
@@ -31,31 +34,17 @@ namespace {
 namespace fs = std::filesystem;
 
 using pevsched::testing::BinDir;
+using pevsched::testing::ReadJson;
+using pevsched::testing::ReadText;
+using pevsched::testing::Scratch;
 using pevsched::testing::SourceDir;
+using pevsched::testing::WriteText;
 
-int Shell(const std::string& cmd, std::string* output = nullptr) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in.good()) << p;
-  return in.good() ? nlohmann::json::parse(in) : nlohmann::json();
-}
-
-std::string ReadBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-void WriteBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream(p, std::ios::binary) << bytes;
+// The exit code of `cmd`; what it printed in *output when asked for.
+int ShellCode(const std::string& cmd, std::string* output = nullptr) {
+  const pevsched::testing::ShellRun r = pevsched::testing::Shell(cmd);
+  if (output) *output = r.output;
+  return r.code;
 }
 
 // One CSV line split on commas, honouring double quotes (pev-sim quotes its labels).
@@ -103,7 +92,7 @@ std::map<std::string, std::string> Own(std::map<std::string, std::string> row) {
 }
 
 int RunGap(const fs::path& log, const fs::path& out, std::string* output = nullptr) {
-  return Shell(BinDir() + "/pev-gap " + log.string() + " --out " + out.string() +
+  return ShellCode(BinDir() + "/pev-gap " + log.string() + " --out " + out.string() +
                    " --config " + SourceDir() + "/config/fleet.yaml",
                output);
 }
@@ -113,11 +102,9 @@ int RunGap(const fs::path& log, const fs::path& out, std::string* output = nullp
 class GapTool : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("pev_gap_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = Scratch("gap");
     std::string out;
-    fleet_code_ = Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
+    fleet_code_ = ShellCode("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --config " +
                             SourceDir() + "/config/fleet.yaml --out " + (dir_ / "fleet").string() +
                             " --port 26100 --timeout-s " + pevsched::testing::ScaledSeconds(240) + " --set termination.max_iterations=100"
                             " --round-timeout-ms 20000 --log full",  // the cut tests need every iteration
@@ -156,7 +143,7 @@ TEST_F(GapTool, FStarIsTheBenchmarksExactly) {
 TEST_F(GapTool, RelativeResidualMatchesPevSim) {
   ASSERT_EQ(gap_code_, 0) << gap_output_;
   const fs::path sim = dir_ / "sim";
-  ASSERT_EQ(Shell(BinDir() + "/pev-sim --config " + SourceDir() +
+  ASSERT_EQ(ShellCode(BinDir() + "/pev-sim --config " + SourceDir() +
                   "/config/fleet.yaml --set termination.max_iterations=100 --no-plots --out " + sim.string()),
             0);
   std::map<int, double> gap;
@@ -183,9 +170,9 @@ TEST_F(GapTool, FinalPlanBalances) {
 
 TEST_F(GapTool, TruncatedLogYieldsRowsUpToTheCut) {
   ASSERT_EQ(gap_code_, 0) << gap_output_;
-  const std::string bytes = ReadBytes(log_);
+  const std::string bytes = ReadText(log_);
   const fs::path cut = dir_ / "cut.lcmlog";
-  WriteBytes(cut, bytes.substr(0, bytes.size() / 2 + 7));  // +7: inside an event, not at a boundary
+  WriteText(cut, bytes.substr(0, bytes.size() / 2 + 7));  // +7: inside an event, not at a boundary
   std::string output;
   EXPECT_EQ(RunGap(cut, dir_ / "gap_cut", &output), 3) << output;
   const auto full = ReadCsv(dir_ / "gap" / "gap.csv");
@@ -202,10 +189,10 @@ TEST_F(GapTool, TruncatedLogYieldsRowsUpToTheCut) {
 
 TEST_F(GapTool, GarbageIsSkippedWithResync) {
   ASSERT_EQ(gap_code_, 0) << gap_output_;
-  std::string bytes = ReadBytes(log_);
+  std::string bytes = ReadText(log_);
   bytes.insert(bytes.size() / 2, std::string(4096, '\x5a'));
   const fs::path bad = dir_ / "garbage.lcmlog";
-  WriteBytes(bad, bytes);
+  WriteText(bad, bytes);
   std::string output;
   EXPECT_EQ(RunGap(bad, dir_ / "gap_bad", &output), 3) << output;
   const auto full = ReadCsv(dir_ / "gap" / "gap.csv");
@@ -295,7 +282,7 @@ TEST_F(GapTool, ConfigOfAnotherFleetIsRefused) {
   for (const auto& c : cases) {
     const fs::path out = dir_ / "gap_other_fleet";
     std::string output;
-    EXPECT_EQ(Shell(BinDir() + "/pev-gap " + log_.string() + " --out " + out.string() + " --config " + SourceDir() +
+    EXPECT_EQ(ShellCode(BinDir() + "/pev-gap " + log_.string() + " --out " + out.string() + " --config " + SourceDir() +
                         "/config/fleet.yaml" + c.sets,
                     &output),
               2)
@@ -307,9 +294,9 @@ TEST_F(GapTool, ConfigOfAnotherFleetIsRefused) {
 }
 
 TEST(GapToolArgs, UnreadableLogIsExit2) {
-  const fs::path out = fs::temp_directory_path() / ("pev_gap_noinput_" + std::to_string(::getpid()));
-  EXPECT_EQ(Shell(BinDir() + "/pev-gap /nonexistent/x.lcmlog --out " + out.string()), 2);
-  EXPECT_EQ(Shell(BinDir() + "/pev-gap"), 2);
+  const fs::path out = Scratch("gap_noinput") / "out";
+  EXPECT_EQ(ShellCode(BinDir() + "/pev-gap /nonexistent/x.lcmlog --out " + out.string()), 2);
+  EXPECT_EQ(ShellCode(BinDir() + "/pev-gap"), 2);
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/scratch.hpp"
 #include "transport/hostile_logs.hpp"
 
 namespace pevsched::testing {
@@ -23,28 +24,21 @@ namespace fs = std::filesystem;
 class GapHostile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pev_gap_hostile_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = Scratch(std::string("gap_hostile_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
   ToolRun Gap(const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv = {ToolPath("pev-gap"), log().string(), "--out", (dir_ / "out").string(), "--no-plots"};
+    std::vector<std::string> argv = {Tool("pev-gap"), log().string(), "--out", (dir_ / "out").string(), "--no-plots"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    return RunTool(argv, dir_);
+    return RunArgv(argv, dir_);
   }
   nlohmann::json Summary() {
     std::ifstream in(dir_ / "out" / "summary.json");
     return in ? nlohmann::json::parse(in) : nlohmann::json();
   }
   fs::path log() const { return dir_ / "hostile.lcmlog"; }
-  std::string Stderr() {
-    std::ifstream in(dir_ / "stderr");
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
+  std::string Stderr() { return ReadText(dir_ / "stderr"); }
   fs::path dir_;
 };
 

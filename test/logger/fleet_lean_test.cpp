@@ -41,10 +41,10 @@ Shape ShapeOf(const std::string& path) {
 }
 
 nlohmann::json GapOf(const fs::path& log, const fs::path& out) {
-  std::string output;
-  const int code = Shell(Bin() + "/pev-gap " + log.string() + " --no-plots --out " + out.string() +
-                             " --config " + SourceDir() + "/config/fleet.yaml" + kFleetSets,
-                         &output);
+  const ShellRun shell = Shell(Tool("pev-gap") + " " + log.string() + " --no-plots --out " + out.string() +
+                             " --config " + SourceDir() + "/config/fleet.yaml" + kFleetSets);
+  const int code = shell.code;
+  const std::string& output = shell.output;
   EXPECT_EQ(code, 0) << output;
   std::ifstream in(out / "summary.json");
   EXPECT_TRUE(in.good()) << output;
@@ -53,16 +53,16 @@ nlohmann::json GapOf(const fs::path& log, const fs::path& out) {
 
 TEST(LeanLog, PevGapGivesTheFullLogsFinalFigures) {
   ASSERT_TRUE(HasMulticastRoute()) << kRouteHint;
-  ASSERT_TRUE(fs::exists(Bin() + "/pev-gap")) << "build pev-gap, pev-grid, pev-station, pev-benchmark";
+  ASSERT_TRUE(fs::exists(Tool("pev-gap"))) << "build pev-gap, pev-grid, pev-station, pev-benchmark";
   const ScratchDir dir("logger_lean");
   const fs::path out = dir / "horizon";
   const std::string url = UdpmUrl(27100);
   const std::string full = (dir / "full.lcmlog").string();
   LoggerRun run = StartLogger({"-l", url, "--fleet-agents", "9", full}, dir / "summary.json");
-  std::string output;
-  const int code = Shell("PEV_BIN_DIR=" + Bin() + " " + SourceDir() + "/tools/run_horizon.sh --out " +
-                             out.string() + " --port 27100 --round-timeout-ms 20000" + kSmallFleet,
-                         &output);
+  const ShellRun shell = Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --out " +
+                             out.string() + " --port 27100 --round-timeout-ms 20000" + kSmallFleet);
+  const int code = shell.code;
+  const std::string& output = shell.output;
   ASSERT_EQ(code, 0) << output;
   std::string lean;
   for (const auto& e : fs::directory_iterator(out))

@@ -12,17 +12,17 @@ namespace {
 
 TEST(PevLoggerFleet, RecordsAFullHorizonWithZeroLoss) {
   ASSERT_TRUE(HasMulticastRoute()) << kRouteHint;
-  ASSERT_TRUE(fs::exists(Bin() + "/pev-grid")) << "build pev-grid, pev-station, pev-benchmark";
+  ASSERT_TRUE(fs::exists(Tool("pev-grid"))) << "build pev-grid, pev-station, pev-benchmark";
   const ScratchDir dir("logger_fleet");
   const fs::path out = dir / "horizon";
   const std::string url = UdpmUrl(27900);
   LoggerRun run = StartLogger({"--lcm-url", url, "--fleet-agents", "41", (dir / "logger.lcmlog").string()},
                               dir / "summary.json");
-  std::string output;
-  const int code = Shell("PEV_BIN_DIR=" + Bin() + " " + SourceDir() + "/tools/run_horizon.sh --out " +
+  const ShellRun shell = Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --out " +
                              out.string() + " --log full --port 27900 --set termination.max_iterations=100 "
-                             "--round-timeout-ms 20000",
-                         &output);
+                             "--round-timeout-ms 20000");
+  const int code = shell.code;
+  const std::string& output = shell.output;
   ASSERT_EQ(code, 0) << output;
   const auto reference = ChannelCounts((out / "horizon_64.lcmlog").string());
   // Every LCM instance publishes LCM_SELF_TEST once at start-up; neither logger keeps it.

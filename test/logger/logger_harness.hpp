@@ -1,6 +1,6 @@
 #pragma once
 // pev-logger as a real process: start it, wait until it records, stop it with SIGINT, read its
-// summary and logs back. Reuses the transport tests' process helpers.
+// summary and logs back, with test/support's process helpers.
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -20,24 +20,18 @@
 #include <nlohmann/json.hpp>
 
 #include "transport/event_log.hpp"
+#include "support/files.hpp"
+#include "support/paths.hpp"
 #include "support/process.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched::logger_test {
 
 namespace fs = std::filesystem;
 using namespace pevsched::testing;
 
-// ctest passes only the first ENVIRONMENT entry through gtest_discover_tests, so the paths
-// are compiled in; the environment still wins when set.
-inline std::string SourceDir() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s ? s : PEV_SOURCE_DIR_DEFAULT;
-}
-inline std::string Bin() {
-  const char* b = std::getenv("PEV_BIN_DIR");
-  return b ? b : PEV_BIN_DIR_DEFAULT;
-}
-inline std::string PevLogger() { return Bin() + "/pev-logger"; }
+inline std::string PevLogger() { return Tool("pev-logger"); }
 
 struct EventCount {
   int64_t events = 0;
@@ -70,15 +64,6 @@ inline std::map<std::string, int64_t> ChannelCounts(const std::string& path) {
   while (r.Next(&rec)) ++n[rec.channel];
   EXPECT_FALSE(r.damaged()) << path << ": " << r.error();
   return n;
-}
-
-// A shell command with its stdout and stderr; its exit code.
-inline int Shell(const std::string& cmd, std::string* output) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) output->append(buf, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // Kills the logger if a test ends (a failed ASSERT) without stopping it, so no recorder is left

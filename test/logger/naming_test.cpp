@@ -11,7 +11,9 @@
 #include "logger/disk_quota.hpp"
 #include "logger/log_naming.hpp"
 #include "logger/logger_cli.hpp"
+#include "support/paths.hpp"
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched::logger {
 namespace {

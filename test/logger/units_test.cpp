@@ -10,7 +10,9 @@
 #include "logger/run_stats.hpp"
 #include "transport/event_log.hpp"
 #include "transport/messages.hpp"
+#include "support/paths.hpp"
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched::logger {
 namespace {

@@ -37,22 +37,13 @@ FleetInputs SmallDay() {
   return LoadFleetInputs(LoadFleetConfig(FleetYaml(), {"fleet.stations=8", "fleet.sessions_file=\"\""}));
 }
 
-testing::Result Run(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
 // acn_peer.py's schedule for `algorithm` on `in`'s day, as planned kW per slot and station.
 std::vector<std::vector<double>> AcnSchedule(const FleetInputs& in, int64_t k0, int64_t k1, const std::string& algorithm,
                                              const fs::path& dir) {
   WriteFileAtomic(dir / "inputs.json", PeerInputsJson(in, BuildDayProblem(in, k0, k1)).dump() + "\n");
-  const fs::path python = SourceDir() / ".venv" / "bin" / "python";
-  const testing::Result r = Run(fmt::format("'{}' '{}' --inputs '{}' --algorithm {} --out '{}'", python.string(),
-                                            (SourceDir() / "tools" / "peers" / "acn_peer.py").string(),
+  const fs::path python = fs::path(SourceDir()) / ".venv" / "bin" / "python";
+  const testing::ShellRun r = testing::Shell(fmt::format("'{}' '{}' --inputs '{}' --algorithm {} --out '{}'", python.string(),
+                                            (fs::path(SourceDir()) / "tools" / "peers" / "acn_peer.py").string(),
                                             (dir / "inputs.json").string(), algorithm, (dir / "acn.csv").string()));
   EXPECT_EQ(r.code, 0) << r.output << "\n(run tools/setup.sh for the venv)";
   return ReadPeerCsv((dir / "acn.csv").string(), in.config.stations, k0, k1);
@@ -63,7 +54,7 @@ std::vector<std::vector<double>> AcnSchedule(const FleetInputs& in, int64_t k0, 
 TEST(AcnPeer, UncontrolledChargingEqualsPevDaysUncontrolledBaselineInEveryStationSlot) {
   const FleetInputs in = SmallDay();
   for (const auto& [k0, k1] : {std::pair<int64_t, int64_t>{kFrom, kTo}, {76, 83}}) {
-    const fs::path dir = testing::TempDir("acn_uncontrolled");
+    const fs::path dir = testing::Scratch("acn_uncontrolled");
     const std::vector<std::vector<double>> acn = AcnSchedule(in, k0, k1, "uncontrolled", dir);
     const DaySchedule ours = RunUncontrolled(in, k0, k1);
     double drawn = 0.0;
@@ -87,7 +78,7 @@ TEST(PeerSchedule, AppliedThroughTheChargerPhysics) {
   // their batteries allow, which is the uncontrolled baseline's draw; nothing where nothing is
   // plugged in.
   const FleetInputs in = SmallDay();
-  const fs::path dir = testing::TempDir("peer_physics");
+  const fs::path dir = testing::Scratch("peer_physics");
   std::string csv = "slot";
   for (int i = 0; i < in.config.stations; ++i) csv += fmt::format(",station_{}_kw", i);
   for (int64_t k = kTo; k >= kFrom; --k) {  // any row order
@@ -110,7 +101,7 @@ TEST(PeerSchedule, AppliedThroughTheChargerPhysics) {
 
 // The ConfigError of reading `text` as a peer file of 2 stations over slots 4..6.
 ConfigError BadPeerFile(const std::string& text) {
-  const fs::path dir = testing::TempDir("peer_bad");
+  const fs::path dir = testing::Scratch("peer_bad");
   testing::WriteText(dir / "p.csv", text);
   try {
     ReadPeerCsv((dir / "p.csv").string(), 2, 4, 6);
@@ -149,7 +140,7 @@ TEST(PeerSchedule, RefusesABadFileNamingLineAndColumn) {
 // pev-day scores only a real day's state: the small day run in process by pev-sim --day with
 // the same --sets, so its day.json agrees with the pev-day command lines below.
 fs::path SimDayState(const fs::path& dir, int64_t k0, int64_t k1) {
-  const testing::Result sim = testing::RunTool(
+  const testing::ShellRun sim = testing::RunTool(
       "pev-sim", fmt::format("--config '{}' --set fleet.stations=8 --set 'fleet.sessions_file=\"\"' --day {}:{} --out '{}'",
                              FleetYaml(), k0, k1, (dir / "sim").string()));
   EXPECT_EQ(sim.code, 0) << sim.output;
@@ -157,16 +148,16 @@ fs::path SimDayState(const fs::path& dir, int64_t k0, int64_t k1) {
 }
 
 TEST(PeerSchedule, PevDayRefusesABadPeerWithExit2AndWritesNothing) {
-  const fs::path dir = testing::TempDir("peer_cli");
+  const fs::path dir = testing::Scratch("peer_cli");
   const fs::path state = SimDayState(dir, 0, 3);
   testing::WriteText(dir / "bad.csv", "slot,station_0_kw\n0,1\n");
   const std::string day = fmt::format("--config '{}' --set fleet.stations=8 --set 'fleet.sessions_file=\"\"' --from 0 "
                                       "--to 3 --state '{}' --out '{}' --no-plots",
                                       FleetYaml(), state.string(), (dir / "out").string());
-  const testing::Result bad = testing::RunTool("pev-day", day + " --peer 'edf=" + (dir / "bad.csv").string() + "'");
+  const testing::ShellRun bad = testing::RunTool("pev-day", day + " --peer 'edf=" + (dir / "bad.csv").string() + "'");
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("bad.csv:1: expected the header"), std::string::npos) << bad.output;
-  const testing::Result name = testing::RunTool("pev-day", day + " --peer 'e-d-f=" + (dir / "bad.csv").string() + "'");
+  const testing::ShellRun name = testing::RunTool("pev-day", day + " --peer 'e-d-f=" + (dir / "bad.csv").string() + "'");
   EXPECT_EQ(name.code, 2) << name.output;
   EXPECT_NE(name.output.find("--peer"), std::string::npos) << name.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -179,7 +170,7 @@ TEST(PeerSchedule, PevDayReportsAPeerAsItReportsTheSameScheduleAsABaseline) {
   constexpr int64_t k0 = 68, k1 = 71;  // the evening arrivals, a short window
   const FleetInputs in = SmallDay();
   const DaySchedule unc = RunUncontrolled(in, k0, k1);
-  const fs::path dir = testing::TempDir("peer_report");
+  const fs::path dir = testing::Scratch("peer_report");
   const fs::path state = SimDayState(dir, k0, k1);
   std::string csv = "slot";
   for (int i = 0; i < unc.stations; ++i) csv += fmt::format(",station_{}_kw", i);
@@ -188,7 +179,7 @@ TEST(PeerSchedule, PevDayReportsAPeerAsItReportsTheSameScheduleAsABaseline) {
     for (int i = 0; i < unc.stations; ++i) csv += fmt::format(",{}", unc.power_kw(i, t));
   }
   testing::WriteText(dir / "unc.csv", csv + "\n");
-  const testing::Result r = testing::RunTool(
+  const testing::ShellRun r = testing::RunTool(
       "pev-day", fmt::format("--config '{}' --set fleet.stations=8 --set 'fleet.sessions_file=\"\"' --from {} --to {} "
                              "--state '{}' --out '{}' --no-plots --peer 'unc={}'",
                              FleetYaml(), k0, k1, state.string(), (dir / "out").string(),

@@ -17,7 +17,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/files.hpp"
 #include "support/paths.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 #include "support/time_scale.hpp"
 
 namespace {
@@ -25,6 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using pevsched::testing::BinDir;
+using pevsched::testing::ReadJson;
+using pevsched::testing::ScratchDir;
 using pevsched::testing::SourceDir;
 
 struct Line {
@@ -34,28 +39,12 @@ struct Line {
 
 // Runs `cmd` with stdout a pipe, reading it line by line as it comes.
 int ReadLines(const std::string& cmd, const fs::path& watched, std::vector<Line>* lines) {
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[8192];
-  while (std::fgets(buf, sizeof buf, pipe)) lines->push_back({buf, fs::exists(watched)});
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-struct Scratch {
-  fs::path path = fs::temp_directory_path() / ("pev_progress_" + std::to_string(::getpid()));
-  Scratch() { fs::remove_all(path); fs::create_directories(path); }
-  ~Scratch() { std::error_code ec; fs::remove_all(path, ec); }
-};
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in.good()) << p;
-  return in.good() ? nlohmann::json::parse(in) : nlohmann::json();
+  return pevsched::testing::ShellLines(cmd, [&](const std::string& line) { lines->push_back({line, fs::exists(watched)}); });
 }
 
 TEST(ProgressLines, RunDayPrintsEachHorizonAsItFinishes) {
-  const Scratch dir;
-  const fs::path out = dir.path / "day";
+  const ScratchDir dir("progress");
+  const fs::path out = dir / "day";
   constexpr int kFrom = 64, kTo = 66;
   std::vector<Line> lines;
   const int code = ReadLines(
@@ -63,7 +52,7 @@ TEST(ProgressLines, RunDayPrintsEachHorizonAsItFinishes) {
           "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kTo) + " --out " +
           out.string() + " --port 27200 --round-timeout-ms 20000 --timeout-s " + pevsched::testing::ScaledSeconds(120) +
           " --no-plots --no-baselines --set fleet.stations=8 --set 'fleet.sessions_file=\"\"'"
-          " --set termination.max_iterations=100 2>" + (dir.path / "stderr.txt").string(),
+          " --set termination.max_iterations=100 2>" + (dir / "stderr.txt").string(),
       out / "summary.json", &lines);
   ASSERT_EQ(code, 0);
   const std::regex progress(R"(^run_day: horizon (\d+): committed (yes|no), (\d+) iterations, gap (\S+), ([0-9.]+) s, run_horizon exit (\d+)\n$)");
@@ -86,8 +75,8 @@ TEST(ProgressLines, RunDayPrintsEachHorizonAsItFinishes) {
 }
 
 TEST(ProgressLines, PevSimPrintsEachRunAsItFinishes) {
-  const Scratch dir;
-  const fs::path out = dir.path / "sim";
+  const ScratchDir dir("progress");
+  const fs::path out = dir / "sim";
   std::vector<Line> lines;
   // The embedded default (the paper's Fig. 1) cut to two runs, each long enough (about a second)
   // that a line printed after the first run is read well before the second has finished.
@@ -120,8 +109,8 @@ TEST(ProgressLines, PevSimPrintsEachRunAsItFinishes) {
 // exists), then a pev-day command that, run as printed, scores the day: the 8 stations and
 // T = 16 of the --set's given reach it (its day.csv has exactly 8 station columns).
 TEST(ProgressLines, SimDayPrintsEachHorizonAndAScoreCommandThatRuns) {
-  const Scratch dir;
-  const fs::path out = dir.path / "sim day";  // a space: the printed command must quote it
+  const ScratchDir dir("progress");
+  const fs::path out = dir / "sim day";  // a space: the printed command must quote it
   constexpr int kFrom = 64, kTo = 67;
   std::vector<Line> lines;
   const int code = ReadLines(BinDir() + "/pev-sim --config " + SourceDir() + "/config/fleet.yaml --day " +
@@ -147,8 +136,8 @@ TEST(ProgressLines, SimDayPrintsEachHorizonAndAScoreCommandThatRuns) {
   }
   EXPECT_EQ(next, kTo + 1) << "horizons with a progress line: " << next - kFrom;
   ASSERT_FALSE(score.empty()) << "no 'score it:' line";
-  const int scored = std::system((score + " > " + (dir.path / "score.txt").string() + " 2>&1").c_str());
-  ASSERT_TRUE(WIFEXITED(scored) && WEXITSTATUS(scored) == 0) << score;
+  const pevsched::testing::ShellRun scored = pevsched::testing::Shell(score);
+  ASSERT_EQ(scored.code, 0) << score << "\n" << scored.output;
   std::ifstream csv(out / "score" / "day.csv");
   std::string header;
   ASSERT_TRUE(std::getline(csv, header)) << "the printed command wrote no day.csv: " << score;

@@ -18,34 +18,22 @@
 #include <nlohmann/json.hpp>
 
 #include "centralised/kkt_bisection.hpp"
+#include "support/files.hpp"
+#include "support/paths.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 
 namespace pevsched {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
+using testing::FleetYaml;
+using testing::ReadText;
+using testing::Scratch;
+using testing::ShellRun;
 
-Result RunPevSim(const std::string& args) {
-  const char* bin = std::getenv("PEV_BIN_DIR");
-  const std::string cmd = std::string(bin ? bin : "build/bin") + "/pev-sim " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pev_sim_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+ShellRun RunPevSim(const std::string& args) { return testing::RunTool("pev-sim", args); }
 
 constexpr const char* kGood = R"(seed: 3
 problem:
@@ -79,9 +67,9 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 
 void ExpectConfigError(const std::string& name, const std::string& text, int line,
                        const std::string& key) {
-  const fs::path dir = TempDir(name);
+  const fs::path dir = Scratch(name);
   const fs::path cfg = WriteConfig(dir, text);
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(cfg.string() + ":" + std::to_string(line)), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("'" + key + "'"), std::string::npos) << r.output;
@@ -95,10 +83,10 @@ TEST(PevSimConfigErrors, WrongTypeNamesFileLineAndKey) {
 TEST(PevSimConfigErrors, MissingKeyNamesFileLineAndKey) {
   // A run without the mandatory list: the error points at the top-level mapping.
   ExpectConfigError("missing", Replace(kGood, "runs:", "not_runs:"), 1, "runs");
-  const fs::path dir = TempDir("missing2");
+  const fs::path dir = Scratch("missing2");
   const std::string text = Replace(kGood, "  g: {min: 0.2, max: 0.6}", "  g: {min: 0.2}");
   const fs::path cfg = WriteConfig(dir, text);
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(cfg.string() + ":5"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("'problem.g.max'"), std::string::npos) << r.output;
@@ -119,18 +107,18 @@ TEST(PevSimConfigErrors, ImpossibleRandomRegularDegreeNamesTheDegreeKey) {
 }
 
 TEST(PevSimOutputs, RandomRegularRunsWithDegreeTimesNodesOverTwoEdges) {
-  const fs::path dir = TempDir("regular");
+  const fs::path dir = Scratch("regular");
   const fs::path cfg = WriteConfig(dir, Replace(kGood, "  topology: ring", "  topology: random_regular\n  degree: 3"));
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() + " --no-plots");
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() + " --no-plots");
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream in(dir / "out" / "summary.json");
   EXPECT_EQ(nlohmann::json::parse(in).at("edges").get<int>(), 8 * 3 / 2);
 }
 
 TEST(PevSimConfigErrors, BadOverrideAndBadFlag) {
-  const fs::path dir = TempDir("override");
+  const fs::path dir = Scratch("override");
   const fs::path cfg = WriteConfig(dir, kGood);
-  Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
+  ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
                        " --set problem.agents=many");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--set"), std::string::npos) << r.output;
@@ -141,10 +129,10 @@ TEST(PevSimConfigErrors, BadOverrideAndBadFlag) {
 }
 
 TEST(PevSimOutputs, WritesEveryFileAndAProblemAnIndependentSolverCanResolve) {
-  const fs::path dir = TempDir("good");
+  const fs::path dir = Scratch("good");
   const fs::path cfg = WriteConfig(dir, kGood);
   const fs::path out = dir / "out";
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() + " --no-plots");
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + out.string() + " --no-plots");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "trajectory.csv", "problem.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -201,10 +189,10 @@ namespace {
 // fastest in 31 and 138), and the fastest is not the one that ends nearest F* (a smaller dt
 // ends nearer), so the rule "fewest iterations to 1e-3" is told apart from the fallback.
 TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
-  const fs::path dir = TempDir("sweep");
+  const fs::path dir = Scratch("sweep");
   const fs::path cfg = WriteConfig(dir, Replace(kGood, "  kind: gaussian\n  std: 0.01", "  kind: none"));
   const fs::path out = dir / "out";
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
                              " --no-plots --set termination.max_iterations=1500 --sweep dt=0.05,0.1,0.2 --sweep mu2_clip=0.5,1");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
@@ -236,10 +224,10 @@ TEST(PevSimSweep, ExpandsEveryRunOverTheCartesianProductAndPicksTheBest) {
 // 1e-2 only), `tuned` falls back to the run with the smallest final residual |F - F*|/|F*|.
 // The sweep's order puts that run in the middle (dt = 0.02 ends nearest), neither first nor last.
 TEST(PevSimSweep, WhenNoRunReaches1e3TheTunedRunIsTheNearestToTheOptimum) {
-  const fs::path dir = TempDir("sweep_fallback");
+  const fs::path dir = Scratch("sweep_fallback");
   const fs::path cfg = WriteConfig(dir, kGood);
   const fs::path out = dir / "out";
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + out.string() +
                              " --no-plots --sweep dt=0.005,0.02,0.01 --sweep mu2_clip=1,0.5");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
@@ -260,9 +248,9 @@ TEST(PevSimSweep, WhenNoRunReaches1e3TheTunedRunIsTheNearestToTheOptimum) {
 }
 
 TEST(PevSimSweep, MalformedSweepIsABadInput) {
-  const fs::path dir = TempDir("badsweep");
+  const fs::path dir = Scratch("badsweep");
   const fs::path cfg = WriteConfig(dir, kGood);
-  const Result r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
+  const ShellRun r = RunPevSim("--config " + cfg.string() + " --out " + (dir / "out").string() +
                              " --sweep dt");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--sweep"), std::string::npos) << r.output;
@@ -272,17 +260,12 @@ TEST(PevSimSweep, MalformedSweepIsABadInput) {
 // is written. `says` are pieces of the message; `not_says` must not appear (the wrong culprit).
 void ExpectCliError(const std::string& name, const std::string& args, const std::vector<std::string>& says,
                     const std::vector<std::string>& not_says = {}) {
-  const fs::path dir = TempDir(name);
-  const Result r = RunPevSim("--no-plots --out " + (dir / "out").string() + " " + args);
+  const fs::path dir = Scratch(name);
+  const ShellRun r = RunPevSim("--no-plots --out " + (dir / "out").string() + " " + args);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
   for (const std::string& s : says) EXPECT_NE(r.output.find(s), std::string::npos) << "'" << s << "' in\n" << r.output;
   for (const std::string& s : not_says) EXPECT_EQ(r.output.find(s), std::string::npos) << "'" << s << "' in\n" << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
-}
-
-std::string FleetYaml() {
-  const char* src = std::getenv("PEV_SOURCE_DIR");
-  return std::string(src ? src : PEV_SOURCE_DIR_DEFAULT) + "/config/fleet.yaml";
 }
 
 // fleet.yaml has no runs: list, so a --sweep would expand nothing and run once.
@@ -293,7 +276,7 @@ TEST(PevSimSweep, ASweepThatExpandsNothingIsRefused) {
 
 // accel-linear steps by alpha, not dt: sweeping dt over accel-linear runs changes nothing.
 TEST(PevSimSweep, ASweptKeyTheDynamicsIgnoreIsRefused) {
-  const fs::path dir = TempDir("sweep_ignored_cfg");
+  const fs::path dir = Scratch("sweep_ignored_cfg");
   const fs::path cfg = WriteConfig(dir, Replace(Replace(kGood, "dynamics: sign", "dynamics: accel-linear"),
                                                 "dynamics: accel-sign", "dynamics: accel-linear"));
   ExpectCliError("sweep_ignored", "--config " + cfg.string() + " --sweep dt=0.01,0.02",
@@ -319,7 +302,7 @@ TEST(PevSimConfigErrors, ABadSetValueNamesTheSetAndTheValue) {
 }
 
 TEST(PevSimConfigErrors, AnUnknownKeySuggestsTheNearestKnownKey) {
-  const fs::path dir = TempDir("nearest");
+  const fs::path dir = Scratch("nearest");
   const fs::path cfg = WriteConfig(dir, Replace(kGood, "  topology: ring", "  topology: ring\n  topolgy: star"));
   ExpectCliError("nearest_file", "--config " + cfg.string(), {cfg.string() + ":9", "did you mean network.topology?"});
   ExpectCliError("nearest_set", "--config " + cfg.string() + " --set problem.agnets=3",
@@ -347,19 +330,14 @@ TEST(PevSimConfigErrors, AMissingFileNamesKeyResolvedPathAndReason) {
 namespace pevsched {
 namespace {
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // Without --config pev-sim runs the embedded copy of config/paper_fig1.yaml: the same runs,
 // the same optimum and the same trajectories as with that file given.
 TEST(PevSimDefaults, WithoutConfigItRunsTheEmbeddedPaperFig1) {
-  const fs::path dir = TempDir("embedded");
+  const fs::path dir = Scratch("embedded");
   const std::string sets = " --no-plots --set termination.max_iterations=60";
-  Result r = RunPevSim("--out " + (dir / "embedded").string() + sets);
+  ShellRun r = RunPevSim("--out " + (dir / "embedded").string() + sets);
   ASSERT_EQ(r.code, 0) << r.output;
-  r = RunPevSim("--config " + std::string(PEV_SOURCE_DIR_DEFAULT) + "/config/paper_fig1.yaml --out " +
+  r = RunPevSim("--config " + testing::SourceDir() + "/config/paper_fig1.yaml --out " +
                 (dir / "file").string() + sets);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto a = nlohmann::json::parse(std::ifstream(dir / "embedded" / "summary.json"));
@@ -371,30 +349,24 @@ TEST(PevSimDefaults, WithoutConfigItRunsTheEmbeddedPaperFig1) {
     EXPECT_EQ(a["runs"][i]["label"], b["runs"][i]["label"]);
     EXPECT_EQ(a["runs"][i]["f_final"], b["runs"][i]["f_final"]) << a["runs"][i]["label"];
   }
-  EXPECT_EQ(ReadAll(dir / "embedded" / "trajectory.csv"), ReadAll(dir / "file" / "trajectory.csv"));
+  EXPECT_EQ(ReadText(dir / "embedded" / "trajectory.csv"), ReadText(dir / "file" / "trajectory.csv"));
 }
 
 // A runtime failure after every file was staged (here the final rename: a non-empty directory
 // sits where the previous --out DIR is moved aside, DIR.old-PID; `exec` keeps the shell's pid)
 // exits 1, and leaves the previous DIR exactly as it was and no staging directory behind.
 TEST(PevSimDefaults, ARuntimeFailureExitsOneAndLeavesThePreviousOutputWhole) {
-  const fs::path dir = TempDir("runtime_failure");
+  const fs::path dir = Scratch("runtime_failure");
   const fs::path out = dir / "out";
-  Result r = RunPevSim("--out " + out.string() + " --no-plots --set termination.max_iterations=40");
+  ShellRun r = RunPevSim("--out " + out.string() + " --no-plots --set termination.max_iterations=40");
   ASSERT_EQ(r.code, 0) << r.output;
-  const std::string before = ReadAll(out / "summary.json");
-  const char* bin = std::getenv("PEV_BIN_DIR");
-  const std::string cmd = "sh -c 'mkdir -p " + out.string() + ".old-$$/blocker && exec " +
-                          std::string(bin ? bin : "build/bin") + "/pev-sim --out " + out.string() +
-                          " --no-plots --set termination.max_iterations=50' 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string output;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
-  const int status = pclose(pipe);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
-  EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
-  EXPECT_EQ(ReadAll(out / "summary.json"), before);
+  const std::string before = ReadText(out / "summary.json");
+  const ShellRun blocked = testing::Shell("sh -c 'mkdir -p " + out.string() + ".old-$$/blocker && exec " +
+                                          testing::Tool("pev-sim") + " --out " + out.string() +
+                                          " --no-plots --set termination.max_iterations=50'");
+  EXPECT_EQ(blocked.code, 1) << blocked.output;
+  EXPECT_NE(blocked.output.find("cannot write"), std::string::npos) << blocked.output;
+  EXPECT_EQ(ReadText(out / "summary.json"), before);
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename().string().find(".staging-"), std::string::npos) << entry.path();
 }

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spy/channel_stats.hpp"
+#include "support/scratch.hpp"
 #include "transport/hostile_logs.hpp"
 
 namespace pevsched::testing {
@@ -19,14 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pev_spy_hostile_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
+// pev-spy's JSON, or null when it wrote none or not JSON (a hostile log may make it refuse).
+nlohmann::json ReadJsonOrNull(const fs::path& p) {
   std::ifstream in(p);
   return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
 }
@@ -65,10 +60,10 @@ TEST(SpyHostile, ManyFingerprintLogReadsToTheEnd) {
       ASSERT_TRUE(w.Write("NOISE", static_cast<int64_t>(i), bytes.data(), bytes.size()));
     }
   }
-  const ToolRun r = RunTool({ToolPath("pev-spy"), log.string(), "--json"}, d);
+  const ToolRun r = RunArgv({Tool("pev-spy"), log.string(), "--json"}, d);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.code, 0);
-  const nlohmann::json rows = ReadJson(d / "stdout");
+  const nlohmann::json rows = ReadJsonOrNull(d / "stdout");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0]["msgs"], 100000);
   EXPECT_EQ(rows[0]["undecodable"], 100000);  // as lcm-spy: a message of an unknown type is undecodable
@@ -80,16 +75,16 @@ TEST(SpyHostile, OversizedEventIsCountedNotRead) {
   const fs::path d = Scratch("sparse");
   const fs::path log = d / "sparse.lcmlog";
   ASSERT_TRUE(WriteSparseEvent(log, 0x7fff0000));
-  const ToolRun r = RunTool({ToolPath("pev-spy"), log.string(), "--json"}, d);
+  const ToolRun r = RunArgv({Tool("pev-spy"), log.string(), "--json"}, d);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.code, 0);  // well framed: not damage
-  const nlohmann::json rows = ReadJson(d / "stdout");
+  const nlohmann::json rows = ReadJsonOrNull(d / "stdout");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0]["type"], "gradient_t");
   EXPECT_EQ(rows[0]["msgs"], 1);
   EXPECT_EQ(rows[0]["undecodable"], 1);
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
-  const ToolRun decode = RunTool({ToolPath("pev-spy"), log.string(), "--decode", "PEV_GRADIENT"}, d);
+  const ToolRun decode = RunArgv({Tool("pev-spy"), log.string(), "--decode", "PEV_GRADIENT"}, d);
   EXPECT_EQ(decode.code, 0);
   EXPECT_EQ(SizeOr0(d / "stdout"), 0u);
   EXPECT_LT(decode.max_rss_kb, 200 * 1024);

@@ -26,6 +26,7 @@
 #include "transport/auth_envelope.hpp"
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
+#include "support/scratch.hpp"
 #include "transport/hostile_logs.hpp"
 #include "transport/messages.hpp"
 
@@ -34,23 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Source() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s != nullptr ? s : PEV_DEFAULT_SOURCE_DIR;
-}
-const std::string kForeignTypes = Source() + "/test/spy/types";
-
-fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pev_spy_types_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+const std::string kForeignTypes = SourceDir() + "/test/spy/types";
 
 LcmTypes Load(const std::string& dir) {
   LcmTypes types;
@@ -84,7 +69,7 @@ robot::pose_t Pose() {
 }
 
 TEST(LcmTypes, FingerprintsOfOurTypesAreLcmGens) {
-  const LcmTypes types = Load(Source() + "/msgs");
+  const LcmTypes types = Load(SourceDir() + "/msgs");
   ASSERT_EQ(types.size(), 8u);
   const std::vector<std::pair<const char*, int64_t>> expected = {
       {"pev.header_t", pev::header_t::getHash()},       {"pev.horizon_t", pev::horizon_t::getHash()},
@@ -109,7 +94,7 @@ TEST(LcmTypes, FingerprintsOfAnotherProjectsTypesAreLcmGens) {
 // Every one of our types, decoded generically, gives the JSON pev-spy builds from lcm-gen's
 // decoder (spy_types.cpp), with and without the auth trailer.
 TEST(LcmTypes, GenericDecodeOfOurTypesEqualsLcmGensDecode) {
-  const LcmTypes types = Load(Source() + "/msgs");
+  const LcmTypes types = Load(SourceDir() + "/msgs");
   const std::vector<std::vector<uint8_t>> messages = {
       Encode(MakeHorizon()), Encode(MakeAgentProblem()), Encode(MakeGradient()), Encode(MakeFlux()),
       Encode(MakeAllocation()), Encode(MakePlan()), Encode(MakeBenchmark()), Encode(Header(3, 4, 5))};
@@ -142,23 +127,23 @@ TEST(LcmTypes, SpyDecodesAnotherProjectsChannelWithTypes) {
     for (int i = 0; i < 5; ++i) ASSERT_TRUE(w.Write("ROBOT_POSE", 1000 + i * 20'000, bytes.data(), bytes.size()));
     ASSERT_TRUE(w.Close());
   }
-  const ToolRun table = RunTool({ToolPath("pev-spy"), log.string(), "--json", "--types", kForeignTypes}, d);
-  ASSERT_EQ(table.code, 0) << Slurp(d / "stderr");
-  const nlohmann::json rows = nlohmann::json::parse(Slurp(d / "stdout"));
+  const ToolRun table = RunArgv({Tool("pev-spy"), log.string(), "--json", "--types", kForeignTypes}, d);
+  ASSERT_EQ(table.code, 0) << ReadText(d / "stderr");
+  const nlohmann::json rows = nlohmann::json::parse(ReadText(d / "stdout"));
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0]["type"], "robot.pose_t");
   EXPECT_EQ(rows[0]["undecodable"], 0);
 
   // Without the types it is unknown, and (as lcm-spy counts) every message undecodable.
-  ASSERT_EQ(RunTool({ToolPath("pev-spy"), log.string(), "--json"}, d).code, 0);
-  const nlohmann::json unknown = nlohmann::json::parse(Slurp(d / "stdout"));
+  ASSERT_EQ(RunArgv({Tool("pev-spy"), log.string(), "--json"}, d).code, 0);
+  const nlohmann::json unknown = nlohmann::json::parse(ReadText(d / "stdout"));
   EXPECT_EQ(unknown[0]["type"].get<std::string>().substr(0, 3), "?? ");
   EXPECT_EQ(unknown[0]["undecodable"], 5);
 
-  const ToolRun dec = RunTool({ToolPath("pev-spy"), log.string(), "--decode", "ROBOT_POSE", "--limit", "1",
+  const ToolRun dec = RunArgv({Tool("pev-spy"), log.string(), "--decode", "ROBOT_POSE", "--limit", "1",
                                "--types", kForeignTypes}, d);
-  ASSERT_EQ(dec.code, 0) << Slurp(d / "stderr");
-  const nlohmann::json line = nlohmann::json::parse(Slurp(d / "stdout"));
+  ASSERT_EQ(dec.code, 0) << ReadText(d / "stderr");
+  const nlohmann::json line = nlohmann::json::parse(ReadText(d / "stdout"));
   EXPECT_EQ(line["type"], "robot.pose_t");
   const nlohmann::json& m = line["msg"];
   EXPECT_EQ(m["utime"], pose.utime);
@@ -236,17 +221,17 @@ TEST(LcmTypes, BadTypesFilesExit2NamingFileLineAndWhatWasExpected) {
     fs::create_directories(types);
     std::ofstream(types / "ok.lcm") << "package p;\nstruct fine_t { int32_t x; }\n";
     std::ofstream(types / "x_bad.lcm") << cases[i].text;
-    const ToolRun r = RunTool({ToolPath("pev-spy"), log.string(), "--types", types.string()}, d);
+    const ToolRun r = RunArgv({Tool("pev-spy"), log.string(), "--types", types.string()}, d);
     EXPECT_EQ(r.code, 2) << cases[i].text;
-    const std::string err = Slurp(d / "stderr");
+    const std::string err = ReadText(d / "stderr");
     const std::string where = (types / "x_bad.lcm").string() + ":" + std::to_string(cases[i].line) + ": ";
     EXPECT_NE(err.find(where + cases[i].expected), std::string::npos) << "wanted " << where << cases[i].expected
                                                                       << "\ngot " << err;
-    EXPECT_EQ(Slurp(d / "stdout"), "");
+    EXPECT_EQ(ReadText(d / "stdout"), "");
   }
-  const ToolRun none = RunTool({ToolPath("pev-spy"), log.string(), "--types", (d / "missing").string()}, d);
+  const ToolRun none = RunArgv({Tool("pev-spy"), log.string(), "--types", (d / "missing").string()}, d);
   EXPECT_EQ(none.code, 2);
-  EXPECT_NE(Slurp(d / "stderr").find("expected a directory of .lcm files"), std::string::npos);
+  EXPECT_NE(ReadText(d / "stderr").find("expected a directory of .lcm files"), std::string::npos);
   fs::remove_all(d);
 }
 

@@ -20,6 +20,10 @@
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
 #include "protocol/codec.hpp"
+#include "support/paths.hpp"
+#include "support/process.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
 
@@ -28,32 +32,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string SpyBinary() {
-  const char* env = std::getenv("PEV_BIN_DIR");
-  return std::string(env != nullptr ? env : PEV_DEFAULT_BIN_DIR) + "/pev-spy";
-}
-
-struct Result {
-  int code = -1;  // exit code; -1 if killed by a signal
-  std::string out;
-  std::string err;
-};
-
-Result Spy(const std::string& args) {
-  const fs::path err_path = fs::temp_directory_path() / ("pev_spy_err_" + std::to_string(getpid()));
-  const std::string cmd = SpyBinary() + " " + args + " 2>" + err_path.string();
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  fs::remove(err_path);
-  return r;
+// pev-spy with `args`: its exit code, stdout and stderr apart.
+testing::SplitRun Spy(const std::string& args) {
+  static const fs::path scratch = testing::Scratch("spy_stderr");
+  return testing::ShellSplit(testing::Tool("pev-spy") + " " + args, scratch);
 }
 
 pev::gradient_t Gradient(int station, int iteration, int64_t horizon) {
@@ -105,10 +87,7 @@ constexpr int kGarbledGradients = 3;  // also on GRADIENT: right fingerprint, cu
 class SpyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pev_spy_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    dir_ = testing::Scratch(std::string("spy_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -151,7 +130,7 @@ class SpyTest : public ::testing::Test {
 
 TEST_F(SpyTest, TableCountsRatesTypesAndUndecodable) {
   const std::string log = WriteLog("known.lcmlog");
-  const Result r = Spy(log + " --json");
+  const testing::SplitRun r = Spy(log + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = nlohmann::json::parse(r.out);
   ASSERT_EQ(rows.size(), 4u);
@@ -189,7 +168,7 @@ TEST_F(SpyTest, TableCountsRatesTypesAndUndecodable) {
 }
 
 TEST_F(SpyTest, TextTableHasHeaderAndOneRowPerChannel) {
-  const Result r = Spy(WriteLog("text.lcmlog"));
+  const testing::SplitRun r = Spy(WriteLog("text.lcmlog"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream in(r.out);
   std::vector<std::string> lines;
@@ -210,7 +189,7 @@ std::vector<nlohmann::json> JsonLines(const std::string& out) {
 
 TEST_F(SpyTest, DecodePrintsEveryFieldAsJsonLines) {
   const std::string log = WriteLog("decode.lcmlog");
-  const Result r = Spy(log + " --decode GRADIENT");
+  const testing::SplitRun r = Spy(log + " --decode GRADIENT");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = JsonLines(r.out);
   ASSERT_EQ(lines.size(), static_cast<size_t>(kGradients));  // the short ones are skipped
@@ -235,7 +214,7 @@ TEST_F(SpyTest, DecodePrintsEveryFieldAsJsonLines) {
 TEST_F(SpyTest, DecodeFiltersSelect) {
   const std::string log = WriteLog("filters.lcmlog");
   auto count = [&](const std::string& args) {
-    const Result r = Spy(log + " --decode GRADIENT " + args);
+    const testing::SplitRun r = Spy(log + " --decode GRADIENT " + args);
     EXPECT_EQ(r.code, 0) << args << ": " << r.err;
     return JsonLines(r.out);
   };
@@ -262,7 +241,7 @@ TEST_F(SpyTest, BadArgumentsAndMissingFileExit2) {
 
 // A --decode of a channel the log does not have would print nothing and look like success.
 TEST_F(SpyTest, DecodeOfAChannelNotInTheLogIsRefused) {
-  const Result r = Spy(WriteLog("nope.lcmlog") + " --decode NOPE");
+  const testing::SplitRun r = Spy(WriteLog("nope.lcmlog") + " --decode NOPE");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("--decode \"NOPE\""), std::string::npos) << r.err;
@@ -275,7 +254,7 @@ TEST_F(SpyTest, DecodeFiltersWithoutDecodeAreRefused) {
   const std::string log = WriteLog("filters_alone.lcmlog");
   for (const std::string filter : {"--horizon 100", "--station 1", "--iteration-min 2", "--iteration-max 4",
                                    "--time-min-s 0.1", "--time-max-s 0.2", "--limit 3"}) {
-    const Result r = Spy(log + " --json " + filter);
+    const testing::SplitRun r = Spy(log + " --json " + filter);
     EXPECT_EQ(r.code, 2) << filter;
     EXPECT_TRUE(r.out.empty()) << filter << ": " << r.out;
     const std::string name = filter.substr(0, filter.find(' '));
@@ -295,7 +274,7 @@ TEST_F(SpyTest, TruncatedLogIsReadUpToTheDamage) {
     for (int i = 0; i <= kIntact && r.Next(&rec); ++i) cut = rec.offset + 10;
   }
   fs::resize_file(log, static_cast<uintmax_t>(cut));
-  const Result r = Spy(log + " --json");
+  const testing::SplitRun r = Spy(log + " --json");
   ASSERT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("damage at offset"), std::string::npos) << r.err;
   int64_t total = 0;
@@ -317,14 +296,14 @@ TEST_F(SpyTest, InsertedGarbageIsReportedAndSkippedWithResync) {
   const std::string bad = (dir_ / "garbage.lcmlog").string();
   std::ofstream(bad, std::ios::binary) << bytes;
 
-  const Result stop = Spy(bad + " --json");
+  const testing::SplitRun stop = Spy(bad + " --json");
   ASSERT_EQ(stop.code, 3) << stop.err;
   int64_t stop_total = 0;
   for (const auto& row : nlohmann::json::parse(stop.out)) stop_total += row["msgs"].get<int64_t>();
   // Event 8 ends where the garbage starts, so it is suspect too (not followed by an event).
   EXPECT_EQ(stop_total, 8);
 
-  const Result go = Spy(bad + " --json --resync");
+  const testing::SplitRun go = Spy(bad + " --json --resync");
   ASSERT_EQ(go.code, 3) << go.err;
   EXPECT_NE(go.err.find("bytes skipped, resumed at"), std::string::npos) << go.err;
   int64_t go_total = 0;
@@ -344,10 +323,10 @@ TEST_F(SpyTest, InvalidUtf8ChannelAndStringStillPrintJson) {
     ASSERT_TRUE(w.Write("CH\xf5\xff", kT0, buf.data(), buf.size()));
     ASSERT_TRUE(w.Close());
   }
-  const Result table = Spy(path + " --json");
+  const testing::SplitRun table = Spy(path + " --json");
   ASSERT_EQ(table.code, 0) << table.err;
   EXPECT_EQ(nlohmann::json::parse(table.out).size(), 1u);
-  const Result lines = Spy("'" + path + "' --decode \"$(printf 'CH\\365\\377')\"");  // sh: no $'...'
+  const testing::SplitRun lines = Spy("'" + path + "' --decode \"$(printf 'CH\\365\\377')\"");  // sh: no $'...'
   ASSERT_EQ(lines.code, 0) << lines.err;
   ASSERT_EQ(JsonLines(lines.out).size(), 1u);
 }
@@ -359,20 +338,16 @@ TEST_F(SpyTest, FollowCountsLiveMessages) {
       "udpm://239.255.76.67:" + std::to_string(7950 + getpid() % 40) + "?ttl=0";
   LcmBus bus(url);
   ASSERT_TRUE(bus.good()) << "cannot open " << url << ": udpm needs a multicast route; as root run: ip route add 224.0.0.0/4 dev lo";
-  const std::string cmd = SpyBinary() + " --follow --json --duration-s 2 --lcm-url '" + url + "'";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
+  const testing::Child spy = testing::Spawn({testing::Tool("pev-spy"), "--follow", "--json", "--duration-s", "2", "--lcm-url", url});
+  ASSERT_GT(spy.pid, 0);
   usleep(700'000);  // let it subscribe
   const auto buf = Encode(Gradient(0, 0, 100));
   for (int i = 0; i < 10; ++i) {
     ASSERT_TRUE(bus.Publish("LIVE_GRADIENT", buf.data(), buf.size()));
     usleep(20'000);
   }
-  std::string out;
-  char chunk[4096];
-  for (size_t n = 0; (n = fread(chunk, 1, sizeof chunk, p)) > 0;) out.append(chunk, n);
-  const int status = pclose(p);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  const std::string out = testing::ReadAll(spy.out_fd);
+  ASSERT_EQ(testing::WaitExit(spy.pid, 20000), 0) << out << testing::ReadAll(spy.err_fd);
   const auto row = Row(nlohmann::json::parse(out), "LIVE_GRADIENT");
   ASSERT_FALSE(row.is_null()) << out;
   EXPECT_EQ(row["type"], "gradient_t");
@@ -397,7 +372,7 @@ TEST_F(SpyTest, RandomGarbageNeverCrashes) {
     const std::string path = (dir_ / ("noise" + std::to_string(trial))).string();
     std::ofstream(path, std::ios::binary) << bytes;
     for (const std::string args : {"", " --resync", " --decode GRADIENT --resync"}) {
-      const Result r = Spy(path + args);
+      const testing::SplitRun r = Spy(path + args);
       // Noise may hold no GRADIENT event at all: --decode then refuses the channel (exit 2).
       const bool no_channel = args.find("--decode") != std::string::npos && r.code == 2 &&
                               r.err.find("no event of") != std::string::npos;

@@ -17,7 +17,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/files.hpp"
 #include "support/paths.hpp"
+#include "support/run.hpp"
+#include "support/scratch.hpp"
 #include "support/time_scale.hpp"
 
 #include "protocol/active_slots.hpp"
@@ -33,29 +36,11 @@ namespace pevsched::fleet_test {
 namespace fs = std::filesystem;
 
 using pevsched::testing::BinDir;
+using pevsched::testing::ReadJson;
+using pevsched::testing::Scratch;
+using pevsched::testing::Shell;
+using pevsched::testing::ShellRun;
 using pevsched::testing::SourceDir;
-
-inline fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pev_fleet_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct ShellRun {
-  int code = -1;
-  std::string output;
-};
-
-inline ShellRun Shell(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  ShellRun r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 // Settings every fleet test shares: a short horizon so the suite stays quick.
 inline std::string CommonSets(int iterations) {
@@ -67,12 +52,6 @@ inline ShellRun RunHorizon(const fs::path& out, int port, const std::string& ext
   return Shell("PEV_BIN_DIR=" + BinDir() + " " + SourceDir() + "/tools/run_horizon.sh --log full --config " +
                SourceDir() + "/config/fleet.yaml --out " + out.string() + " --port " +
                std::to_string(port) + " --timeout-s " + pevsched::testing::ScaledSeconds(240) + " " + extra);
-}
-
-inline nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in.good()) << p;
-  return nlohmann::json::parse(in);
 }
 
 // The balance Σ x_i + s = P of a plan.json, recomputed from its rows (relative to the largest |P|).

@@ -30,6 +30,9 @@
 #include "fleet/grid_session.hpp"
 #include "fleet/station_session.hpp"
 #include "protocol/codec.hpp"
+#include "support/files.hpp"
+#include "support/paths.hpp"
+#include "support/scratch.hpp"
 #include "protocol/active_slots.hpp"
 #include "transport/in_process_bus.hpp"
 
@@ -39,23 +42,9 @@ namespace pevsched::in_process_test {
 
 namespace fs = std::filesystem;
 
-inline std::string SourceDir() {
-  const char* s = std::getenv("PEV_SOURCE_DIR");
-  return s ? s : PEV_SOURCE_DIR_DEFAULT;
-}
-
-inline fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pev_inproc_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-inline nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in.good()) << p;
-  return nlohmann::json::parse(in);
-}
+using pevsched::testing::ReadJson;
+using pevsched::testing::Scratch;
+using pevsched::testing::SourceDir;
 
 // The default fleet, smaller: 8 stations whose sessions are sampled from `sessions:` (the
 // shipped scenario is for 40), a short horizon. `extra` adds or overrides keys.

@@ -4,6 +4,7 @@
 // (PEV_SOURCE_DIR_DEFAULT, PEV_BIN_DIR_DEFAULT, test/CMakeLists.txt); the environment still
 // wins when set.
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 namespace pevsched::testing {
@@ -16,5 +17,11 @@ inline std::string BinDir() {
   const char* b = std::getenv("PEV_BIN_DIR");
   return b ? b : PEV_BIN_DIR_DEFAULT;
 }
+// A built binary of BinDir(), e.g. Tool("pev-sim").
+inline std::string Tool(const std::string& name) { return BinDir() + "/" + name; }
+
+// The shipped inputs: config/data and the default fleet.
+inline std::filesystem::path DataDir() { return std::filesystem::path(SourceDir()) / "config" / "data"; }
+inline std::string FleetYaml() { return SourceDir() + "/config/fleet.yaml"; }
 
 }  // namespace pevsched::testing

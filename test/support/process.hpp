@@ -1,8 +1,11 @@
 #pragma once
-// Child processes, multicast preconditions and scratch files for the transport tests.
+// Child processes a test talks to while they run (started without a shell), and the udpm
+// preconditions of the tests that use the real bus. Commands run to completion: support/run.hpp.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,32 +52,14 @@ inline std::string Unique(const std::string& name) {
   return name + "_" + std::to_string(::getpid());
 }
 
-// A fresh directory under $TMPDIR, removed with everything in it when the test ends.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / ("pevsched_" + Unique(name))) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline std::string BinDir() {
-  const char* dir = std::getenv("PEV_BIN_DIR");
-#ifdef PEV_DEFAULT_BIN_DIR
-  if (dir == nullptr) dir = PEV_DEFAULT_BIN_DIR;
-#endif
-  return dir ? dir : "";
+// In a forked child: replaces it with argv (argv[0] a path), or exits 127.
+[[noreturn]] inline void ExecOrExit(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  ::execv(args[0], args.data());
+  std::perror("execv");
+  ::_exit(127);
 }
 
 struct Child {
@@ -92,12 +77,7 @@ inline Child Spawn(const std::vector<std::string>& argv) {
     ::dup2(err[1], 2);
     ::close(out[0]);
     ::close(err[0]);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    std::perror("execv");
-    ::_exit(127);
+    ExecOrExit(argv);
   }
   ::close(out[1]);
   ::close(err[1]);
@@ -140,6 +120,45 @@ inline int WaitExit(pid_t pid, int timeout_ms) {
     ::usleep(10000);
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// `cmd` started through sh, not waited for; its pid. With own_group it leads a process group of
+// its own, so kill(-pid, ...) stops it and everything it started.
+inline pid_t StartShell(const std::string& cmd, bool own_group = false) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (own_group) ::setsid();
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+struct ToolRun {
+  int code = -1;            // exit code; -1 if killed by a signal (e.g. an abort)
+  int signal = 0;
+  long max_rss_kb = 0;      // the child's peak resident set (getrusage of the waited child)
+};
+
+// Runs argv with stdout and stderr to the files `stdout` and `stderr` of `dir`; waits without a
+// deadline (ctest's timeout is the backstop).
+inline ToolRun RunArgv(const std::vector<std::string>& argv, const std::filesystem::path& dir) {
+  ToolRun r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open((dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open((dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    ExecOrExit(argv);
+  }
+  int status = 0;
+  rusage usage{};
+  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return r;
+  r.max_rss_kb = usage.ru_maxrss;
+  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  return r;
 }
 
 }  // namespace pevsched::testing

@@ -1,20 +1,18 @@
 #pragma once
 // Hostile LCM event logs for the log tools' tests (issue 11 §5): well-framed events whose
-// messages claim huge senders, horizons or sizes, and a runner that reports a tool's exit code
-// and peak memory. Work is bounded by sizes and counts in these tests, never by seconds.
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// messages claim huge senders, horizons or sizes. The tools run on them through RunArgv
+// (support/process.hpp), which reports the exit code and peak memory. Work is bounded by sizes
+// and counts in these tests, never by seconds.
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "protocol/codec.hpp"
+#include "support/files.hpp"
+#include "support/paths.hpp"
+#include "support/process.hpp"
 #include "transport/event_log.hpp"
 
 namespace pevsched::testing {
@@ -78,50 +76,6 @@ inline bool WriteSparseEvent(const std::filesystem::path& p, int32_t data_len) {
   ok = std::fclose(f) == 0 && ok;
   const auto total = static_cast<off_t>(h.size() - 8) + data_len;
   return ok && ::truncate(p.c_str(), total) == 0;
-}
-
-// build/bin/<name>, or $PEV_BIN_DIR/<name> (ctest passes only the first ENVIRONMENT entry,
-// so the default is compiled in by test/CMakeLists.txt).
-inline std::string ToolPath(const std::string& name) {
-  const char* env = std::getenv("PEV_BIN_DIR");
-  return std::string(env != nullptr ? env : PEV_BIN_DIR_DEFAULT) + "/" + name;
-}
-
-struct ToolRun {
-  int code = -1;            // exit code; -1 if killed by a signal (e.g. an abort)
-  int signal = 0;
-  long max_rss_kb = 0;      // the child's peak resident set (getrusage of the waited child)
-};
-
-// Runs argv with stdout and stderr to files in `dir`; waits without a deadline (ctest's
-// timeout is the backstop).
-inline ToolRun RunTool(const std::vector<std::string>& argv, const std::filesystem::path& dir) {
-  ToolRun r;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out = ::open((dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open((dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return r;
-  r.max_rss_kb = usage.ru_maxrss;
-  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  return r;
-}
-
-inline std::uintmax_t SizeOr0(const std::filesystem::path& p) {
-  std::error_code ec;
-  const auto n = std::filesystem::file_size(p, ec);
-  return ec ? 0 : n;
 }
 
 }  // namespace pevsched::testing

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/files.hpp"
+#include "support/scratch.hpp"
 #include "transport/fleet_key.hpp"
 
 namespace pevsched {
@@ -27,16 +29,10 @@ std::string Hex(const uint8_t* p, size_t n) {
   return s.str();
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 class KeyFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pev_keys_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir_ = testing::Scratch("keys");
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Dir() const { return (dir_ / "keys").string(); }
@@ -66,7 +62,7 @@ TEST_F(KeyFile, EachPartysFileHoldsItsOwnSecretsAndNoOneElses) {
     EXPECT_EQ(r.keys.stations, n);
     EXPECT_EQ(r.keys.epoch, 3u);
     read.push_back(r.keys);
-    text.push_back(Slurp(path));
+    text.push_back(testing::ReadText(path));
   }
   const PartyKeys& grid = read[n];
   ASSERT_TRUE(grid.grid_secret.has_value());
@@ -93,7 +89,7 @@ TEST_F(KeyFile, EachPartysFileHoldsItsOwnSecretsAndNoOneElses) {
   EXPECT_EQ(distinct.size(), static_cast<size_t>((n + 1) * n / 2)) << "every pair's key drawn afresh";
   const KeyFileResult again = WriteFleetKeyDir(Dir(), n, 3);
   EXPECT_EQ(again.status, KeyFileStatus::kUnwritable);
-  EXPECT_EQ(Slurp(PartyKeyFile(Dir(), n, n)), text[n]) << "an existing key file must never be replaced";
+  EXPECT_EQ(testing::ReadText(PartyKeyFile(Dir(), n, n)), text[n]) << "an existing key file must never be replaced";
 }
 
 TEST_F(KeyFile, RevokingRewritesOnlyTheGridsListAndKeepsItPrivate) {
@@ -135,7 +131,7 @@ TEST_F(KeyFile, ExposedMissingMalformedAndSymlinkedFilesAreRefusedByName) {
   EXPECT_EQ(missing.status, KeyFileStatus::kMissing);
   EXPECT_NE(missing.error.find("pev-keygen"), std::string::npos) << missing.error;
   // Broken copies of a good file: each names the line at fault.
-  const std::string good = Slurp(path);
+  const std::string good = testing::ReadText(path);
   std::string after_last = ":";  // the line after the good file's last
   after_last.append(std::to_string(std::count(good.begin(), good.end(), '\n') + 1));
   const std::vector<std::pair<std::string, std::string>> broken = {

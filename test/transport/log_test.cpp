@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "messages.hpp"
+#include "support/paths.hpp"
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/log_bus.hpp"

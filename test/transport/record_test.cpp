@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "messages.hpp"
+#include "support/paths.hpp"
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
@@ -32,7 +34,7 @@ int64_t CountEvents(const std::string& path) {
   return n;
 }
 
-std::string PevLogger() { return BinDir() + "/pev-logger"; }
+std::string PevLogger() { return Tool("pev-logger"); }
 
 TEST(PevLoggerLog, RecordsWhatIsPublishedAndLogBusReadsItBack) {
   ASSERT_TRUE(HasMulticastRoute()) << kRouteHint;
