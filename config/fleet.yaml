@@ -69,9 +69,12 @@ sessions:
   arrivals_per_day: 2
   stay_model: time_of_stay_given_arrival_hour
 
+# auto: Erdős–Rényi p up to 100 stations (the default 40: mean degree ~8), random regular of
+# this degree above, so a large fleet's deliveries per iteration grow as n, not n² (docs/design.md §2.7).
 network:
-  topology: erdos_renyi
+  topology: auto
   p: 0.2
+  degree: 8
   weights: uniform
   weight: 1.0
   hub_weight: 1.0             # the grid agent's link to every station

@@ -14,9 +14,12 @@ problem:
   x_max: 100
   penalty: hinge
   penalty_weight: 1.0
+# auto: Erdős–Rényi p = 0.2 up to 100 agents (exactly the paper's graph at 40), random regular of
+# `degree` above, so a sweep to large n keeps a bounded degree (docs/design.md §2.7).
 network:
-  topology: erdos_renyi
+  topology: auto
   p: 0.2
+  degree: 8
   weights: uniform
   weight: 1.0
 noise:

@@ -63,8 +63,11 @@ QuadraticBoxInstanceOptions ReadInstance(const ConfigNode& node, uint64_t seed) 
 }  // namespace
 
 void ReadNetwork(const ConfigNode& node, uint64_t seed, GraphOptions* g, EdgeScheduleOptions* s) {
-  if (!ParseTopology(node.String("topology", ToString(g->topology)), &g->topology))
-    node.Fail("topology", "expected erdos_renyi, ring, path, star, complete, grid_2d or random_regular");
+  // `auto` is resolved here, the one place options become a graph, from the nodes already set.
+  const std::string topology = node.String("topology", ToString(g->topology));
+  if (topology == kAutoTopologyName) g->topology = AutoTopology(g->nodes);
+  else if (!ParseTopology(topology, &g->topology))
+    node.Fail("topology", "expected auto, erdos_renyi, ring, path, star, complete, grid_2d or random_regular");
   g->p = node.Double("p", g->p);
   g->grid_rows = static_cast<int>(node.Int("grid_rows", g->grid_rows));
   const int64_t degree = node.Int("degree", g->degree);

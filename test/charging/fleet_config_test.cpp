@@ -64,6 +64,50 @@ TEST(FleetConfig, RandomRegularByOverride) {
   EXPECT_EQ(c.graph.nodes, 40);
 }
 
+// `network.topology: auto` in the shipped fleet.yaml: the default 40 stations draw exactly the
+// Erdős–Rényi p = 0.2 graph every recorded figure was measured on; past 100 stations every
+// station has exactly `degree` (8) neighbours and the graph is connected, both counted here from
+// the edge list.
+Graph DrawnGraph(const std::vector<std::string>& sets) {
+  const FleetConfig c = LoadFleetConfig(testing::FleetYaml(), sets);
+  Graph g;
+  std::string error;
+  EXPECT_TRUE(MakeGraph(c.graph, &g, &error)) << error;
+  return g;
+}
+
+TEST(FleetConfig, AutoTopologyKeepsTheDefaultFleetsGraphAndBoundsTheDegreeAbove100) {
+  const Graph auto40 = DrawnGraph({});
+  const Graph er40 = DrawnGraph({"network.topology=erdos_renyi"});
+  ASSERT_EQ(auto40.edges.size(), er40.edges.size());
+  for (size_t e = 0; e < er40.edges.size(); ++e)
+    EXPECT_TRUE(auto40.edges[e].i == er40.edges[e].i && auto40.edges[e].j == er40.edges[e].j) << e;
+  const auto s100 = LoadFleetConfig(testing::FleetYaml(), {"fleet.stations=100", "fleet.sessions_file=\"\""});
+  EXPECT_EQ(s100.graph.topology, Topology::kErdosRenyi);
+  for (const int n : {101, 300}) {
+    const Graph g = DrawnGraph({"fleet.stations=" + std::to_string(n), "fleet.sessions_file=\"\""});
+    ASSERT_EQ(g.nodes, n);
+    std::vector<int> degree(n, 0);
+    std::vector<std::vector<int>> next(n);
+    for (const Edge& e : g.edges) {
+      ++degree[e.i], ++degree[e.j];
+      next[e.i].push_back(e.j), next[e.j].push_back(e.i);
+    }
+    for (int i = 0; i < n; ++i) EXPECT_EQ(degree[i], 8) << "station " << i << " of " << n;
+    std::vector<bool> seen(n, false);
+    std::vector<int> todo{0};
+    seen[0] = true;
+    int reached = 1;
+    while (!todo.empty()) {
+      const int i = todo.back();
+      todo.pop_back();
+      for (const int j : next[i])
+        if (!seen[j]) seen[j] = true, ++reached, todo.push_back(j);
+    }
+    EXPECT_EQ(reached, n);
+  }
+}
+
 // Line (1-based) of the first line of `text` containing `needle`.
 int LineOf(const std::string& text, const std::string& needle) {
   std::stringstream in(text);
@@ -111,8 +155,8 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
   ExpectError("mode", "  mode: capacity", "  mode: cap", "grid.mode", "mode: cap");
   ExpectError("net", "  hub_weight: 1.0", "  hub_weight: 1.0\n  hub: 2", "network.hub", "  hub: 2");
   // 40 stations: a random_regular degree must stay below 40.
-  ExpectError("degree", "  topology: erdos_renyi\n", "  topology: random_regular\n  degree: 40\n", "network.degree",
-              "degree: 40");
+  ExpectError("degree", "  topology: auto\n", "  topology: random_regular\n", "network.degree", "degree: 40",
+              "  degree: 8\n", "  degree: 40\n");
   ExpectError("dyn", "  dynamics: accel-sign", "  dynamics: accel-sine", "dynamics.dynamics", "accel-sine");
   ExpectError("lcm", "  channel_prefix: PEV_", "  channel_prefix: PEV_\n  port: 1", "lcm.port", "port: 1");
   ExpectError("top", "lcm:\n", "extra: 1\nlcm:\n", "extra", "extra: 1");

@@ -11,6 +11,15 @@ enum class Topology { kErdosRenyi, kRing, kPath, kStar, kComplete, kGrid2d, kRan
 const char* ToString(Topology t);
 bool ParseTopology(const std::string& name, Topology* out);
 
+// `network.topology: auto` (docs/design.md §2.7): Erdős–Rényi up to this many nodes, where the
+// paper's p = 0.2 gives a degree near a bounded graph's (about 8 at 40 nodes), random regular
+// above it, where a fixed p would grow the degree, and the deliveries per iteration, as n.
+inline constexpr const char* kAutoTopologyName = "auto";
+inline constexpr int kAutoDenseMaxNodes = 100;
+inline Topology AutoTopology(int nodes) {
+  return nodes <= kAutoDenseMaxNodes ? Topology::kErdosRenyi : Topology::kRandomRegular;
+}
+
 enum class WeightKind { kUniform, kMetropolisHastings, kRandomRange };
 const char* ToString(WeightKind k);
 bool ParseWeightKind(const std::string& name, WeightKind* out);
