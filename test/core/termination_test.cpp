@@ -5,6 +5,7 @@
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/graph/generators.hpp"
 #include "core/problem/paper_instance.hpp"
+#include "core/termination/spread_consensus.hpp"
 
 namespace pevsched {
 namespace {
@@ -74,6 +75,19 @@ TEST(SpreadTermination, ATooShortWindowUnderestimatesOnAPath) {
   });
   ASSERT_EQ(r.criterion, TerminationCriterion::kGradientSpread);
   EXPECT_GT(spread[r.iterations - 3], t.spread_tolerance);
+}
+
+// The window is B·diameter + 1 when the criterion is on, and the diameter is not even computed
+// when it is off: a path of n nodes has diameter n − 1 (independent of the bounding search).
+TEST(SpreadTermination, WindowIsTheDiameterBoundOnlyWhenTheCriterionIsOn) {
+  const Scenario s = Make(Topology::kPath, 12);
+  TerminationOptions on;
+  on.spread_tolerance = 1e-3;
+  EXPECT_EQ(SpreadWindow(on, s.schedule, s.graph), 12);
+  on.spread_window = 5;
+  EXPECT_EQ(SpreadWindow(on, s.schedule, s.graph), 5);
+  TerminationOptions off;
+  EXPECT_EQ(SpreadWindow(off, s.schedule, s.graph), 1);
 }
 
 TEST(DriftTermination, NodeModeUnderNoiseStopsAndReturnsTheCleanIterate) {

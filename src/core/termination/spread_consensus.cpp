@@ -5,6 +5,8 @@
 namespace pevsched {
 
 int SpreadWindow(const TerminationOptions& termination, const EdgeSchedule& schedule, const Graph& graph) {
+  // Off, nobody reads the window: the diameter of a 10^5-node graph costs tens of seconds.
+  if (termination.spread_tolerance <= 0.0) return 1;
   return termination.spread_window > 0 ? termination.spread_window
                                        : std::max(1, schedule.groups() * std::max(graph.Diameter(), 1) + 1);
 }

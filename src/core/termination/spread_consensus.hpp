@@ -11,7 +11,8 @@
 
 namespace pevsched {
 
-// The window: the config's spread_window, or B·diameter + 1.
+// The window: the config's spread_window, or B·diameter + 1; 1 (no diameter computed) when the
+// spread criterion is off (spread_tolerance <= 0), since then no window is ever read.
 int SpreadWindow(const TerminationOptions& termination, const EdgeSchedule& schedule, const Graph& graph);
 
 // One agent's side of a round on one active edge: take the neighbour's previous max and min on
