@@ -14,6 +14,7 @@
 #include "charging/config/fleet_config.hpp"
 #include "charging/scenario/grid_power.hpp"
 #include "charging/pev_test_util.hpp"
+#include "support/scratch.hpp"
 #include "sim/sim_day.hpp"
 
 namespace pevsched {
@@ -66,7 +67,7 @@ void ExpectPhysical(const FleetInputs& in, const DaySchedule& day) {
 TEST(SimDay, UncongestedEveningServesEverySessionInFull) {
   const FleetInputs in = Fleet({"grid.transformer_kw=400"});
   const int64_t k0 = 60, k1 = 83;
-  const fs::path dir = testing::TempDir("sim_day_uncongested");
+  const fs::path dir = testing::Scratch("sim_day_uncongested");
   const auto horizons = RunSimulatedDay(in, k0, k1, (dir / "state").string());
   ASSERT_EQ(horizons.size(), static_cast<size_t>(k1 - k0 + 1));
   for (const auto& h : horizons) EXPECT_LE(h.balance_error_rel, 1e-9) << "horizon " << h.horizon;
@@ -91,7 +92,7 @@ TEST(SimDay, UncongestedEveningServesEverySessionInFull) {
 TEST(SimDay, CongestedEveningKeepsEveryLimitAndIsDeterministic) {
   const FleetInputs in = Fleet();
   const int64_t k0 = 64, k1 = 79;
-  const fs::path a = testing::TempDir("sim_day_a"), b = testing::TempDir("sim_day_b");
+  const fs::path a = testing::Scratch("sim_day_a"), b = testing::Scratch("sim_day_b");
   RunSimulatedDay(in, k0, k1, (a / "state").string());
   RunSimulatedDay(in, k0, k1, (b / "state").string());
   const FleetDay day = LoadFleetDay((a / "state").string(), in, k0, k1);
