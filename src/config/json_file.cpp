@@ -118,7 +118,11 @@ const nlohmann::json& JsonFile::At(const Keys& keys) const {
       if (it == node->end()) Fail(Keys(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(d + 1)), "missing required key");
       node = &*it;
     } else if (node->is_array()) {
-      const size_t index = std::stoul(keys[d]);
+      const Keys here(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(d + 1));
+      const std::string& key = keys[d];
+      if (key.empty() || key.size() > 9 || key.find_first_not_of("0123456789") != std::string::npos)
+        Fail(here, "expected an object, found an array");
+      const size_t index = std::stoul(key);
       if (index >= node->size()) Fail(keys, "missing entry");
       node = &(*node)[index];
     } else {
