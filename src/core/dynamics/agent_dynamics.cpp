@@ -41,7 +41,8 @@ AgentDynamics::AgentDynamics(const AllocationInstance& instance, int self)
   x_.assign(in_.x0.row(self_).data(), in_.x0.row(self_).data() + T_);
   x_prev_ = x_;
   x_before_ = x_;
-  multipliers_.assign(MultiplierCount(p.costs[self_], p.slots), 0.0);
+  if (in_.multipliers0.empty()) multipliers_.assign(MultiplierCount(p.costs[self_], p.slots), 0.0);
+  else multipliers_ = in_.multipliers0[self_];
 }
 
 void AgentDynamics::ComputeGradient(int64_t k) {

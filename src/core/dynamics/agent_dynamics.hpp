@@ -61,6 +61,8 @@ class AgentDynamics {
 
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& z() const { return z_; }
+  // The own multipliers (MultiplierCount's layout), as last moved.
+  const std::vector<double>& multipliers() const { return multipliers_; }
   // This iteration's flux on edge n (length T), empty if none.
   const std::vector<double>& delta(size_t n) const { return delta_[n]; }
   // Per edge: owner: cumulative flux sent; peer: cumulative flux applied (edge accounting).
@@ -82,7 +84,7 @@ class AgentDynamics {
   AdaptiveStepState adaptive_;  // adaptive-sign: holder 0 = this agent, cells edge n * T + t
   std::vector<std::vector<double>> delta_;      // this iteration's flux per edge
   std::vector<double> x_, x_prev_, x_before_, z_, momentum_;
-  std::vector<double> multipliers_;  // one per energy target of the own cost
+  std::vector<double> multipliers_;  // the own cost's (MultiplierCount), from the instance's multipliers0
 };
 
 }  // namespace pevsched

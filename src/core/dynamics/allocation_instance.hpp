@@ -6,6 +6,7 @@
 #include "core/graph/edge_schedule.hpp"
 #include "core/graph/graph.hpp"
 #include "core/noise/noise_model.hpp"
+#include "core/problem/energy_multipliers.hpp"
 #include "core/problem/problem.hpp"
 #include "core/termination/termination.hpp"
 
@@ -19,6 +20,10 @@ struct AllocationInstance {
   DynamicsOptions dynamics;
   TerminationOptions termination;
   AgentMatrix x0;  // feasible: Σ a_i x_i = b
+  // The multipliers the dynamics start from (core/problem/energy_multipliers.hpp), per agent
+  // MultiplierCount entries; empty: all 0. A warm-started horizon carries the last horizon's
+  // (fleet.warm_multipliers), so its start is near a fixed point of x and multipliers together.
+  EnergyMultipliers multipliers0;
 };
 
 }  // namespace pevsched

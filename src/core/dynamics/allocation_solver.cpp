@@ -62,7 +62,9 @@ AllocationSolver::AllocationSolver(const Problem& problem, const Graph& graph,
 
 AllocationSolver::AllocationSolver(const AllocationInstance& in)
     : AllocationSolver(in.problem, in.graph, in.schedule, NoiseModel(in.noise), in.dynamics,
-                       in.termination) {}
+                       in.termination) {
+  if (!in.multipliers0.empty()) multipliers0_ = &in.multipliers0;
+}
 
 bool AllocationSolver::IsValid(std::string* error) const {
   if (!problem_.IsValid(error) || !dynamics_.IsValid(error) || !termination_.IsValid(error) ||
@@ -73,6 +75,7 @@ bool AllocationSolver::IsValid(std::string* error) const {
     return false;
   };
   if (graph_.nodes != problem_.agents()) return fail("graph and problem disagree on n");
+  if (multipliers0_ && !MultipliersFit(problem_, *multipliers0_, error)) return false;
   if (dynamics_.kind == DynamicsKind::kAccelLinear &&
       (dynamics_.alpha <= 0.0 || dynamics_.beta < 0.0) &&
       problem_.agents() > kMaxAgentsForAutoTuning)
@@ -152,7 +155,7 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   const bool drift_on = termination_.drift_tolerance > 0.0;
   const double balance0 = BalanceErrorRel(problem_, x0);
   summary.max_balance_error = balance0;
-  EnergyMultipliers multipliers = ZeroEnergyMultipliers(problem_);
+  EnergyMultipliers multipliers = StartMultipliers(problem_, multipliers0_);
   const int every = dynamics_.multiplier_every;
   int64_t k = 0;
   for (;; ++k) {
@@ -187,6 +190,7 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   }
 
   FinishSummary(problem_, k, step, std::move(x), std::move(x_before), &summary);
+  summary.multipliers = std::move(multipliers);
   return summary;
 }
 

@@ -9,6 +9,7 @@
 #include "core/graph/edge_schedule.hpp"
 #include "core/graph/graph.hpp"
 #include "core/noise/noise_model.hpp"
+#include "core/problem/energy_multipliers.hpp"
 #include "core/problem/problem.hpp"
 #include "core/termination/termination.hpp"
 
@@ -36,6 +37,7 @@ struct AllocationSummary {
   double final_spread = 0.0;    // true spread of z at the result
   double epsilon_bound = 0.0;   // the paper's dt/(2 min a) · max_i sum_j W_ij
   double alpha = 0.0, beta = 0.0;  // accel-linear's step and momentum as used
+  EnergyMultipliers multipliers;   // every agent's multipliers at the end (what the next horizon can carry)
 
   std::string BriefReport() const;
 };
@@ -56,6 +58,9 @@ class AllocationSolver {
 
   // Iterates from the feasible start x0. The observer sees every iterate.
   AllocationSummary Solve(const AgentMatrix& x0, const IterationObserver& observer = {}) const;
+  // The multipliers Solve starts from (empty, the default: all 0); must outlive the solver.
+  // The instance constructor takes the instance's multipliers0.
+  void set_start_multipliers(const EnergyMultipliers* mu) { multipliers0_ = mu; }
 
   // Balance is checked every `monitor_every` iterations (0: only at the end). Benchmarks turn
   // it off to time the kernel alone.
@@ -69,6 +74,7 @@ class AllocationSolver {
   DynamicsOptions dynamics_;
   TerminationOptions termination_;
   int monitor_every_ = 1;
+  const EnergyMultipliers* multipliers0_ = nullptr;
 };
 
 }  // namespace pevsched

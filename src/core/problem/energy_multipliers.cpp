@@ -1,6 +1,7 @@
 #include "core/problem/energy_multipliers.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pevsched {
 namespace {
@@ -38,6 +39,34 @@ EnergyMultipliers ZeroEnergyMultipliers(const Problem& problem) {
   EnergyMultipliers mu(problem.agents());
   for (int i = 0; i < problem.agents(); ++i) mu[i].assign(MultiplierCount(problem.costs[i], problem.slots), 0.0);
   return mu;
+}
+
+EnergyMultipliers StartMultipliers(const Problem& problem, const EnergyMultipliers* start) {
+  return start && !start->empty() ? *start : ZeroEnergyMultipliers(problem);
+}
+
+bool MultipliersFit(const Problem& problem, const EnergyMultipliers& mu, std::string* error) {
+  if (mu.empty()) return true;
+  auto fail = [&](int i, const std::string& why) {
+    if (error) *error = "start multipliers of agent " + std::to_string(i) + ": " + why;
+    return false;
+  };
+  if (static_cast<int>(mu.size()) != problem.agents()) return fail(0, "one row per agent expected");
+  for (int i = 0; i < problem.agents(); ++i) {
+    const AgentCost& cost = problem.costs[i];
+    if (static_cast<int>(mu[i].size()) != MultiplierCount(cost, problem.slots)) return fail(i, "wrong count");
+    const int targets = EnergyTargetCount(cost);
+    for (size_t m = 0; m < mu[i].size(); ++m) {
+      if (!std::isfinite(mu[i][m])) return fail(i, "not finite");
+      if (static_cast<int>(m) >= targets) {
+        if (mu[i][m] < 0.0) return fail(i, "a limit's multiplier below 0");
+        continue;
+      }
+      const double v = std::get<PevStationCost>(cost).targets[m].value_per_kwh;
+      if (std::abs(mu[i][m]) > v) return fail(i, "a target's multiplier outside [-v, v]");
+    }
+  }
+  return true;
 }
 
 void UpdateEnergyMultipliers(const AgentCost& cost, const double* x, const unsigned char* active, int slots,

@@ -22,6 +22,7 @@
 // 2*sigma*u). Fixed points: u < 0 with lambda = 0, or u = 0 with lambda >= 0 (complementarity).
 // MultiplierCount (agent_cost.hpp) gives the layout.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/problem/problem.hpp"
@@ -31,6 +32,11 @@ namespace pevsched {
 // Per agent, MultiplierCount(cost, T) multipliers (empty rows for agents without any), all 0.
 using EnergyMultipliers = std::vector<std::vector<double>>;
 EnergyMultipliers ZeroEnergyMultipliers(const Problem& problem);
+// Where the dynamics start: a copy of `start`, or all 0 when it is null or empty.
+EnergyMultipliers StartMultipliers(const Problem& problem, const EnergyMultipliers* start);
+// Whether `mu` (empty: all 0) fits the problem: MultiplierCount entries per agent, each finite,
+// a target's within [-v_j, v_j], a limit's >= 0 (the set the updates below keep them in).
+bool MultipliersFit(const Problem& problem, const EnergyMultipliers& mu, std::string* error);
 
 // One agent's update from its own x over `slots` slots (mu has MultiplierCount(cost, slots)
 // entries); `weight` is the targets' c, the limits use their own sigma.
