@@ -11,8 +11,10 @@
 
 namespace pevsched {
 
-void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
-  const std::string tmp = path.string() + fmt::format(".tmp-{}", ::getpid());
+namespace {
+
+// Opens the temp file for `path` and writes `text` to it, unflushed; returns its descriptor.
+int WriteTemp(const std::string& tmp, const std::string& text) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
   size_t done = 0;
@@ -25,9 +27,41 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& text)
     }
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw std::runtime_error(fmt::format("cannot flush {}: {}", tmp, std::strerror(errno)));
-  std::filesystem::rename(tmp, path);
+  return fd;
+}
+
+std::string TempPath(const std::filesystem::path& path) { return path.string() + fmt::format(".tmp-{}", ::getpid()); }
+
+}  // namespace
+
+void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
+  WriteFilesAtomic({{path, text}});
+}
+
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files, bool flush) {
+  std::vector<int> fds;
+  try {
+    for (const auto& [path, text] : files) fds.push_back(WriteTemp(TempPath(path), text));
+  } catch (...) {
+    for (int fd : fds) ::close(fd);
+    throw;
+  }
+  bool flushed = true;
+  size_t failed = 0;
+  for (size_t f = 0; f < fds.size(); ++f)  // the first fsync commits the journal for all of them
+    if (((flush && ::fsync(fds[f]) != 0) || ::close(fds[f]) != 0) && flushed) flushed = false, failed = f;
+  if (!flushed)
+    throw std::runtime_error(fmt::format("cannot flush {}: {}", TempPath(files[failed].first), std::strerror(errno)));
+  for (const auto& [path, text] : files) std::filesystem::rename(TempPath(path), path);
+}
+
+void SyncFilesystem(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", dir.string(), std::strerror(errno)));
+  const int rc = ::syncfs(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot flush {}: {}", dir.string(), std::strerror(err)));
 }
 
 StagedOutputDir::StagedOutputDir(std::filesystem::path final_dir) : final_(std::move(final_dir)) {

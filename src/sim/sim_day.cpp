@@ -10,6 +10,7 @@
 #include "centralised/ipopt_solver.hpp"
 #include "core/dynamics/allocation_solver.hpp"
 #include "core/problem/hard_limits.hpp"
+#include "io/output_dir.hpp"
 #include "charging/horizon/fleet_builder.hpp"
 #include "charging/state/station_state.hpp"
 
@@ -23,7 +24,9 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
   std::vector<SimDayHorizon> out;
   for (int64_t k = k0; k <= k1; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    const FleetState state = LoadFleetState(state_dir, in.sessions, c.station_specs, k);
+    // Each station's file read once: the horizon is built from it, then its slot k applied.
+    std::vector<StationState> stations = LoadStationStates(state_dir, in.sessions, c.station_specs);
+    const FleetState state = FleetStateOf(stations, in.sessions, k);
     FleetHorizon h;
     std::string error;
     if (!BuildFleetHorizon(c, in.data, in.sessions, state, k, &h, &error))
@@ -53,18 +56,21 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
       row.negotiated_relative_gap = RelativeGap(summary.cost, opt.f_star);
     }
     for (int i = 0; i < n; ++i) {
-      StationState station = LoadStationState(state_dir, i, in.sessions, c.station_specs[i]);
       std::vector<double> committed_row;
       if (committed) committed_row.assign(plan.row(i).data(), plan.row(i).data() + h.problem.slots);
       const int session = h.session_of_station[i];
       ApplyHorizonSlot(in.sessions, c.station_specs[i], k, session, committed ? &committed_row : nullptr,
-                       session >= 0 ? state.delivered_kwh[session] : 0.0, &station);
-      SaveStationState(state_dir, station);
+                       session >= 0 ? state.delivered_kwh[session] : 0.0, &stations[i]);
     }
+    // Renamed into place unflushed (every later read sees them; a killed run resumes from
+    // them), flushed once at the end: one fsync per station and horizon cost more than the
+    // whole negotiation on a virtual disk (docs/day.md "The same day in process").
+    SaveStationStates(state_dir, stations, /*flush=*/false);
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.push_back(row);
     if (progress) progress(row);
   }
+  SyncFilesystem(state_dir);
   return out;
 }
 

@@ -111,13 +111,11 @@ CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const Stati
   return slot;
 }
 
-FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& sessions,
-                          const std::vector<StationSpec>& specs, int64_t k) {
+FleetState FleetStateOf(const std::vector<StationState>& stations, const std::vector<Session>& sessions, int64_t k) {
   FleetState state;
   state.next_slot = k;
   state.delivered_kwh.assign(sessions.size(), 0.0);
-  for (size_t i = 0; i < specs.size(); ++i) {
-    const StationState s = LoadStationState(dir, static_cast<int>(i), sessions, specs[i]);
+  for (const StationState& s : stations) {
     state.plan_before.push_back(s.PlanBefore(k));
     for (const auto& [slot, c] : s.committed)
       if (slot < k && c.session >= 0) state.delivered_kwh[c.session] += c.energy_kwh;
@@ -125,7 +123,21 @@ FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& se
   return state;
 }
 
-void SaveStationState(const std::string& dir, const StationState& state) {
+std::vector<StationState> LoadStationStates(const std::string& dir, const std::vector<Session>& sessions,
+                                            const std::vector<StationSpec>& specs) {
+  std::vector<StationState> stations;
+  for (size_t i = 0; i < specs.size(); ++i) stations.push_back(LoadStationState(dir, static_cast<int>(i), sessions, specs[i]));
+  return stations;
+}
+
+FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& sessions,
+                          const std::vector<StationSpec>& specs, int64_t k) {
+  return FleetStateOf(LoadStationStates(dir, sessions, specs), sessions, k);
+}
+
+namespace {
+
+std::string StationStateText(const StationState& state) {
   nlohmann::json committed = nlohmann::json::object();
   for (const auto& [k, c] : state.committed)
     committed[std::to_string(k)] = {{"session", c.session}, {"power_kw", c.power_kw},
@@ -134,8 +146,18 @@ void SaveStationState(const std::string& dir, const StationState& state) {
   nlohmann::json plans = nlohmann::json::object();
   for (const auto& [k, x] : state.plans) plans[std::to_string(k)] = x;
   j["plans"] = plans;
+  return j.dump(1) + "\n";
+}
+
+}  // namespace
+
+void SaveStationState(const std::string& dir, const StationState& state) { SaveStationStates(dir, {state}); }
+
+void SaveStationStates(const std::string& dir, const std::vector<StationState>& states, bool flush) {
   std::filesystem::create_directories(dir);
-  WriteFileAtomic(StationStatePath(dir, state.station), j.dump(1) + "\n");
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  for (const StationState& state : states) files.emplace_back(StationStatePath(dir, state.station), StationStateText(state));
+  WriteFilesAtomic(files, flush);
 }
 
 }  // namespace pevsched

@@ -51,6 +51,10 @@ CommittedSlot ApplyHorizonSlot(const std::vector<Session>& sessions, const Stati
 // Throws ConfigError on a corrupt or out-of-range file (LoadStationState).
 FleetState LoadFleetState(const std::string& dir, const std::vector<Session>& sessions,
                           const std::vector<StationSpec>& specs, int64_t k);
+// The same from states already loaded (LoadStationStates: one per spec, in station order).
+FleetState FleetStateOf(const std::vector<StationState>& stations, const std::vector<Session>& sessions, int64_t k);
+std::vector<StationState> LoadStationStates(const std::string& dir, const std::vector<Session>& sessions,
+                                            const std::vector<StationSpec>& specs);
 
 // Loads DIR/station_<i>.json; a missing file is an empty state. The file is checked against
 // the physics it claims to record (docs/limits.md "Input limits and bad input"): slot keys in
@@ -66,6 +70,10 @@ StationState LoadStationState(const std::string& dir, int station, const std::ve
 StationState ParseStationState(const JsonFile& file, int station, const std::vector<Session>& sessions,
                                const StationSpec& spec);
 void SaveStationState(const std::string& dir, const StationState& state);
+// The same file for each of `states`, written together (io/output_dir.hpp WriteFilesAtomic);
+// `flush` false: renamed into place unflushed (pev-sim --day, which flushes the directory once
+// at the end of the day: SyncFilesystem).
+void SaveStationStates(const std::string& dir, const std::vector<StationState>& states, bool flush = true);
 std::string StationStatePath(const std::string& dir, int station);
 
 }  // namespace pevsched

@@ -137,8 +137,7 @@ AllocationSummary AllocationSolver::Solve(const AgentMatrix& x0,
   const int n = problem_.agents(), T = problem_.slots;
   const ResolvedStep step = ResolveStep(dynamics_, problem_, graph_);
   AllocationSummary summary;
-  summary.dynamics = dynamics_.kind;
-  summary.mode = dynamics_.mode;
+  summary.dynamics = dynamics_.kind, summary.mode = dynamics_.mode;
   summary.epsilon_bound = EpsilonBound(problem_, graph_, step.dt);
   summary.alpha = step.alpha, summary.beta = step.beta;
 
