@@ -79,6 +79,7 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
   c->fill_start = n.Bool("fill_start", c->fill_start);
   c->start_within_cap = n.Bool("start_within_cap", c->start_within_cap);
+  c->idle_stop = n.Bool("idle_stop", c->idle_stop);
   c->arrival_max_iterations = n.Int("arrival_max_iterations", c->arrival_max_iterations);
   if (c->arrival_max_iterations < 0)
     n.Fail("arrival_max_iterations", "expected an integer >= 0 (0: fleet.warm_max_iterations)");

@@ -215,6 +215,13 @@ void TrimStartToCap(const FleetConfig& config, FleetHorizon* out) {
   }
 }
 
+bool NoStationActive(const Problem& p, int stations) {
+  for (int i = 0; i < stations; ++i)
+    for (int t = 0; t < p.slots; ++t)
+      if (p.IsActive(i, t)) return false;
+  return true;
+}
+
 // The graph with the grid hub, the noise, the dynamics and the termination of horizon k.
 bool SetNetworkAndRules(const FleetConfig& config, int64_t k, bool new_session, FleetHorizon* out,
                         std::string* error) {
@@ -235,6 +242,9 @@ bool SetNetworkAndRules(const FleetConfig& config, int64_t k, bool new_session, 
                                                                              : config.warm_max_iterations;
     out->termination.max_iterations = std::min(out->termination.max_iterations, budget);
   }
+  // fleet.idle_stop: no station takes part in any slot (nothing plugged in or known), so every
+  // x stays 0 and s = P whatever the dynamics do: one iteration, not a budget's worth.
+  if (config.idle_stop && NoStationActive(out->problem, config.stations)) out->termination.max_iterations = 1;
   return true;
 }
 

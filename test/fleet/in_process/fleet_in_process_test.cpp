@@ -286,7 +286,9 @@ TEST(FleetInProcess, CrashedStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
 TEST(FleetInProcess, CrashedGridLeavesThePlanInForceAndStationsFallBackToIt) {
   const fs::path dir = Scratch("crash_grid");
   const fs::path state = dir / "state";
-  const std::vector<std::string> sets = SmallFleet(60, {"fleet.warm_max_iterations=60"});
+  // idle_stop off: no station of this small fleet takes part in horizon 65, which would end
+  // after one iteration, before the grid's crash.
+  const std::vector<std::string> sets = SmallFleet(60, {"fleet.warm_max_iterations=60", "fleet.idle_stop=false"});
   const FleetProcess first = LoadFleet(sets, state);
   const int n = first.horizon.stations;
   const int64_t k = first.horizon.horizon_id + 1;
