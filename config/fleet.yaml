@@ -15,6 +15,10 @@ fleet:
   # whole day then ended 86 of 96 horizons within 1e-3 of F*, all but one within 1e-2).
   warm_start: true
   warm_max_iterations: 600
+  # An EV that arrived since the last plan gets 1500: with c = 4 below, the default weekday
+  # fully serves 72.3 % instead of 69.2 % at cost 97.93 instead of 98.95 (MPC 97.34), its worst
+  # horizon 1.37e-2 instead of 2.24e-2 (docs/day.md "Warm horizons that converge").
+  arrival_max_iterations: 1500
   # What a horizon knows: plugged_in (the EVs plugged in at k, with their declared departure
   # and energy, as an operator knows) or known (every session overlapping the horizon).
   arrivals: plugged_in
@@ -91,7 +95,11 @@ dynamics:
   # Each station moves its per-session multipliers every 20 iterations (method of multipliers
   # on the firm targets, weight c; 0 would run on the kinked subgradient, which stalls).
   multiplier_every: 20
-  multiplier_weight: 1.0      # c, per kWh^2
+  # c = 4 instead of 1: on the default weekday (pev-sim --day 0:95) the median committed gap
+  # 7.3e-4 -> 4.6e-4, horizons over 2e-3 25 -> 18, fully served 67.7 -> 69.2 % (docs/day.md
+  # "Warm horizons that converge"); horizon 64 cold ends at 4.4e-4 instead of 9.2e-4. c = 8
+  # lowers the median further (2.1e-4) but its worst horizon doubles (3.7e-2).
+  multiplier_weight: 4.0      # c, per kWh^2
 
 termination:
   max_iterations: 3000

@@ -78,7 +78,6 @@ void ReadFleetSection(const ConfigNode& n, const fs::path& base, FleetConfig* c)
   c->warm_start = n.Bool("warm_start", c->warm_start);
   c->warm_max_iterations = n.Int("warm_max_iterations", c->warm_max_iterations);
   c->fill_start = n.Bool("fill_start", c->fill_start);
-  c->start_within_cap = n.Bool("start_within_cap", c->start_within_cap);
   c->idle_stop = n.Bool("idle_stop", c->idle_stop);
   c->arrival_max_iterations = n.Int("arrival_max_iterations", c->arrival_max_iterations);
   if (c->arrival_max_iterations < 0)

@@ -65,9 +65,6 @@ struct FleetConfig {
   ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
   ForecastHedge forecast;         // fleet.forecast_reserve_share, forecast_congestion_eur_per_kwh
   bool fill_start = true;         // a session no plan covers starts at its filling power
-  // The start kept within the cap: where the warm plan and the new sessions' fill overload a
-  // slot, the sessions that leave last give way first (charging/horizon/fleet_builder.hpp).
-  bool start_within_cap = false;
   // A horizon in which no station takes part in any slot runs one iteration (its plan is x = 0).
   bool idle_stop = true;
   int64_t arrival_max_iterations = 0;  // warm-started budget when an EV arrived since the plan; 0: warm's

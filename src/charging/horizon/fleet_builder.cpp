@@ -188,33 +188,6 @@ bool FillNewSessions(const FleetConfig& config, FleetHorizon* out) {
   return new_session;
 }
 
-// fleet.start_within_cap, capacity mode: where the start draws more than the cap max(P(t), 0)
-// (the last plan shifted, plus the new sessions' fill), the sessions that leave last give up
-// their power in that slot first, down to 0, until it fits. Without it the grid agent starts
-// far below its floor, its cap multiplier jumps to 2·sigma_g times the overload, and the
-// dynamics spend most of a warm budget undoing the overshoot (docs/day.md "Warm horizons that
-// converge"); leave-first is also the order the departure priority gives the optimum.
-void TrimStartToCap(const FleetConfig& config, FleetHorizon* out) {
-  const Problem& p = out->problem;
-  const int n = config.stations;
-  for (int t = 0; config.start_within_cap && config.grid.mode == GridMode::kCapacity && t < p.slots; ++t) {
-    double over = out->x0.col(t).head(n).sum() - std::max(p.b[t], 0.0);
-    if (!(over > 0.0)) continue;
-    std::vector<std::pair<int, int>> by_departure;  // (departure within the horizon, station)
-    for (int i = 0; i < n; ++i) {
-      const EnergyTarget* target = std::get<PevStationCost>(p.costs[i]).TargetAt(t);
-      if (p.IsActive(i, t) && target && out->x0(i, t) > 0.0) by_departure.emplace_back(target->to_slot, i);
-    }
-    std::sort(by_departure.rbegin(), by_departure.rend());  // the latest departure first
-    for (const auto& [departure, i] : by_departure) {
-      const double cut = std::min(out->x0(i, t), over);
-      out->x0(i, t) -= cut;
-      over -= cut;
-      if (!(over > 0.0)) break;
-    }
-  }
-}
-
 bool NoStationActive(const Problem& p, int stations) {
   for (int i = 0; i < stations; ++i)
     for (int t = 0; t < p.slots; ++t)
@@ -264,7 +237,6 @@ bool BuildFleetHorizon(const FleetConfig& config, const FleetData& data, const s
   if (!SetCosts(config, data, sessions, state, k, &out, error)) return false;
   if (!SetWarmStart(config, state, k, &out, error)) return false;
   const bool new_session = FillNewSessions(config, &out);
-  TrimStartToCap(config, &out);
   for (int t = 0; t < config.slots; ++t) out.x0(n, t) = out.problem.b[t] - out.x0.col(t).head(n).sum();
   if (!SetNetworkAndRules(config, k, new_session, &out, error)) return false;
   out.seed = HorizonSeed(config.seed, k);
