@@ -97,8 +97,9 @@ dynamics:
   multiplier_every: 20
   # c = 4 instead of 1: on the default weekday (pev-sim --day 0:95) the median committed gap
   # 7.3e-4 -> 4.6e-4, horizons over 2e-3 25 -> 18, fully served 67.7 -> 69.2 % (docs/day.md
-  # "Warm horizons that converge"); horizon 64 cold ends at 4.4e-4 instead of 9.2e-4. c = 8
-  # lowers the median further (2.1e-4) but its worst horizon doubles (3.7e-2).
+  # "Warm horizons that converge"); horizon 64 alone oscillates within 2e-4..1.6e-3 of F* with
+  # either c over 3000 iterations. c = 8 lowers the median further (2.1e-4) but its worst
+  # horizon doubles (3.7e-2).
   multiplier_weight: 4.0      # c, per kWh^2
 
 termination:
