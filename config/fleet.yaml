@@ -14,7 +14,11 @@ fleet:
   # with an arrival needed 578 iterations: 600 instead of 3000 for warm-started horizons (a
   # whole day then ended 86 of 96 horizons within 1e-3 of F*, all but one within 1e-2).
   warm_start: true
-  warm_max_iterations: 600
+  # 300 since 2026-12-22: a warm horizon without an arrival drifts away from F* the longer it
+  # runs (noise floor, docs/day.md "Warm horizons that converge"): with 1500 for arrivals, 300
+  # gave the default weekday a worst gap of 1.06e-2 instead of 1.37e-2 at 600, the same fully
+  # served share (72.3 %) and cost (97.94), in 68 126 iterations instead of 77 726.
+  warm_max_iterations: 300
   # An EV that arrived since the last plan gets 1500: with c = 4 below, the default weekday
   # fully serves 72.3 % instead of 69.2 % at cost 97.93 instead of 98.95 (MPC 97.34), its worst
   # horizon 1.37e-2 instead of 2.24e-2 (docs/day.md "Warm horizons that converge").
