@@ -13,16 +13,15 @@ namespace pevsched {
 
 namespace {
 
-// Removes the temporary and throws: a failed write leaves the old file and nothing beside it.
-[[noreturn]] void Abandon(const std::string& tmp, const std::string& what) {
-  ::unlink(tmp.c_str());
+// Removes the temporaries and throws: a failed write leaves the old files and nothing beside them.
+[[noreturn]] void Abandon(const std::vector<std::string>& temps, const std::string& what) {
+  for (const std::string& tmp : temps) ::unlink(tmp.c_str());
   throw std::runtime_error(what);
 }
 
-}  // namespace
-
-void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
-  const std::string tmp = path.string() + fmt::format(".tmp-{}", ::getpid());
+// Opens the temp file `tmp` and writes `text` to it, unflushed; returns its descriptor. On a
+// failure the temp file is removed.
+int WriteTemp(const std::string& tmp, const std::string& text) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
   size_t done = 0;
@@ -32,14 +31,54 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& text)
       if (errno == EINTR) continue;
       const int error = errno;
       ::close(fd);
-      Abandon(tmp, fmt::format("cannot write {}: {}", tmp, std::strerror(error)));
+      Abandon({tmp}, fmt::format("cannot write {}: {}", tmp, std::strerror(error)));
     }
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    Abandon(tmp, fmt::format("cannot flush {}: {}", tmp, std::strerror(errno)));
-  if (::rename(tmp.c_str(), path.c_str()) != 0)
-    Abandon(tmp, fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+  return fd;
+}
+
+std::string TempPath(const std::filesystem::path& path) { return path.string() + fmt::format(".tmp-{}", ::getpid()); }
+
+}  // namespace
+
+void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
+  WriteFilesAtomic({{path, text}});
+}
+
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files, bool flush) {
+  std::vector<std::string> temps;
+  std::vector<int> fds;
+  try {
+    for (const auto& [path, text] : files) {
+      temps.push_back(TempPath(path));
+      fds.push_back(WriteTemp(temps.back(), text));
+    }
+  } catch (const std::exception& e) {
+    for (int fd : fds) ::close(fd);
+    Abandon(temps, e.what());
+  }
+  bool flushed = true;
+  size_t failed = 0;
+  int error = 0;
+  for (size_t f = 0; f < fds.size(); ++f)  // the first fsync commits the journal for all of them
+    if (((flush && ::fsync(fds[f]) != 0) || ::close(fds[f]) != 0) && flushed) flushed = false, failed = f, error = errno;
+  if (!flushed) Abandon(temps, fmt::format("cannot flush {}: {}", temps[failed], std::strerror(error)));
+  for (size_t f = 0; f < files.size(); ++f)
+    if (::rename(temps[f].c_str(), files[f].first.c_str()) != 0) {
+      const int why = errno;
+      Abandon(std::vector<std::string>(temps.begin() + static_cast<std::ptrdiff_t>(f), temps.end()),
+              fmt::format("cannot write {}: {}", files[f].first.string(), std::strerror(why)));
+    }
+}
+
+void SyncFilesystem(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", dir.string(), std::strerror(errno)));
+  const int rc = ::syncfs(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot flush {}: {}", dir.string(), std::strerror(err)));
 }
 
 StagedOutputDir::StagedOutputDir(std::filesystem::path final_dir) : final_(std::move(final_dir)) {

@@ -65,6 +65,8 @@ struct FleetConfig {
   ArrivalInfo arrivals = ArrivalInfo::kPluggedIn;
   ForecastHedge forecast;         // fleet.forecast_reserve_share, forecast_congestion_eur_per_kwh
   bool fill_start = true;         // a session no plan covers starts at its filling power
+  // A horizon in which no station takes part in any slot runs one iteration (its plan is x = 0).
+  bool idle_stop = true;
   int64_t arrival_max_iterations = 0;  // warm-started budget when an EV arrived since the plan; 0: warm's
   // data:
   DataFiles data;                 // data.dir resolved against the config file's directory

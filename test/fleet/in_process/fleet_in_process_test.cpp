@@ -100,8 +100,9 @@ TEST(FleetInProcess, NoLossTrajectoryAndResultEqualTheSimulatorBitForBit) {
     for (int t = 0; t < T; ++t) result.Compare(r.stations[i].negotiation.x[t], sim.summary.x(i, t));
   for (int t = 0; t < T; ++t) result.Compare(r.grid.negotiation.x[t], sim.summary.x(n, t));
   EXPECT_EQ(result.count, 0) << "largest difference " << result.worst;
-  // The trajectory moved, so equality is not trivial.
-  EXPECT_GT((sim.x.at(sim.summary.iterations) - sim.x.at(0)).cwiseAbs().maxCoeff(), 0.05);
+  // The trajectory moved, so equality is not trivial (0.016 kW in 60 iterations with the
+  // default multiplier weight c = 4, 0.05 with c = 1: the start is nearer its fixed point).
+  EXPECT_GT((sim.x.at(sim.summary.iterations) - sim.x.at(0)).cwiseAbs().maxCoeff(), 0.01);
 
   // The committed plan: the simulator's result through the same commit (projected onto the
   // hard limits as pev-sim --day does), and exactly balanced. Not to the bit: pev-grid rebuilds
@@ -286,7 +287,9 @@ TEST(FleetInProcess, CrashedStationNeverLeavesAnUnbalancedPlanOrACorruptState) {
 TEST(FleetInProcess, CrashedGridLeavesThePlanInForceAndStationsFallBackToIt) {
   const fs::path dir = Scratch("crash_grid");
   const fs::path state = dir / "state";
-  const std::vector<std::string> sets = SmallFleet(60, {"fleet.warm_max_iterations=60"});
+  // idle_stop off: no station of this small fleet takes part in horizon 65, which would end
+  // after one iteration, before the grid's crash.
+  const std::vector<std::string> sets = SmallFleet(60, {"fleet.warm_max_iterations=60", "fleet.idle_stop=false"});
   const FleetProcess first = LoadFleet(sets, state);
   const int n = first.horizon.stations;
   const int64_t k = first.horizon.horizon_id + 1;
