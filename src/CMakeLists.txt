@@ -56,10 +56,11 @@ target_include_directories(pevsched_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(pevsched_transport PUBLIC lcm_system PRIVATE PkgConfig::SODIUM)
 
 # The fleet protocol: channel names, the per-type checks and layout, the typed codec (Screen),
-# lean messages' active slots, and agent problems as messages. Above transport and core.
+# lean messages' active slots, agent problems as messages, horizon_t's signal record (by
+# grid_signal's names). Above transport, core and grid_signal.
 file(GLOB PEV_PROTOCOL_SOURCES CONFIGURE_DEPENDS protocol/*.cpp)
 add_library(pevsched_protocol STATIC ${PEV_PROTOCOL_SOURCES})
-target_link_libraries(pevsched_protocol PUBLIC pevsched_transport pevsched_core pev_msgs)
+target_link_libraries(pevsched_protocol PUBLIC pevsched_transport pevsched_core pevsched_grid_signal pev_msgs)
 
 # The fleet: one agent's side of the negotiation over a Bus, the plan, states, services' common
 # start-up, and each service's whole horizon as a session on a Bus (grid, station, benchmark:

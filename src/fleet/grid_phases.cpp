@@ -1,21 +1,15 @@
 #include "fleet/grid_phases.hpp"
 
 #include "protocol/problem_messages.hpp"
-#include "protocol/message_checks.hpp"  // kMaxTextBytes
+#include "protocol/message_checks.hpp"  // FitText
+#include "protocol/signal_record.hpp"
 
 namespace pevsched {
 namespace {
 
-// At most kMaxTextBytes, cut at a UTF-8 character boundary: longer text is dropped by every
-// receiver's screen as out_of_range, and a plan nobody accepts is a horizon lost.
-std::string FitText(const std::string& text) {
-  if (text.size() <= kMaxTextBytes) return text;
-  size_t cut = kMaxTextBytes - 3;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
-  return text.substr(0, cut) + "...";
-}
-
-// The announcement of horizon h before it starts: P(t), the seed, the config hash, nobody present.
+// The announcement of horizon h before it starts: P(t) and where each slot's came from, the
+// seed, the config hash, nobody present. The builder sizes the signal record to the horizon's
+// slots (SetSupply), so SetSignalRecord cannot refuse it.
 pev::horizon_t Announcement(const FleetHorizon& h) {
   pev::horizon_t a{};
   a.slots = h.problem.slots;
@@ -25,6 +19,7 @@ pev::horizon_t Announcement(const FleetHorizon& h) {
   a.config_hash = static_cast<int64_t>(h.config_hash);
   a.start = 0;
   a.present.assign(h.stations, 0);
+  SetSignalRecord({h.signal_stale, h.cap_source, h.cap_event, h.price_event}, &a);
   return a;
 }
 

@@ -17,6 +17,7 @@
 #include "pev/gradient_t.hpp"
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched {
 namespace {
@@ -71,6 +72,7 @@ pev::horizon_t ForgedHorizon(int64_t fleet, int64_t horizon, int stations, int s
   a.stations = stations;
   a.start = 1;
   a.present.assign(stations, 1);
+  SetSignalRecord({}, &a);
   return a;
 }
 

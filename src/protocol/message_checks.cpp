@@ -71,8 +71,38 @@ bool Utf8Valid(std::string_view s) {
 }
 
 bool ValuesOk(const pev::header_t&) { return true; }
+namespace {
+
+// The signal record: codes known, either every slot from the file or none, each index into the
+// event table (a cap's event exactly where the source is an event), the safe cap and no grid
+// price only when stale (docs/openadr.md "From events to slots").
+bool SignalRecordOk(const pev::horizon_t& m) {
+  using H = pev::horizon_t;
+  if (!ShapeOk(m)) return false;  // the indices below rely on the sizes
+  if (!AllIn(m.cap_source, H::CAP_FILE, H::CAP_SAFE) || (m.signal_stale != 0 && m.signal_stale != 1)) return false;
+  const auto file = std::count(m.cap_source.begin(), m.cap_source.end(), H::CAP_FILE);
+  if (file != 0 && (file != m.slots || m.signal_stale != 0 || m.num_events != 0)) return false;
+  for (int32_t t = 0; t < m.slots; ++t) {
+    const bool by_event = m.cap_source[t] == H::CAP_EVENT;
+    if (by_event != (m.cap_event[t] >= 0) || m.cap_event[t] < -1 || m.cap_event[t] >= m.num_events) return false;
+    if (m.cap_source[t] == H::CAP_SAFE && !m.signal_stale) return false;  // the safe cap is the stale fallback
+    if (m.price_event[t] < -1 || m.price_event[t] >= m.num_events || (m.signal_stale && m.price_event[t] >= 0))
+      return false;
+  }
+  return std::all_of(m.event_id.begin(), m.event_id.end(), [](const std::string& id) { return !id.empty() && Text(id); });
+}
+
+}  // namespace
+
+std::string FitText(const std::string& text) {
+  if (text.size() <= kMaxTextBytes) return text;
+  size_t cut = kMaxTextBytes - 3;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
+}
+
 bool ValuesOk(const pev::horizon_t& m) {
-  return Power(m.available_kw) && (m.start == 0 || m.start == 1) && AllIn(m.present, 0, 1);
+  return Power(m.available_kw) && (m.start == 0 || m.start == 1) && AllIn(m.present, 0, 1) && SignalRecordOk(m);
 }
 bool ValuesOk(const pev::agent_problem_t& m) { return Power(m.x0) && AllIn(m.active, 0, 1); }
 bool ValuesOk(const pev::gradient_t& m) {
@@ -128,7 +158,9 @@ bool AllFinite(const pev::benchmark_t& m) {
 
 bool ShapeOk(const pev::header_t&) { return true; }
 bool ShapeOk(const pev::horizon_t& m) {
-  return Sized(m.available_kw, m.slots) && Sized(m.present, m.stations);
+  return Sized(m.available_kw, m.slots) && Sized(m.present, m.stations) && Sized(m.cap_source, m.slots) &&
+         Sized(m.cap_event, m.slots) && Sized(m.price_event, m.slots) && m.num_events <= 2 * m.slots &&
+         Sized(m.event_id, m.num_events);
 }
 bool ShapeOk(const pev::agent_problem_t& m) {
   return Sized(m.active, m.slots) && Sized(m.x0, m.slots) && Sized(m.price_per_kwh, m.slots) &&

@@ -52,6 +52,9 @@ bool AllFinite(const pev::benchmark_t& m);
 inline constexpr double kMaxPowerKw = 1e6;  // 1 GW: above any feeder a fleet could sit on
 inline constexpr size_t kMaxTextBytes = 256;
 bool Utf8Valid(std::string_view text);
+// text itself if it fits in kMaxTextBytes, else cut at a UTF-8 character boundary with "..."
+// (longer text would be dropped by every receiver as out_of_range).
+std::string FitText(const std::string& text);
 bool ValuesOk(const pev::header_t& m);
 bool ValuesOk(const pev::horizon_t& m);
 bool ValuesOk(const pev::agent_problem_t& m);

@@ -17,7 +17,9 @@ void to_json(nlohmann::json& j, const header_t& m) {
 void to_json(nlohmann::json& j, const horizon_t& m) {
   j = {{"header", m.header},   {"slots", m.slots},     {"available_kw", m.available_kw},
        {"seed", m.seed},       {"stations", m.stations}, {"config_hash", m.config_hash},
-       {"start", m.start},     {"present", m.present}};
+       {"start", m.start},     {"present", m.present}, {"signal_stale", m.signal_stale},
+       {"cap_source", m.cap_source}, {"cap_event", m.cap_event}, {"price_event", m.price_event},
+       {"num_events", m.num_events}, {"event_id", m.event_id}};
 }
 void to_json(nlohmann::json& j, const agent_problem_t& m) {
   j = {{"header", m.header},

@@ -1,5 +1,6 @@
 // fuzz_make_seeds DIR: real inputs for the harnesses, written by the project's own writers:
-// every message type encoded (transport/messages.hpp's fully populated examples), a log of
+// every message type encoded (transport/messages.hpp's fully populated examples, horizon_t
+// also with an OpenADR 3 signal record), a log of
 // them, a small coherent horizon log (announcement, problems, gradients, benchmark, plan) as
 // pev-gap reads it, and a station state file written by SaveStationState.
 #include <filesystem>
@@ -25,14 +26,19 @@ void WriteFile(const fs::path& dir, const std::string& name, const std::vector<u
 
 // messages/<type>/ for the decoders; messages/inbox/ with fuzz_inbox's channel byte in front
 // (its order: horizon, problem, gradient, flux, allocation, plan, benchmark; -1: none).
+// `name` names the seed file (several seeds of one type).
 template <class T>
-void Put(const fs::path& root, const std::string& type, const T& msg, int inbox_channel) {
+void PutAs(const fs::path& root, const std::string& type, const std::string& name, const T& msg, int inbox_channel) {
   const std::vector<uint8_t> bytes = Encode(msg);
-  WriteFile(root / "messages" / type, type + ".bin", bytes);
+  WriteFile(root / "messages" / type, name + ".bin", bytes);
   if (inbox_channel < 0) return;
   std::vector<uint8_t> with_channel = {static_cast<uint8_t>(inbox_channel)};
   with_channel.insert(with_channel.end(), bytes.begin(), bytes.end());
-  WriteFile(root / "messages" / "inbox", type + ".bin", with_channel);
+  WriteFile(root / "messages" / "inbox", name + ".bin", with_channel);
+}
+template <class T>
+void Put(const fs::path& root, const std::string& type, const T& msg, int inbox_channel) {
+  PutAs(root, type, type, msg, inbox_channel);
 }
 
 template <class T>
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
   const fs::path root = argv[1];
   Put(root, "header_t", Header(1, 2, 3), -1);
   Put(root, "horizon_t", MakeHorizon(), 0);
+  PutAs(root, "horizon_t", "horizon_t_signalled", MakeSignalledHorizon(), 0);
   Put(root, "agent_problem_t", MakeAgentProblem(), 1);
   Put(root, "gradient_t", MakeGradient(), 2);
   Put(root, "flux_t", MakeFlux(), 3);
@@ -124,6 +131,7 @@ int main(int argc, char** argv) {
     Log(w, "PEV_ALLOCATION", 5, MakeAllocation());
     Log(w, "PEV_PLAN", 6, MakePlan());
     Log(w, "PEV_BENCHMARK", 7, MakeBenchmark());
+    Log(w, "PEV_HORIZON", 8, MakeSignalledHorizon());
   }
   HorizonLog(root / "logs" / "horizon.lcmlog");
   StationState s;

@@ -111,7 +111,7 @@ TEST(LcmTypes, FingerprintsOfAnotherProjectsTypesAreLcmGens) {
 TEST(LcmTypes, GenericDecodeOfOurTypesEqualsLcmGensDecode) {
   const LcmTypes types = Load(Source() + "/msgs");
   const std::vector<std::vector<uint8_t>> messages = {
-      Encode(MakeHorizon()), Encode(MakeAgentProblem()), Encode(MakeGradient()), Encode(MakeFlux()),
+      Encode(MakeHorizon()), Encode(MakeSignalledHorizon()), Encode(MakeAgentProblem()), Encode(MakeGradient()), Encode(MakeFlux()),
       Encode(MakeAllocation()), Encode(MakePlan()), Encode(MakeBenchmark()), Encode(Header(3, 4, 5))};
   for (std::vector<uint8_t> bytes : messages) {
     ASSERT_FALSE(bytes.empty());

@@ -22,6 +22,7 @@
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
 #include "transport/lcm_bus.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched {
 namespace {
@@ -83,6 +84,7 @@ pev::horizon_t Horizon(int64_t horizon) {
   h.available_kw = {10, 20};
   h.stations = 2;
   h.present = {1, 0};
+  SetSignalRecord({}, &h);
   return h;
 }
 

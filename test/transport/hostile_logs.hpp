@@ -16,6 +16,7 @@
 
 #include "protocol/codec.hpp"
 #include "transport/event_log.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched::testing {
 
@@ -48,6 +49,7 @@ inline pev::horizon_t HostileHorizon(int32_t stations, int32_t slots) {
   h.stations = stations;
   h.start = 1;
   h.present.assign(static_cast<size_t>(stations), 1);
+  SetSignalRecord({}, &h);
   return h;
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "protocol/codec.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched::testing {
 
@@ -43,6 +44,16 @@ inline pev::horizon_t MakeHorizon() {
   m.config_hash = -1234567890123LL;
   m.start = 1;
   m.present = {1, 0, 1};
+  SetSignalRecord({}, &m);  // grid.signals: file
+  return m;
+}
+
+// The same horizon under grid.signals: openadr3: slots 1 and 2 capped by event "cut-7", slot 2
+// and 3 priced by event "tariff-2", slot 0 at the default cap.
+inline pev::horizon_t MakeSignalledHorizon() {
+  pev::horizon_t m = MakeHorizon();
+  SetSignalRecord({false, {"default", "event", "event", "default"}, {"", "cut-7", "cut-7", ""},
+                   {"", "", "tariff-2", "tariff-2"}}, &m);
   return m;
 }
 

@@ -15,6 +15,7 @@
 #include "pev/flux_t.hpp"
 #include "pev/horizon_t.hpp"
 #include "pev/plan_t.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched::in_process_test {
 namespace {
@@ -125,6 +126,7 @@ struct Forger {
     a.config_hash = h.config_hash;
     a.start = 1;
     a.present.assign(h.stations, 1);
+    SetSignalRecord({}, &a);
     return a;
   }
 };
