@@ -73,9 +73,9 @@ if [ "$with_vtn" = 1 ] && [ ! -x "$vtn_cache/bin/openleadr-vtn" ]; then
     echo "setup: building openleadr-vtn 0.2.8 into $vtn_cache (once)"
     start=$SECONDS
     as_root mkdir -p "$vtn_cache"
-    # tools/lib/vtn_build.sh: --locked, and the fallback when the registry lacks a locked version.
-    source "$here/tools/lib/vtn_build.sh"
-    vtn_install "$cargo" "$vtn_cache" || { echo "setup: building openleadr-vtn failed" >&2; exit 1; }
+    as_root env CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
+      CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
+      "$cargo" install --locked openleadr-vtn --version 0.2.8 --features internal-oauth --root "$vtn_cache"
     # Its migrations beside it: test/openadr applies the two that PostgreSQL 15 refuses.
     src_dir="$(ls -d "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/openleadr-vtn-0.2.8 | head -1)"
     as_root cp -r "$src_dir/migrations" "$vtn_cache/"
