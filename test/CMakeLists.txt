@@ -242,11 +242,12 @@ endif()
 # pev-signals against a real OpenADR 3 VTN (openleadr-vtn 0.2.8 on its own PostgreSQL 15, both
 # on loopback ports of docs/testing.md's table; tools/setup.sh builds the VTN into its cache).
 # A missing VTN fails the test, naming that command. Label process: the sanitizer stage leaves
-# them out with the other tests of whole processes; the day runs alone (two in-process days).
-foreach(case oauth down_up bad_payloads day)
+# them out with the other tests of whole processes; the days run alone (day: two in-process
+# days; fleet_day: two days of the real fleet on udpm, pev-signals polling beside the first).
+foreach(case oauth down_up bad_payloads day fleet_day)
   add_test(NAME OpenAdrVtn.${case}
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/openadr/vtn_test.py ${case} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(OpenAdrVtn.${case} PROPERTIES LABELS process TIMEOUT 900)
 endforeach()
-set_tests_properties(OpenAdrVtn.day PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(OpenAdrVtn.day OpenAdrVtn.fleet_day PROPERTIES RUN_SERIAL TRUE)

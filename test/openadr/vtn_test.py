@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """pev-signals against a real OpenADR 3 VTN (openleadr-vtn 0.2.8 on its own PostgreSQL), one case per
-run: oauth, down_up, bad_payloads, day. The operator creates the program and events through the
+run: oauth, down_up, bad_payloads, day (pev-sim --day), fleet_day (the real fleet, the cut announced mid-day). The operator creates the program and events through the
 VTN's API. A missing VTN or PostgreSQL fails the case with the set-up command to run.
 Usage: vtn_test.py CASE REPO_ROOT BIN_DIR (exit 0 on success, 1 with what failed)."""
 import json
@@ -14,7 +14,7 @@ from vtn_harness import Fail, Vtn, cap_event, run_signals, signals_config
 
 CASE, ROOT, BIN = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
 port = 31100  # each case's VTN takes port + 1 (PostgreSQL) and + 2 (the VTN), docs/testing.md's table
-PORTS = {name: port + 10 * i for i, name in enumerate(["oauth", "down_up", "bad_payloads", "day"])}
+PORTS = {name: port + 10 * i for i, name in enumerate(["oauth", "down_up", "bad_payloads", "day", "fleet_day"])}
 
 
 def check(ok, what):
@@ -124,10 +124,10 @@ CASES = {"oauth": case_oauth, "down_up": case_down_up, "bad_payloads": case_bad_
 
 def main():
     try:
-        if CASE == "day":
-            import vtn_day
-            with Vtn(PORTS["day"]) as vtn:
-                vtn_day.main_run(vtn, pathlib.Path(tempfile.mkdtemp(prefix="pev_vtn_day_")), ROOT, BIN)
+        if CASE in ("day", "fleet_day"):
+            day = __import__(f"vtn_{CASE}")
+            with Vtn(PORTS[CASE]) as vtn:
+                day.main_run(vtn, pathlib.Path(tempfile.mkdtemp(prefix=f"pev_vtn_{CASE}_")), ROOT, BIN)
         else:
             with Vtn(PORTS[CASE]) as vtn:
                 CASES[CASE](vtn, pathlib.Path(tempfile.mkdtemp(prefix=f"pev_vtn_{CASE}_")))
