@@ -6,7 +6,9 @@ what the C++ processes wrote beside the log (plan.json, grid.json, benchmark.jso
 Σ a_i x_i + s = P, and tools/examples/read_log.py runs on it. Every gradient, every agent's
 problem and the benchmark are also decoded here by a plain struct.unpack of LCM's log and wire
 formats (independent of the generated module and of read_log.py): every iteration up to the
-grid's last must be complete in the log, and read_log's gradients and gaps must be those.
+grid's last must be complete in the log, and read_log's gradients and gaps must be those. The
+horizon runs under a hand-written OpenADR 3 signal file, and the announcement's signal record
+must say, slot by slot, what plan.json says.
 
 Usage (ctest): .venv/bin/python read_log_test.py SOURCE_DIR BIN_DIR PYTHON_DIR
 Exit 0 when every check holds, 1 naming each failed check."""
@@ -19,6 +21,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import time
 
 source, bin_dir, python_dir = (pathlib.Path(a) for a in sys.argv[1:4])
 os.environ["PEV_PYTHON_DIR"] = str(python_dir)
@@ -131,6 +134,25 @@ def decode_problem(data):
     return header["sender_id"], w.many("b", slots), w.many("d", slots)
 
 
+def decode_horizon(data):
+    """horizon_t (msgs/horizon_t.lcm) in full: P(t), start, present and the signal record; `end`
+    is where its payload ends."""
+    w = Wire(data)
+    h = {"header": w.header()}
+    slots = w.one("i")
+    h["available_kw"] = w.many("d", slots)
+    w.one("q")
+    stations = w.one("i")
+    w.one("q")
+    h["start"] = w.one("b")
+    h["present"] = w.many("b", stations)
+    h["signal_stale"] = w.one("b")
+    h["cap_source"], h["cap_event"], h["price_event"] = w.many("b", slots), w.many("h", slots), w.many("h", slots)
+    h["event_id"] = [bytes(w.many("B", w.one("i"))[:-1]).decode() for _ in range(w.one("h"))]
+    h["end"] = w.at
+    return h
+
+
 def decode_benchmark(data):
     w = Wire(data)
     w.header()
@@ -141,11 +163,17 @@ def decode_benchmark(data):
 
 def decode_log(path):
     """Every gradient by (iteration, sender), each copy of it (repeats carry the same state);
-    every agent's (active, x0); the benchmark's x*. Checks each gradient's bytes are its payload
-    and a well-formed trailer, nothing more or less."""
+    every agent's (active, x0); the benchmark's x*; the start announcement. Counts the gradients
+    and announcements whose bytes are not their payload and a well-formed trailer."""
     gradients, problems, x_star, bad_length = collections.defaultdict(list), {}, None, 0
+    announcement = None
     for channel, data in log_events(path):
-        if channel == "PEV_GRADIENT":
+        if channel == "PEV_HORIZON":
+            a = decode_horizon(data)
+            bad_length += trailer_bytes(data) is None or a["end"] + trailer_bytes(data) != len(data)
+            if a["start"] == 1:
+                announcement = a
+        elif channel == "PEV_GRADIENT":
             g = decode_gradient(data)
             bad_length += trailer_bytes(data) is None or g["end"] + trailer_bytes(data) != len(data)
             gradients[(g["header"]["iteration"], g["header"]["sender_id"])].append(g)
@@ -154,7 +182,7 @@ def decode_log(path):
             problems[sender] = (active, x0)
         elif channel == "PEV_BENCHMARK":
             x_star = decode_benchmark(data)
-    return gradients, problems, x_star, bad_length
+    return gradients, problems, x_star, bad_length, announcement
 
 
 def full_x(problem, lean_x):
@@ -164,11 +192,37 @@ def full_x(problem, lean_x):
     return [next(values) if a else v for a, v in zip(active, x)]
 
 
+CAP_NAMES = {0: "file", 1: "event", 2: "default", 3: "safe"}  # msgs/horizon_t.lcm's CAP_* codes
+
+
+def check_signal_record(plain, module):
+    """The start announcement's signal record, by the plain decode, against the generated
+    module's and against plan.json's record by name (docs/openadr.md "The signal path")."""
+    check(plain is not None, "no start announcement (horizon_t, start = 1) in the log")
+    if plain is None:
+        return
+    fields = ("cap_source", "cap_event", "price_event", "event_id")
+    check([plain[f] for f in fields] + [plain["signal_stale"]] ==
+          [list(getattr(module, f)) for f in fields] + [module.signal_stale],
+          "the generated module decodes the signal record differently")
+    signal = plan_json.get("signal")
+    check(signal is not None, "plan.json has no signal record: the horizon was not signalled")
+    if signal is None:
+        return
+    ids = plain["event_id"]
+    by_name = {"stale": bool(plain["signal_stale"]), "cap_source": [CAP_NAMES[c] for c in plain["cap_source"]],
+               "cap_event": [ids[i] if i >= 0 else "" for i in plain["cap_event"]],
+               "price_event": [ids[i] if i >= 0 else "" for i in plain["price_event"]]}
+    check(by_name == signal, f"horizon_t's signal record {by_name} is not plan.json's {signal}")
+    check(len(ids) == len(set(ids)), f"an event named twice in the table: {ids}")
+
+
 def independent_checks(log, h, k_end, printed):
     """read_log's decode and gaps against decode_log's, for every iteration of the log;
     `printed`: (iteration, gap) lines read_log.py printed."""
-    gradients, problems, x_star, bad_length = decode_log(log)
-    check(bad_length == 0, f"{bad_length} gradients are not exactly payload + trailer by the plain decode")
+    gradients, problems, x_star, bad_length, announcement = decode_log(log)
+    check(bad_length == 0, f"{bad_length} gradients or horizons are not exactly payload + trailer by the plain decode")
+    check_signal_record(announcement, h.announcement)
     check(x_star is not None, "no benchmark_t on PEV_BENCHMARK")
     agents = len(x_star or [])
     check(agents == 9, f"benchmark_t has {agents} agents, 9 expected")
@@ -197,15 +251,38 @@ def independent_checks(log, h, k_end, printed):
     check(printed and not off, f"read_log.py printed {len(printed)} gap lines, {len(off)} off the plain decode: {off[:3]}")
 
 
+def signal_file(path):
+    """A signal file as pev-signals writes it (docs/openadr.md), written here: horizon 64 starts
+    at 16:00 CEST (14:00Z); a 45 kW cap over slots 66..69 and a PRICE over 68..71, so the record
+    has event, default and price slots and two events in its table."""
+    def event(eid, start, payload, units, value):
+        descriptor = {"objectType": "EVENT_PAYLOAD_DESCRIPTOR", "payloadType": payload, "units": units}
+        if payload == "PRICE":
+            descriptor["currency"] = "EUR"
+        return {"id": eid, "objectType": "EVENT", "programID": "p1", "eventName": eid,
+                "intervalPeriod": {"start": start, "duration": "PT1H"}, "payloadDescriptors": [descriptor],
+                "intervals": [{"id": 0, "payloads": [{"type": payload, "values": [value]}]}]}
+    path.write_text(json.dumps({
+        "source": "openadr3", "program": "feeder", "program_id": "p1", "fetched_unix_s": time.time(),
+        "events": [event("cut-66", "2023-06-05T14:30:00Z", "IMPORT_CAPACITY_LIMIT", "KW", 45.0),
+                   event("price-68", "2023-06-05T15:00:00Z", "PRICE", "KWH", 0.31)],
+        "rejected": [], "rejected_total": 0, "polls_ok": 1, "polls_failed": 0, "last_error": ""}))
+    return ["--set", "grid.signals=openadr3", "--set", "openadr.url=http://127.0.0.1:9", "--set",
+            "openadr.program=feeder", "--set", "openadr.client_id=pevsched", "--set", "openadr.client_secret=x",
+            "--set", f"openadr.signal_file={path}", "--set", "openadr.default_cap_kw=150", "--set",
+            "openadr.safe_cap_kw=60", "--set", "openadr.stale_after_s=3600"]
+
+
 tmp = pathlib.Path(tempfile.mkdtemp(prefix="pev_python_"))
 try:
     out = tmp / "fleet"
+    signal_sets = signal_file(tmp / "signal.json")
     run = subprocess.run(
         [str(source / "tools" / "run_horizon.sh"), "--config", str(source / "config" / "fleet.yaml"),
          "--out", str(out), "--port", str(port), "--timeout-s", str(240 * scale), "--no-plots",
          "--log", "full",  # every iteration: the test checks each one
          "--round-timeout-ms", "20000", "--set", "fleet.stations=8", "--set", "fleet.sessions_file=\"\"",
-         "--set", "termination.max_iterations=80"],
+         "--set", "termination.max_iterations=80"] + signal_sets,
         env=dict(os.environ, PEV_BIN_DIR=str(bin_dir)), capture_output=True, text=True)
     if run.returncode != 0:
         sys.exit(f"run_horizon.sh exited {run.returncode}:\n{run.stdout}\n{run.stderr}")
