@@ -1,12 +1,15 @@
 """A real-fleet day beside pev-signals, the cut announced mid-day
 (docs/openadr.md "A signalled day of the real fleet"). tools/run_day.sh runs 8 pev-stations,
 pev-grid and pev-benchmark on udpm (docs/testing.md's ports 31130-31149; the VTN's TCP ports
-are 31141-31142) for slots K0..K1,
-pev-signals polling the VTN beside it. Before horizon ANNOUNCE_AT the operator creates an event
-through the VTN's API cutting the cap from 60 to 20 kW over slots ANNOUNCE_AT.. (two hours);
-horizons before it planned with the default cap, horizons from it on commit under the cut. Then
-the same day with the cut known in advance from a hand-written signal file. Both days: every
-horizon commits, 0 kW.slot over the signalled cap; fully served and cost are printed side by side.
+are 31141-31142) for slots K0..K1
+(76..85 by default: 19:00-21:30 local, when the 8 stations' evening sessions overlap), pev-signals
+polling the VTN beside it. Before horizon ANNOUNCE_AT (80) the operator creates an event through
+the VTN's API cutting the cap from 60 to 10 kW over slots ANNOUNCE_AT.. (two hours); horizons
+before it planned with the default cap, horizons from it on commit under the cut. The cut binds
+(the fleet draws it whole in a cut slot, and a horizon before the announcement had planned more
+there), so the checks are not vacuous. Then the same day with the cut known in advance from a
+hand-written signal file. Both days: every horizon commits, 0 kW.slot over the signalled cap;
+fully served and cost are printed side by side.
 tools/bench/openadr_fleet_day.sh runs the same over a longer window (PEV_FLEET_DAY=K0:K1:ANNOUNCE)."""
 import csv
 import json
@@ -17,8 +20,8 @@ import time
 
 from vtn_harness import Fail, cap_event, signals_config
 
-K0, K1, ANNOUNCE_AT = (int(v) for v in os.environ.get("PEV_FLEET_DAY", "68:73:70").split(":"))
-CUT, DEFAULT, STATIONS = 20.0, 60.0, 8
+K0, K1, ANNOUNCE_AT = (int(v) for v in os.environ.get("PEV_FLEET_DAY", "76:85:80").split(":"))
+CUT, DEFAULT, STATIONS = 10.0, 60.0, 8
 CUT_SLOTS = range(ANNOUNCE_AT, ANNOUNCE_AT + 8)
 HERE = pathlib.Path(__file__).resolve().parent
 SCALE = max(1, int(os.environ.get("PEV_TEST_TIME_SCALE", "1") or 1))
@@ -85,10 +88,25 @@ def check_horizons(out, event_id, announced_at):
         check(plan["committed"] and drawn <= plan["available_kw"][0] + 1e-9, f"horizon {k} commits {drawn} kW")
 
 
+def check_binds(out, rows):
+    """The cut is felt: the fleet draws it whole in some cut slot of the day, and some horizon
+    before the announcement had planned more than it in a cut slot (it had to plan again)."""
+    full = [int(r["slot"]) for r in rows if int(r["slot"]) in CUT_SLOTS and float(r["fleet_kw"]) >= CUT - 0.05]
+    check(full, f"the cut of {CUT} kW never binds: the day draws less in every cut slot")
+    over = []
+    for k in range(K0, ANNOUNCE_AT):
+        plan = json.loads((out / "horizons" / str(k) / "plan.json").read_text())
+        for t in range(len(plan["available_kw"])):
+            drawn = sum(row[t] for row in plan["x_kw"])
+            if k + t in CUT_SLOTS and drawn > CUT + 1e-6:
+                over.append((k, k + t, round(drawn, 3)))
+    check(over, "no horizon before the announcement planned more than the cut in a cut slot")
+
+
 def spy_announcement(bin_dir, out, k):
     """The start announcement of horizon k as pev-spy decodes it from the horizon's kept log."""
     log = out / "horizons" / str(k) / f"horizon_{k}.lcmlog"
-    r = subprocess.run([str(bin_dir / "pev-spy"), str(log), "--decode", "HORIZON"], capture_output=True, text=True)
+    r = subprocess.run([str(bin_dir / "pev-spy"), str(log), "--decode", "PEV_HORIZON"], capture_output=True, text=True)
     check(r.returncode == 0, f"pev-spy on {log}: {r.stderr}")
     starts = [m["msg"] for m in map(json.loads, r.stdout.splitlines()) if m["msg"]["start"] == 1]
     check(starts, f"no start announcement in {log}")
@@ -135,6 +153,7 @@ def main_run(vtn, work, root, bin_dir):
     late, late_rows, late_out, event_id = late_day(vtn, work, root, bin_dir, fleet, pid)
     check_day("announced mid-day", late, late_rows, event_id)
     check_horizons(late_out, event_id, ANNOUNCE_AT)
+    check_binds(late_out, late_rows)
     check_logs(bin_dir, late_out, event_id)
 
     known = work / "signal_file.json"  # the cut known in advance, written by hand
