@@ -50,13 +50,17 @@ def run_day(root, bin_dir, out, sets, env=None):
 
 
 def start_signals(bin_dir, root, sets, sig):
-    """pev-signals polling until SIGTERM; back once its first poll is in the signal file."""
-    proc = subprocess.Popen([str(bin_dir / "pev-signals"), "--config", str(root / "config/fleet.yaml"),
-                             "--polls", "0"] + sets, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    """pev-signals polling until SIGTERM; back once its first poll is in the signal file. Its
+    output goes to a file beside the signal file (a pipe nobody reads would fill and stop it)."""
+    err = sig.with_suffix(".log")
+    with open(err, "w") as log:
+        proc = subprocess.Popen([str(bin_dir / "pev-signals"), "--config", str(root / "config/fleet.yaml"),
+                                 "--polls", "0"] + sets, stdout=log, stderr=subprocess.STDOUT)
     for _ in range(600):
         if sig.exists() and json.loads(sig.read_text())["polls_ok"] >= 1:
             return proc
-        check(proc.poll() is None, f"pev-signals exited {proc.returncode}: {proc.stderr.read()}")
+        if proc.poll() is not None:
+            raise Fail(f"pev-signals exited {proc.returncode}: {err.read_text()[-2000:]}")
         time.sleep(0.1)
     proc.terminate()
     raise Fail("pev-signals had no answer from the VTN within 60 s")
