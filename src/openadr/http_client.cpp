@@ -32,8 +32,21 @@ asio::awaitable<void> Exchange(Stream& stream, http::request<http::string_body>&
   out->body = std::move(parser.get().body());
 }
 
+// The client's TLS context, made on the first https request and kept: loading the system's trust
+// store is about 10 ms of CPU, and a poll makes three requests or more (docs/benchmarks.md
+// "OpenADR 3 signals" measured it when every request, http too, made its own).
+asio::ssl::context& TlsContext() {
+  static asio::ssl::context* const tls = [] {
+    auto* c = new asio::ssl::context(asio::ssl::context::tls_client);  // never freed: one per process
+    c->set_default_verify_paths();
+    c->set_verify_mode(asio::ssl::verify_peer);
+    return c;
+  }();
+  return *tls;
+}
+
 asio::awaitable<void> Run(const HttpUrl& url, http::request<http::string_body>& req, HttpResponse* out,
-                          asio::ssl::context& tls, std::chrono::steady_clock::time_point deadline) {
+                          std::chrono::steady_clock::time_point deadline) {
   auto executor = co_await asio::this_coro::executor;
   asio::ip::tcp::resolver resolver(executor);
   const auto endpoints = co_await resolver.async_resolve(url.host, url.port, use_awaitable);
@@ -46,7 +59,7 @@ asio::awaitable<void> Run(const HttpUrl& url, http::request<http::string_body>& 
     stream.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
     co_return;
   }
-  beast::ssl_stream<beast::tcp_stream> stream(executor, tls);
+  beast::ssl_stream<beast::tcp_stream> stream(executor, TlsContext());
   if (!SSL_set_tlsext_host_name(stream.native_handle(), url.host.c_str()))
     throw std::runtime_error("TLS: cannot set the server name " + url.host);
   stream.set_verify_callback(asio::ssl::host_name_verification(url.host));
@@ -91,12 +104,9 @@ HttpResponse HttpRequest(const HttpUrl& url, const std::string& method, const st
     req.prepare_payload();
   }
   asio::io_context io;
-  asio::ssl::context tls(asio::ssl::context::tls_client);
-  tls.set_default_verify_paths();
-  tls.set_verify_mode(asio::ssl::verify_peer);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool done = false;
-  asio::co_spawn(io, Run(url, req, &out, tls, deadline), [&](std::exception_ptr e) {
+  asio::co_spawn(io, Run(url, req, &out, deadline), [&](std::exception_ptr e) {
     done = true;
     if (!e) return;
     try {
