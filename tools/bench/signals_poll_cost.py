@@ -115,7 +115,7 @@ def main():
         if a.stations != 40:
             sets += ["--set", 'fleet.sessions_file=""']
         vtn_pids = [vtn.proc.pid] + postgres_pids(vtn.pgdata)
-        horizon(work / "warm-up", sets)  # untimed: in the first runs the first horizon was always the slowest, and always polling
+        horizon(work / "warm-up", sets)  # untimed: a run's first horizon (always polling) came out 1.3-1.4x its pair
         rows = []
         print(f"{'run':<8} {'wall_s':>8} {'cpu_s':>8} {'iter':>6} {'signals_cpu_s':>14} {'vtn_pg_cpu_s':>13}")
         for p in range(a.pairs):
