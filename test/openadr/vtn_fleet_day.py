@@ -68,7 +68,9 @@ def start_signals(bin_dir, root, sets, sig):
 
 def check_day(name, summary, rows, event_id):
     check(summary["horizons_committed"] == summary["horizons"] == K1 - K0 + 1, f"{name}: every horizon commits: {summary}")
-    check(summary["capacity_violation_kw_slots"] == 0.0, f"{name}: 0 kW.slot over the signalled cap: {summary}")
+    # 0 up to the rounding of a sum of 8 stations' powers at the cap: over 64..95 the day known in
+    # advance came out 1.8e-15 kW.slot; the per-slot check below allows 1e-9 kW as well.
+    check(summary["capacity_violation_kw_slots"] <= 1e-9, f"{name}: 0 kW.slot over the signalled cap: {summary}")
     for r in rows:
         k, p = int(r["slot"]), float(r["available_kw"])
         check(p == (CUT if k in CUT_SLOTS else DEFAULT), f"{name}: slot {k}: P(t) {p} is not the signal's")
