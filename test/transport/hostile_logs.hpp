@@ -14,6 +14,7 @@
 #include "support/paths.hpp"
 #include "support/process.hpp"
 #include "transport/event_log.hpp"
+#include "protocol/signal_record.hpp"
 
 namespace pevsched::testing {
 
@@ -46,6 +47,7 @@ inline pev::horizon_t HostileHorizon(int32_t stations, int32_t slots) {
   h.stations = stations;
   h.start = 1;
   h.present.assign(static_cast<size_t>(stations), 1);
+  SetSignalRecord({}, &h);
   return h;
 }
 
