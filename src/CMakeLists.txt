@@ -66,7 +66,7 @@ target_link_libraries(pevsched_protocol PUBLIC pevsched_transport pevsched_core 
 # the last one solves with Ipopt). Above the maths library, the PEV model and the transport.
 file(GLOB PEV_FLEET_SOURCES CONFIGURE_DEPENDS fleet/*.cpp)
 add_library(pevsched_fleet STATIC ${PEV_FLEET_SOURCES})
-target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_charging pevsched_protocol pevsched_transport pevsched_io
+target_link_libraries(pevsched_fleet PUBLIC pevsched_core pevsched_charging pevsched_protocol pevsched_transport pevsched_io pevsched_charger_files
                       pevsched_centralised nlohmann_json::nlohmann_json fmt::fmt)
 
 # pev-spy's library: the lcm-spy table and JSON decoding of our types (docs/logging.md "pev-spy").
@@ -104,10 +104,19 @@ target_link_libraries(pevsched_ocpp PUBLIC nlohmann_json::nlohmann_json)
 # per-connection protocol (link, handlers), profiles from commits, the state file, and the
 # Beast/Asio endpoint with TLS (docs/ocpp.md "pev-charger").
 # Not in the fuzz build: no harness uses it (the frame parser's is fuzz_ocpp_frame).
+# Its files, apart (no Asio, so in every build): the state, commit and declaration files and UTC
+# times, which pev-station reads and writes too (fleet/ocpp_sessions.hpp).
+set(PEV_CHARGER_FILE_SOURCES charger/charger_state.cpp charger/commit_file.cpp charger/declaration.cpp
+    charger/utc_time.cpp)
+add_library(pevsched_charger_files STATIC ${PEV_CHARGER_FILE_SOURCES})
+target_include_directories(pevsched_charger_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pevsched_charger_files PUBLIC pevsched_config pevsched_io nlohmann_json::nlohmann_json fmt::fmt)
 if(NOT PEV_FUZZ)
   file(GLOB PEV_CHARGER_SOURCES CONFIGURE_DEPENDS charger/*.cpp)
+  list(TRANSFORM PEV_CHARGER_FILE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE PEV_CHARGER_FILE_PATHS)
+  list(REMOVE_ITEM PEV_CHARGER_SOURCES ${PEV_CHARGER_FILE_PATHS})
   add_library(pevsched_charger STATIC ${PEV_CHARGER_SOURCES})
-  target_link_libraries(pevsched_charger PUBLIC pevsched_ocpp pevsched_config pevsched_io Boost::boost
+  target_link_libraries(pevsched_charger PUBLIC pevsched_charger_files pevsched_ocpp pevsched_config pevsched_io Boost::boost
                         OpenSSL::SSL OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
 endif()
 

@@ -230,8 +230,15 @@ pev_test(charger_tests SOURCES charger/profile_test.cpp charger/link_test.cpp ch
 # pev-charger as a process against the Python charge points (tools/ocpp/charge_point_sim.py, the
 # venv's ocpp 2.1.0): own TCP ports (docs/testing.md "Tests"). Serial like the fleet tests: it
 # starts processes and the simulator's interpreter.
-pev_test(charger_process_tests SERIAL SOURCES charger/charger_process_test.cpp LIBS pevsched_charger
-         nlohmann_json::nlohmann_json DEPENDS pev-charger pev-declare)
+# charger_station_test.cpp also builds the station's next horizon from the endpoint's state
+# (pevsched_fleet).
+pev_test(charger_process_tests SERIAL SOURCES charger/charger_process_test.cpp charger/charger_station_test.cpp
+         LIBS pevsched_charger pevsched_fleet nlohmann_json::nlohmann_json DEPENDS pev-charger pev-declare)
+
+# The charge point simulator's shape rules and composite answers, apart (the venv's ocpp 2.1.0).
+add_test(NAME ChargerSim.ShapeRulesAndCompositeAnswers
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/charger/sim_rules_test.py
+                 ${PROJECT_SOURCE_DIR})
 
 # The grid signal (src/grid_signal): OpenADR 3 events onto slots, against hand-computed schedules.
 file(GLOB PEV_GRID_SIGNAL_TESTS CONFIGURE_DEPENDS grid_signal/*_test.cpp)

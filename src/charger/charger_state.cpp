@@ -76,7 +76,8 @@ ChargerState LoadChargerState(const std::string& dir, int station, const std::st
   const JsonFile f = JsonFile::Read(path);
   f.Object({}, {"station", "charge_point_id", "next_transaction_id", "next_profile_id", "transactions"});
   if (f.Integer({"station"}, 0, 100000) != station) f.Fail({"station"}, fmt::format("{}, this file's station", station));
-  if (f.String({"charge_point_id"}) != charge_point_id)
+  if (charge_point_id.empty()) s.charge_point_id = f.String({"charge_point_id"});
+  else if (f.String({"charge_point_id"}) != charge_point_id)
     f.Fail({"charge_point_id"}, fmt::format("\"{}\", the configured charge_point_id", charge_point_id));
   s.next_transaction_id = f.Integer({"next_transaction_id"}, 1, int64_t{1} << 31);
   s.next_profile_id = static_cast<int>(f.Integer({"next_profile_id"}, 100, 1 << 30));
@@ -91,6 +92,19 @@ void SaveChargerState(const std::string& dir, const ChargerState& s) {
                             {"next_transaction_id", s.next_transaction_id}, {"next_profile_id", s.next_profile_id},
                             {"transactions", tx}};
   WriteFileAtomic(ChargerStatePath(dir, s.station), j.dump(2) + "\n");
+}
+
+std::string CountersPath(const std::string& dir, int station) {
+  return (std::filesystem::path(dir) / fmt::format("charger_{}.counters.json", station)).string();
+}
+
+bool ChargerOnline(const std::string& dir, int station, int64_t now_utc, int stale_after_s) {
+  const std::string path = CountersPath(dir, station);
+  if (!std::filesystem::exists(path)) return false;
+  const JsonFile f = JsonFile::Read(path);
+  if (!f.At({"connected"}).is_boolean()) f.Fail({"connected"}, "true or false");
+  const int64_t written = f.Integer({"written_utc"}, 0, kMaxUtc);
+  return f.At({"connected"}).get<bool>() && now_utc - written <= stale_after_s;
 }
 
 }  // namespace pevsched::charger

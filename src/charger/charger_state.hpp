@@ -45,7 +45,15 @@ struct ChargerState {
 
 std::string ChargerStatePath(const std::string& dir, int station);
 // A missing file is a fresh state; a corrupt one is a ConfigError (exit 2) naming file and key.
+// An empty charge_point_id takes the file's (a reader that is not the endpoint: pev-station).
 ChargerState LoadChargerState(const std::string& dir, int station, const std::string& charge_point_id);
 void SaveChargerState(const std::string& dir, const ChargerState& state);
+
+// STATE_DIR/charger_<station>.counters.json, the endpoint's counters (docs/ocpp.md).
+std::string CountersPath(const std::string& dir, int station);
+// Whether the counters file says the charger is connected and was written at most
+// stale_after_s before now_utc (the endpoint rewrites it once a minute while alive). A missing
+// file is offline; a corrupt one a ConfigError naming file and key.
+bool ChargerOnline(const std::string& dir, int station, int64_t now_utc, int stale_after_s);
 
 }  // namespace pevsched::charger

@@ -4,11 +4,18 @@
 // docs/ocpp.md "Commits".
 #pragma once
 
+#include <cstdint>
 #include <string>
-
-#include "charger/link.hpp"
+#include <vector>
 
 namespace pevsched::charger {
+
+// The station's committed plan, from its slot boundary on (docs/ocpp.md "Commits").
+struct Commit {
+  int64_t start_utc = 0;
+  int slot_seconds = 900;
+  std::vector<double> x_kw;
+};
 
 std::string CommitPath(const std::string& dir, int station);
 // Throws ConfigError (file, line, key) on a malformed file.

@@ -136,8 +136,7 @@ struct Endpoint::Impl : ConnectionHost {
     last_counters_utc = now;
     j["written_utc"] = now;
     const std::string text = j.dump(2) + "\n";
-    WriteFileAtomic(std::filesystem::path(paths.state_dir) / fmt::format("charger_{}.counters.json", config.station),
-                    text);
+    WriteFileAtomic(CountersPath(paths.state_dir, config.station), text);
   }
 
   // ConnectionHost

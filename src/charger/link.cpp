@@ -1,6 +1,8 @@
 #include "charger/link.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 
 #include <fmt/format.h>
 
@@ -13,7 +15,8 @@ nlohmann::json LinkCounters::ToJson() const {
           {"errors_sent", errors_sent}, {"unanswered_bad_frames", unanswered_bad_frames}, {"calls_out", calls_out},
           {"retries", retries}, {"rejected", rejected}, {"errors_received", errors_received},
           {"stray_results", stray_results}, {"profiles_accepted", profiles_accepted},
-          {"composites_confirmed", composites_confirmed}, {"ignored_profiles", ignored_profiles}};
+          {"composites_confirmed", composites_confirmed}, {"composite_mismatches", composite_mismatches},
+          {"ignored_profiles", ignored_profiles}};
 }
 
 TxPlan PlanFor(const Commit& commit, const Transaction& t) {
@@ -104,9 +107,24 @@ void ChargePointLink::OnResult(const std::string& id, const nlohmann::json* payl
     if (t == state_->transactions.end() || !commit_) return;
     Queue("GetCompositeSchedule",
           CompositeScheduleRequest(t->second.connector, config_.slot_minutes * 60, config_, version_), t->first);
+    const std::optional<LimitKw> in_force = ProfileLimitKw(done.call.payload, version_, now_(), config_.voltage_v);
+    queue_.back().expect_kw = in_force ? in_force->kw : -1;
   } else if (done.call.action == "GetCompositeSchedule" && status == "Accepted") {
-    ++counters_->composites_confirmed;
+    CheckComposite(done, *payload);
   }
+}
+
+// Pitfall 3: the answer read in its own unit and phases must say what the profile says.
+void ChargePointLink::CheckComposite(const OutCall& done, const nlohmann::json& answer) {
+  const std::optional<LimitKw> got = CompositeLimitKw(answer, version_, config_.voltage_v);
+  if (done.expect_kw < 0 || (got && std::fabs(got->kw - done.expect_kw) <= got->step_kw + 1e-9)) {
+    ++counters_->composites_confirmed;
+    return;
+  }
+  ++counters_->composite_mismatches;
+  std::cerr << fmt::format("pev-charger: transaction {}: the composite schedule allows {} kW, the profile {} kW\n",
+                           done.transaction_id, got ? fmt::format("{:.4f}", got->kw) : std::string("no"),
+                           done.expect_kw);
 }
 
 void ChargePointLink::Queue(std::string action, nlohmann::json payload, std::string transaction_id) {

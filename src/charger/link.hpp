@@ -17,6 +17,7 @@
 
 #include "charger/charger_config.hpp"
 #include "charger/charger_state.hpp"
+#include "charger/commit_file.hpp"
 #include "ocpp/frame.hpp"
 
 namespace pevsched::charger {
@@ -26,15 +27,8 @@ struct LinkCounters {
   std::map<std::string, int64_t> errors_sent;  // CALLERRORs we answered with, by wire code
   int64_t unanswered_bad_frames = 0;           // malformed frames the spec says not to answer
   int64_t calls_out = 0, retries = 0, rejected = 0, errors_received = 0, stray_results = 0;
-  int64_t profiles_accepted = 0, composites_confirmed = 0, ignored_profiles = 0;
+  int64_t profiles_accepted = 0, composites_confirmed = 0, composite_mismatches = 0, ignored_profiles = 0;
   nlohmann::json ToJson() const;
-};
-
-// The station's committed plan, from its slot boundary on (docs/ocpp.md "Commits").
-struct Commit {
-  int64_t start_utc = 0;
-  int slot_seconds = 900;
-  std::vector<double> x_kw;
 };
 
 class ChargePointLink {
@@ -65,6 +59,7 @@ class ChargePointLink {
   struct OutCall {
     ocpp::Call call;
     std::string transaction_id;  // for SetChargingProfile / GetCompositeSchedule
+    double expect_kw = -1;       // GetCompositeSchedule: the TxProfile's limit in force (< 0: none)
   };
   using Handler = nlohmann::json (ChargePointLink::*)(const nlohmann::json&);
 
@@ -72,6 +67,7 @@ class ChargePointLink {
   void OnResult(const std::string& id, const nlohmann::json* payload);
   void Queue(std::string action, nlohmann::json payload, std::string transaction_id = "");
   void QueueProfile(const Transaction& t);
+  void CheckComposite(const OutCall& done, const nlohmann::json& answer);
   void Save() { persist_(*state_); }
   Transaction& Start(const std::string& id, int connector, int64_t at, double meter_start_wh);
   void Reading(Transaction* t, const nlohmann::json& meter_values);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,18 @@ nlohmann::json DefaultProfileRequest(const OcppConfig& config, ocpp::Version ver
 // GetCompositeSchedule for `connector` over `duration_s` in the charger's unit.
 nlohmann::json CompositeScheduleRequest(int connector, int duration_s, const OcppConfig& config,
                                         ocpp::Version version);
+
+// A limit read back in kW, and one step of the unit it was written in (0.1 W or 0.1 A).
+struct LimitKw {
+  double kw = 0;
+  double step_kw = 0;
+};
+// The limit in force at now_utc of one of our SetChargingProfile requests (an Absolute TxProfile).
+std::optional<LimitKw> ProfileLimitKw(const nlohmann::json& request, ocpp::Version version, int64_t now_utc,
+                                      double voltage_v);
+// The first period of a GetCompositeSchedule answer (what the charger will allow now), read in
+// the answer's own unit and numberPhases, 3 when left out (pitfall 3); nullopt when it has none.
+std::optional<LimitKw> CompositeLimitKw(const nlohmann::json& answer, ocpp::Version version, double voltage_v);
 
 inline constexpr int kDefaultProfileId = 1;  // transactions' profiles are numbered from 100
 

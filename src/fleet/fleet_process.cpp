@@ -10,6 +10,8 @@
 #include "io/output_dir.hpp"
 #include "charging/horizon/fleet_builder.hpp"
 #include "charging/config/fleet_config.hpp"
+#include "charger/utc_time.hpp"
+#include "fleet/ocpp_sessions.hpp"
 
 namespace pevsched {
 
@@ -39,13 +41,30 @@ void WriteServiceStats(const std::string& dir, const std::string& name, const Fl
 }  // namespace pevsched
 
 namespace pevsched {
+namespace {
+
+// chargers.source: ocpp replaces the scenario's sessions with the chargers' (fleet/ocpp_sessions.hpp):
+// the meter, not the charger model, says what each received, and a charger out of control has
+// its power reserved. The station state files still record the committed slots.
+FleetState LoadSessionsAndState(const std::string& state_dir, int64_t k, FleetInputs* in) {
+  const std::vector<StationSpec>& specs = in->config.station_specs;
+  if (!in->config.chargers.ocpp) return LoadFleetState(state_dir, in->sessions, specs, k);
+  OcppFleetSessions ocpp = OcppSessions(in->config, state_dir, k, charger::NowUtc());
+  in->sessions = std::move(ocpp.sessions);
+  FleetState state = LoadFleetState(state_dir, in->sessions, specs, k);
+  state.delivered_kwh = std::move(ocpp.delivered_kwh);
+  state.reserved_kw = std::move(ocpp.reserved_kw);
+  return state;
+}
+
+}  // namespace
 
 FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::vector<std::string>& overrides, int64_t k,
                               const std::string& state_dir) {
   FleetInputs in = LoadFleetInputs(LoadFleetConfig(config_path, overrides));
   if (k < 0) k = in.config.horizon;  // the config's default horizon
-  FleetState state = LoadFleetState(state_dir, in.sessions, in.config.station_specs, k);
+  FleetState state = LoadSessionsAndState(state_dir, k, &in);
   FleetProcess fp;
   std::string error;
   if (!BuildFleetHorizon(in.config, in.data, in.sessions, state, k, &fp.horizon, &error))
@@ -53,6 +72,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   fp.sessions = std::move(in.sessions);
   fp.station_specs = in.config.station_specs;
   fp.state = std::move(state);
+  fp.config = in.config;
   // Processes started with different overrides run different instances: make the hash say so.
   std::string joined;
   for (const std::string& o : overrides) joined += o + "\n";

@@ -39,6 +39,7 @@ struct FleetProcess {
   std::vector<Session> sessions;
   std::vector<StationSpec> station_specs;
   FleetState state;
+  FleetConfig config;  // what it was read from (chargers.source: ocpp writes the station's commit)
   std::string lcm_url;
   bool agent_groups = true;  // lcm.agent_groups
   FleetChannels channels;

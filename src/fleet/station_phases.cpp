@@ -5,6 +5,7 @@
 #include "protocol/problem_messages.hpp"
 #include "charging/state/charging.hpp"
 #include "charging/state/station_state.hpp"
+#include "fleet/ocpp_sessions.hpp"
 
 namespace pevsched {
 
@@ -84,6 +85,7 @@ void ApplySlot(StationContext& s, const std::string& state_dir, bool committed, 
   const CommittedSlot applied = ApplyHorizonSlot(fp.sessions, fp.station_specs[s.self], k, session, row,
                                                  session >= 0 ? fp.state.delivered_kwh[session] : 0.0, &state);
   SaveStationState(state_dir, state);
+  if (row && fp.config.chargers.ocpp) WriteOcppCommit(fp.config, state_dir, s.self, k, *row);
   (*stats)["planned_kw"] = planned;
   (*stats)["committed_kw"] = applied.power_kw;
   (*stats)["applied"] = committed ? "plan" : "fallback";

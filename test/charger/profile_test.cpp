@@ -115,5 +115,40 @@ TEST(ChargerProfile, BootGuardIsATxDefaultProfileAtStackLevelZeroOnConnectorZero
   }
 }
 
+// Pitfall 3: a composite read in its own unit and phases (3 when left out), and our own
+// profile's limit in force now, against hand arithmetic at 230 V.
+TEST(ChargerProfile, CompositeAndProfileLimitsAreReadInTheirOwnUnitAndPhases) {
+  using nlohmann::json;
+  const auto composite = [](const char* unit, json period) {
+    return json{{"status", "Accepted"},
+                {"schedule", {{"chargingRateUnit", unit}, {"chargingSchedulePeriod", {std::move(period)}}}}};
+  };
+  const auto v201 = ocpp::Version::kOcpp201;
+  EXPECT_DOUBLE_EQ(CompositeLimitKw(composite("W", {{"startPeriod", 0}, {"limit", 7360.2}}), v201, 230)->kw, 7.3602);
+  EXPECT_DOUBLE_EQ(CompositeLimitKw(composite("A", {{"startPeriod", 0}, {"limit", 16.0}}), v201, 230)->kw,
+                   16.0 * 230 * 3 / 1000);  // numberPhases left out: 3
+  const auto one = CompositeLimitKw(composite("A", {{"startPeriod", 0}, {"limit", 16.0}, {"numberPhases", 1}}), v201, 230);
+  EXPECT_DOUBLE_EQ(one->kw, 16.0 * 230 / 1000);
+  EXPECT_DOUBLE_EQ(one->step_kw, 0.1 * 230 / 1000);
+  // 1.6 names it chargingSchedule; anything malformed is no reading, never a throw.
+  json v16 = {{"chargingSchedule", composite("W", {{"startPeriod", 0}, {"limit", 11000}})["schedule"]}};
+  EXPECT_DOUBLE_EQ(CompositeLimitKw(v16, ocpp::Version::kOcpp16, 230)->kw, 11.0);
+  EXPECT_FALSE(CompositeLimitKw(v16, v201, 230));
+  EXPECT_FALSE(CompositeLimitKw(composite("kW", {{"startPeriod", 0}, {"limit", 1}}), v201, 230));
+  EXPECT_FALSE(CompositeLimitKw(composite("A", {{"startPeriod", 0}, {"limit", "16"}}), v201, 230));
+  EXPECT_FALSE(CompositeLimitKw(composite("A", {{"startPeriod", 0}, {"limit", 6}, {"numberPhases", 4}}), v201, 230));
+  EXPECT_FALSE(CompositeLimitKw(json::array(), v201, 230));
+  // Our TxProfile: periods at 0, 900 and 1800 s; before its start and 1000 s in.
+  TxPlan plan;
+  plan.transaction_id = "5";
+  plan.start_utc = kNewYear2027;
+  plan.x_kw = {3.0, 7.0, 11.0};
+  for (const auto version : {ocpp::Version::kOcpp16, v201}) {
+    const json request = TxProfileRequest(plan, Config(RateUnit::kA, 24), version);
+    EXPECT_DOUBLE_EQ(ProfileLimitKw(request, version, kNewYear2027 - 60, 230)->kw, 4.3 * 690 / 1000);  // 3 kW: 4.3 A
+    EXPECT_DOUBLE_EQ(ProfileLimitKw(request, version, kNewYear2027 + 1000, 230)->kw, 10.1 * 690 / 1000);  // 7 kW: 10.1 A
+  }
+}
+
 }  // namespace
 }  // namespace pevsched::charger

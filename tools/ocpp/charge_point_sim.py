@@ -10,7 +10,10 @@ runs the charge points of a spec file, each following its own steps, and writes 
 
 A spec: {"url": "ws://127.0.0.1:PORT", "ca": null or a CA PEM path, "t0_utc": epoch seconds,
 "charge_points": [{"id", "password", "version": "1.6" | "2.0.1", "url" (overrides the spec's), "units": ["W", "A"],
-"max_periods": 96, "max_stack_level": 3, "ignore_profiles": false, "steps": [...]}]}.
+"max_periods": 96, "max_stack_level": 3, "ignore_profiles": false, "voltage_v": 230,
+"composite_unit": "W" | "A", "composite_omit_phases": false, "composite_scale": 1, "steps": [...]}]}.
+A profile breaking a shape rule (shape_fault) is Rejected with why "shape:<rule>"; the
+GetCompositeSchedule answer reports the installed TxProfile's period in force (composite_period).
 Steps: "boot", {"plug": {"t": s, "meter_wh": Wh}}, {"wait_profile": seconds},
 {"meter": {"t": s, "register_wh": Wh, "unit": "Wh"|"kWh"}}, {"needs": {"departure_t": s,
 "energy_wh": Wh}}, {"stop": {"t": s, "meter_wh": Wh}}, {"raw": text, "expect_reply": bool},
@@ -64,8 +67,30 @@ class Recorder:
         self.events.append(plain(event))
 
 
-def profile_verdict(spec, profile, unit, periods):
-    """Accepted or Rejected as a strict charger decides (pitfalls 2, 3, 10)."""
+def shape_fault(profile, schedule, periods):
+    """The shape rules a schema cannot say (pitfall 5), as a strict charger checks them: an
+    Absolute profile has a startSchedule, the first startPeriod is 0 and they ascend, a
+    station-wide maximum is never Relative, phaseToUse only with numberPhases 1. "" if none."""
+    kind, purpose = profile["charging_profile_kind"], profile["charging_profile_purpose"]
+    if kind == "Absolute" and not schedule.get("start_schedule"):
+        return "absolute_without_start"
+    starts = [p["start_period"] for p in periods]
+    if not starts or starts[0] != 0:
+        return "first_start_period_not_0"
+    if any(b <= a for a, b in zip(starts, starts[1:])):
+        return "start_periods_not_ascending"
+    if kind == "Relative" and purpose in ("ChargePointMaxProfile", "ChargingStationMaxProfile"):
+        return "relative_max_profile"
+    if any("phase_to_use" in p and p.get("number_phases", 3) != 1 for p in periods):
+        return "phase_to_use_without_one_phase"
+    return ""
+
+
+def profile_verdict(spec, profile, schedule, unit, periods):
+    """Accepted or Rejected as a strict charger decides (pitfalls 2, 3, 5, 10)."""
+    fault = shape_fault(profile, schedule, periods)
+    if fault:
+        return "Rejected", "shape:" + fault
     if unit not in spec.get("units", ["W", "A"]):
         return "Rejected", "unit"
     if len(periods) > spec.get("max_periods", 96):
@@ -73,6 +98,29 @@ def profile_verdict(spec, profile, unit, periods):
     if profile["stack_level"] > spec.get("max_stack_level", 3):
         return "Rejected", "stack_level"
     return "Accepted", ""
+
+
+def composite_period(spec, installed, asked_unit):
+    """The installed TxProfile's period in force now, as this charger reports it (pitfall 3): in
+    spec["composite_unit"] (default: the unit asked for), numberPhases left out when
+    spec["composite_omit_phases"] (a reader must then assume 3), times spec["composite_scale"]
+    (a charger that will draw something else), rounded down to 0.1. None with no TxProfile."""
+    if not installed:
+        return None, asked_unit
+    start = datetime.fromisoformat(installed["start_schedule"].replace("Z", "+00:00")).timestamp()
+    first = installed["charging_schedule_period"][0]
+    for period in installed["charging_schedule_period"]:  # the one in force now (pitfall 6: a past start)
+        if period["start_period"] <= time.time() - start:
+            first = period
+    volts, phases = spec.get("voltage_v", 230), first.get("number_phases", 3)
+    watts = float(first["limit"]) * (1 if installed["charging_rate_unit"] == "W" else volts * phases)
+    watts *= spec.get("composite_scale", 1)
+    unit = spec.get("composite_unit", asked_unit)
+    limit = watts if unit == "W" else watts / (volts * phases)
+    period = {"start_period": 0, "limit": int(limit * 10 + 1e-9) / 10}
+    if not spec.get("composite_omit_phases", False):
+        period["number_phases"] = phases
+    return period, unit
 
 
 class Mixin:
@@ -92,12 +140,14 @@ class Mixin:
             self.rec.add(dir="error_out", code=msg[2], description=msg[3])
         await super()._send(message)
 
-    def answer_profile(self, profile, unit, periods, transaction_id):
-        status, why = profile_verdict(self.rec.spec, profile, unit, periods)
+    def answer_profile(self, profile, schedule, transaction_id):
+        unit, periods = schedule["charging_rate_unit"], schedule["charging_schedule_period"]
+        status, why = profile_verdict(self.rec.spec, profile, schedule, unit, periods)
         purpose = profile["charging_profile_purpose"]
         self.rec.add(dir="profile", purpose=purpose, status=status, why=why, unit=unit,
                      periods=periods, transaction_id=transaction_id, profile=profile)
         if status == "Accepted" and purpose == "TxProfile":
+            self.installed = schedule
             self.rec.profile_event.set()
         return status
 
@@ -105,29 +155,39 @@ class Mixin:
 class Cp16Sim(Mixin, Cp16):
     @on(Action16.set_charging_profile)
     def on_profile(self, connector_id, cs_charging_profiles, **_):
-        s = cs_charging_profiles["charging_schedule"]
-        status = self.answer_profile(cs_charging_profiles, s["charging_rate_unit"], s["charging_schedule_period"],
+        status = self.answer_profile(cs_charging_profiles, cs_charging_profiles["charging_schedule"],
                                      cs_charging_profiles.get("transaction_id"))
         return result16.SetChargingProfile(status=status)
 
     @on(Action16.get_composite_schedule)
-    def on_composite(self, connector_id, duration, **_):
-        self.rec.add(dir="composite", connector=connector_id, duration=duration)
-        return result16.GetCompositeSchedule(status="Accepted", connector_id=connector_id)
+    def on_composite(self, connector_id, duration, charging_rate_unit="W", **_):
+        period, unit = composite_period(self.rec.spec, getattr(self, "installed", None), charging_rate_unit)
+        self.rec.add(dir="composite", connector=connector_id, duration=duration, unit=unit, period=period)
+        if period is None:
+            return result16.GetCompositeSchedule(status="Rejected")
+        period["limit"] = round(period["limit"], 1)  # a float: the library cannot send a Decimal
+        schedule = {"duration": duration, "start_schedule": iso(time.time()), "charging_rate_unit": unit,
+                    "charging_schedule_period": [period]}
+        return result16.GetCompositeSchedule(status="Accepted", connector_id=connector_id,
+                                             schedule_start=iso(time.time()), charging_schedule=schedule)
 
 
 class Cp201Sim(Mixin, Cp201):
     @on(Action201.set_charging_profile)
     def on_profile(self, evse_id, charging_profile, **_):
-        s = charging_profile["charging_schedule"][0]
-        status = self.answer_profile(charging_profile, s["charging_rate_unit"], s["charging_schedule_period"],
+        status = self.answer_profile(charging_profile, charging_profile["charging_schedule"][0],
                                      charging_profile.get("transaction_id"))
         return result201.SetChargingProfile(status=status)
 
     @on(Action201.get_composite_schedule)
-    def on_composite(self, duration, evse_id, **_):
-        self.rec.add(dir="composite", connector=evse_id, duration=duration)
-        return result201.GetCompositeSchedule(status="Accepted")
+    def on_composite(self, duration, evse_id, charging_rate_unit="W", **_):
+        period, unit = composite_period(self.rec.spec, getattr(self, "installed", None), charging_rate_unit)
+        self.rec.add(dir="composite", connector=evse_id, duration=duration, unit=unit, period=period)
+        if period is None:
+            return result201.GetCompositeSchedule(status="Rejected")
+        schedule = {"evse_id": evse_id, "duration": duration, "schedule_start": iso(time.time()),
+                    "charging_rate_unit": unit, "charging_schedule_period": [period]}
+        return result201.GetCompositeSchedule(status="Accepted", schedule=schedule)
 
 
 class Runner:

@@ -51,6 +51,16 @@ enum class ArrivalInfo {
 };
 const char* ToString(ArrivalInfo info);
 
+// chargers: where a station's sessions come from (docs/ocpp.md "The station's side"). With
+// `ocpp`, each station's pev-charger state file in the station's state directory, not the
+// scenario CSV; the OCPP clock of absolute slot k is start_utc + k * slot_seconds (900 in real
+// time, fewer on a compressed scenario clock).
+struct ChargerSource {
+  bool ocpp = false;       // source: file | ocpp
+  int slot_seconds = 900;  // OCPP seconds per 15-min slot
+  int stale_after_s = 150; // a counters file older than this: the endpoint is down, the charger offline
+};
+
 struct FleetConfig {
   // fleet:
   int64_t fleet_id = 1;
@@ -92,6 +102,7 @@ struct FleetConfig {
   double ipopt_tolerance = 1e-10;
   LcmOptions lcm;
   SecurityOptions security;
+  ChargerSource chargers;
   // Where it came from.
   std::string config_file;
   uint64_t config_hash = 0;       // FNV-1a 64 of the file's bytes (before --set overrides)

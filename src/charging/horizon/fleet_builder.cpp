@@ -90,6 +90,10 @@ bool CheckFleetInputs(const FleetConfig& config, const FleetData& data, const st
                       const FleetState& state, std::string* error) {
   if (!config.IsValid(error)) return false;
   const int n = config.stations;
+  if (!state.reserved_kw.empty() && state.reserved_kw.size() != static_cast<size_t>(n))
+    return Fail(error, fmt::format("fleet state has {} reserves for {} stations", state.reserved_kw.size(), n));
+  for (double r : state.reserved_kw)
+    if (!(r >= 0.0 && std::isfinite(r))) return Fail(error, "a reserved power is negative or not finite");
   if (!state.delivered_kwh.empty() && state.delivered_kwh.size() != sessions.size())
     return Fail(error, fmt::format("fleet state has {} delivered energies for {} sessions",
                                    state.delivered_kwh.size(), sessions.size()));
@@ -100,6 +104,11 @@ bool CheckFleetInputs(const FleetConfig& config, const FleetData& data, const st
   if (config.supply.households > 0 && data.house_loads.houses.empty()) return Fail(error, "no house loads");
   if (data.day_ahead.index.empty()) return Fail(error, "no day-ahead prices");
   return true;
+}
+
+// What station i may draw outside the plan (FleetState::reserved_kw).
+double Reserved(const FleetState& state, int i) {
+  return static_cast<size_t>(i) < state.reserved_kw.size() ? state.reserved_kw[i] : 0.0;
 }
 
 // b = P(t) over the horizon, and the record of where P(t) and the grid price came from.
@@ -126,13 +135,17 @@ bool SetCosts(const FleetConfig& config, const FleetData& data, const std::vecto
   out->session_of_station.assign(n, -1);
   out->target_sessions.assign(n, {});
   for (int i = 0; i < n; ++i) {
-    const std::vector<int> in_horizon = SessionsInHorizon(sessions, i, k, T, config.arrivals);
+    const std::vector<int> in_horizon =
+        Reserved(state, i) > 0.0 ? std::vector<int>{} : SessionsInHorizon(sessions, i, k, T, config.arrivals);
     p.costs.push_back(StationCost(config, data, config.station_specs[i], sessions, in_horizon, state, k,
                                   p.active.data() + static_cast<size_t>(i) * T));
     out->target_sessions[i] = in_horizon;
     out->session_of_station[i] = SessionPluggedAt(sessions, i, k);  // the one definition, charging/state
   }
   if (config.arrivals == ArrivalInfo::kForecast) ApplyForecastHedge(config, data, sessions, k, &p);
+  double reserved = 0.0;
+  for (int i = 0; i < n; ++i) reserved += Reserved(state, i);
+  for (int t = 0; t < T; ++t) p.b[t] = std::max(p.b[t] - reserved, 0.0);
   GridAgentCost grid = config.grid;
   grid.SetCapFloor(p.b);
   p.costs.push_back(grid);

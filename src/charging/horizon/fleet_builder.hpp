@@ -15,6 +15,9 @@
 //   unserved_eur_per_kwh. A session leaving after k+T is asked for its whole need within the
 //   horizon; the next horizons see its true departure.
 //   Price: the station's tariff at slots k..k+T-1. b(t) = P(k+t), a_i = 1.
+//   A station with power reserved in the state (FleetState::reserved_kw: its charger is offline
+//   or ignores profiles) knows no session in the horizon, so its x is 0, and b(t) is lowered by
+//   every reserve (not below 0): what such chargers draw still fits under P(t).
 //   x0: with fleet.warm_start and a plan committed before k, each station's row of it shifted
 //   to k (zero where the station takes no part), else x = 0; s = P - sum x (feasible). A warm-
 //   started horizon's iteration budget is fleet.warm_max_iterations when that is set.

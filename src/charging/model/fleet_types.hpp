@@ -48,6 +48,11 @@ struct FleetState {
   int64_t next_slot = 0;  // the first slot not yet committed
   std::vector<double> delivered_kwh;
   std::vector<PlanRow> plan_before;  // per station, or empty
+  // Per station (or empty: none), power it may draw outside any plan: a charger offline or
+  // ignoring its profiles (docs/ocpp.md "Faults keep the feeder safe"). The horizon keeps it
+  // off P(t) in every slot and plans nothing for that station, so the feeder holds whatever
+  // the charger draws.
+  std::vector<double> reserved_kw;
 };
 
 }  // namespace pevsched

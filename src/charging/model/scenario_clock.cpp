@@ -62,11 +62,13 @@ int AmsterdamUtcOffsetMinutes(const LocalTime& t) {
   return summer ? 120 : 60;
 }
 
-int64_t UtcHourKey(const LocalTime& t) {
+int64_t UtcEpochSeconds(const LocalTime& t) {
   const int64_t local_minutes =
       static_cast<int64_t>(t.date.time_since_epoch().count()) * 1440 + t.minute_of_day;
-  return FloorDiv(local_minutes - AmsterdamUtcOffsetMinutes(t), 60);
+  return (local_minutes - AmsterdamUtcOffsetMinutes(t)) * 60;
 }
+
+int64_t UtcHourKey(const LocalTime& t) { return FloorDiv(UtcEpochSeconds(t) / 60, 60); }
 
 LocalTime ScenarioClock::At(int64_t slot) const {
   const int64_t minutes = start_.minute_of_day + slot * kSlotMinutes;

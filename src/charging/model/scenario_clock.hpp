@@ -36,6 +36,8 @@ int AmsterdamUtcOffsetMinutes(const LocalTime& t);
 
 // Hours since 1970-01-01T00:00Z of the UTC hour containing local time t.
 int64_t UtcHourKey(const LocalTime& t);
+// Seconds since 1970-01-01T00:00Z of local time t.
+int64_t UtcEpochSeconds(const LocalTime& t);
 
 class ScenarioClock {
  public:
