@@ -7,7 +7,16 @@
 #   tools/run_day.sh [--config FILE] [--from K0] [--to K1] [--out DIR] [--port P]
 #                    [--timeout-s S] [--round-timeout-ms MS] [--keep-logs all|first|none]
 #                    [--no-baselines] [--no-plots] [--log lean|full] [--set key=value]...
-#                    [--horizon-hook EXE]
+#                    [--horizon-hook EXE] [--chargers file|ocpp] [--charger-port P]
+#                    [--ignore-chargers I,J]
+#
+# --chargers ocpp: the stations' sessions come from their chargers over OCPP, not the scenario
+# file (--set chargers.source=ocpp): one pev-charger per station (station i on
+# 127.0.0.(2 + i):P, --charger-port, 9200 by default) and one process of simulated charge points
+# (tools/ocpp/day_charge_points.py, which plug in the scenario's EVs) run in lockstep with the
+# horizons on a compressed scenario clock (tools/lib/ocpp_day.sh; docs/ocpp.md "A day over
+# OCPP"); --ignore-chargers lists stations whose chargers ignore their profiles. Such a day
+# cannot resume (the simulated EVs live in one process): give it a fresh --out.
 #
 # --horizon-hook EXE: before each horizon k, runs `EXE k OUT`; each line it prints is one more
 # argument to run_horizon.sh for that horizon (read as data, never evaluated as shell), e.g.
@@ -30,6 +39,7 @@ source "$here/tools/lib/relay.sh"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; k0=""; k1=""; out="out/day"; port=7667; timeout_s=600
 round_ms=""; keep_logs="first"; report_flags=(); set_args=(); hook=""; log_mode=lean
+chargers=file; charger_port=9200; ignore_chargers=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) usage_value run_day $# "$1"; config="$2"; shift 2 ;;
@@ -44,12 +54,19 @@ while [ $# -gt 0 ]; do
     --no-baselines|--no-plots) report_flags+=("$1"); shift ;;
     --set) usage_value run_day $# "$1"; set_args+=(--set "$2"); shift 2 ;;
     --horizon-hook) usage_value run_day $# "$1"; hook="$2"; shift 2 ;;
+    --chargers) usage_value run_day $# "$1"; chargers="$2"; shift 2 ;;
+    --charger-port) usage_value run_day $# "$1"; charger_port="$2"; shift 2 ;;
+    --ignore-chargers) usage_value run_day $# "$1"; ignore_chargers="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage_unknown run_day "$1" ;;
   esac
 done
 case "$keep_logs" in all|first|none) ;; *) echo "run_day: --keep-logs must be all, first or none" >&2; exit 2 ;; esac
 [ -z "$hook" ] || [ -x "$hook" ] || { echo "run_day: --horizon-hook: '$hook' is not an executable" >&2; exit 2; }
+case "$chargers" in file|ocpp) ;; *) echo "run_day: --chargers: expected file or ocpp, got '$chargers'" >&2; exit 2 ;; esac
+[[ "$charger_port" =~ ^[1-9][0-9]{0,4}$ ]] && [ "$charger_port" -le 65535 ] || { echo "run_day: --charger-port: expected a TCP port, got '$charger_port'" >&2; exit 2; }
+[[ "$ignore_chargers" =~ ^([0-9]+(,[0-9]+)*)?$ ]] || { echo "run_day: --ignore-chargers: expected station numbers like 3,7, got '$ignore_chargers'" >&2; exit 2; }
+[ "$chargers" = file ] || set_args+=(--set chargers.source=ocpp)
 case "$log_mode" in lean|full) ;; *) echo "run_day: --log: expected lean or full, got '$log_mode'" >&2; exit 2 ;; esac
 [ -x "$bin/pev-day" ] && [ -x "$bin/pev-day-progress" ] || { echo "run_day: $bin/pev-day or pev-day-progress not built" >&2; exit 2; }
 # No value from a file or an argument is ever evaluated as shell: --from/--to are checked as
@@ -101,6 +118,16 @@ keep_first_charging() {
   printf '%s %s\n' "$k" "$why" > "$kept_file.tmp" && mv "$kept_file.tmp" "$kept_file"
 }
 
+if [ "$chargers" = ocpp ]; then
+  first=""; for k in $todo; do first=$k; break; done
+  [ "$first" = "$k0" ] || { echo "run_day: --chargers ocpp: a day over OCPP cannot resume; give it a fresh --out" >&2; exit 2; }
+  [ -x "$bin/pev-charger" ] && [ -x "$bin/pev-declare" ] && [ -x "$here/.venv/bin/python" ] ||
+    { echo "run_day: --chargers ocpp needs $bin/pev-charger, pev-declare and the venv (tools/setup.sh)" >&2; exit 2; }
+  source "$here/tools/lib/ocpp_day.sh"
+  trap ocpp_day_stop EXIT
+  ocpp_day_start || exit 2
+fi
+
 extra=(); [ -n "$round_ms" ] && extra+=(--round-timeout-ms "$round_ms")
 tty=0; [ -t 1 ] && [ -t 2 ] && tty=1
 for k in $todo; do
@@ -110,6 +137,7 @@ for k in $todo; do
     hook_out=$("$hook" "$k" "$out") || { echo "run_day: --horizon-hook failed before horizon $k" >&2; exit 1; }
     [ -z "$hook_out" ] || mapfile -t hooked <<< "$hook_out"
   fi
+  if [ "$chargers" = ocpp ]; then ocpp_day_step "$k" || exit 1; fi
   "$here/tools/run_horizon.sh" --config "$config" --horizon "$k" --out "$hdir" --state "$state" --port "$port" \
     --timeout-s "$timeout_s" --no-plots --log "$log_mode" "${extra[@]}" "${set_args[@]}" "${hooked[@]}" > "$hdir.txt" 2>&1
   code=$?
@@ -138,4 +166,5 @@ PY
   fi
 done
 [ "$tty" = 1 ] && printf '\n' >&2
+if [ "$chargers" = ocpp ]; then ocpp_day_finish || { echo "run_day: the charge points failed (see $out/ocpp/logs)" >&2; exit 1; }; fi
 "$bin/pev-day" --config "$config" --from "$k0" --to "$k1" --state "$state" --out "$out" "${report_flags[@]}" "${set_args[@]}"

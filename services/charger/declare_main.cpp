@@ -16,12 +16,13 @@ int main(int argc, char** argv) {
   std::string state_dir, departure;
   int station = 0;
   charger::Declaration d;
-  double energy_kwh = 0;
+  double energy_kwh = 0, max_power_kw = 0;
   app.add_option("--state-dir", state_dir, "pev-charger's --state-dir")->required();
   app.add_option("--station", station, "the station index (its ocpp.station)")->check(CLI::NonNegativeNumber);
   app.add_option("--connector", d.connector, "connectorId / evseId (1)")->check(CLI::Range(1, 1000));
   app.add_option("--departure", departure, "departure time, RFC 3339 (2027-01-01T17:30:00Z)")->required();
   app.add_option("--energy-kwh", energy_kwh, "energy the EV needs, kWh")->required()->check(CLI::Range(0.0, 200.0));
+  app.add_option("--max-power-kw", max_power_kw, "the EV's AC limit, kW (0: not declared)")->check(CLI::Range(0.0, 1000.0));
   CLI11_PARSE(app, argc, argv);
   const auto at = charger::ParseUtc(departure);
   if (!at) {
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   }
   d.departure_utc = *at;
   d.energy_wh = energy_kwh * 1000.0;
+  d.max_power_w = max_power_kw * 1000.0;
   d.declared_utc = charger::NowUtc();
   try {
     charger::WriteDeclaration(charger::DeclarationPath(state_dir, station), d);

@@ -17,7 +17,7 @@ constexpr double kMaxRegisterWh = 1e12;
 nlohmann::json ToJson(const Transaction& t) {
   return {{"connector", t.connector}, {"started_utc", t.started_utc}, {"meter_start_wh", t.meter_start_wh},
           {"register_wh", t.register_wh}, {"register_utc", t.register_utc}, {"ended_utc", t.ended_utc}, {"departure_utc", t.departure_utc},
-          {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"profile_id", t.profile_id},
+          {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"ev_max_w", t.ev_max_w}, {"profile_id", t.profile_id},
           {"over_limit_samples", t.over_limit_samples},
           {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}};
 }
@@ -25,7 +25,7 @@ nlohmann::json ToJson(const Transaction& t) {
 Transaction FromJson(const JsonFile& f, const std::string& id) {
   const JsonFile::Keys at{"transactions", id};
   f.Object(at, {"connector", "started_utc", "meter_start_wh", "register_wh", "register_utc", "ended_utc", "departure_utc", "need_wh",
-                "needs_source", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
+                "needs_source", "ev_max_w", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
   auto key = [&](const char* k) {
     JsonFile::Keys p = at;
     p.push_back(k);
@@ -44,6 +44,7 @@ Transaction FromJson(const JsonFile& f, const std::string& id) {
   t.needs_source = f.String(key("needs_source"));
   if (t.needs_source != "charger" && t.needs_source != "declared" && t.needs_source != "default")
     f.Fail(key("needs_source"), "charger, declared or default");
+  if (f.At(at).contains("ev_max_w")) t.ev_max_w = f.Number(key("ev_max_w"), 0, 1e7, "W (0: not known)");
   t.profile_id = static_cast<int>(f.Integer(key("profile_id"), 0, 1 << 30));
   t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
   if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");

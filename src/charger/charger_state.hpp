@@ -22,6 +22,7 @@ struct Transaction {
   int64_t departure_utc = 0;   // declared or defaulted
   double need_wh = 0;          // energy the EV asks for
   std::string needs_source = "default";  // "charger" (NotifyEVChargingNeeds), "declared", "default"
+  double ev_max_w = 0;         // the EV's AC limit: declared, or evMaxCurrent of its needs; 0 = not known
   int profile_id = 0;          // one per transaction (docs/ocpp.md "Profiles")
   int over_limit_samples = 0;  // consecutive meter samples above it (docs/ocpp.md "Ignored profiles")
   bool uncontrolled = false;   // ignored its profile: treat its full power as reserved

@@ -15,6 +15,7 @@ struct Declaration {
   int connector = 1;
   int64_t departure_utc = 0;
   double energy_wh = 0;
+  double max_power_w = 0;    // the EV's AC limit, 0 = not declared
   int64_t declared_utc = 0;  // when pev-declare wrote it
   bool operator==(const Declaration&) const = default;
 };
@@ -23,8 +24,9 @@ std::string DeclarationPath(const std::string& dir, int station);
 Declaration ReadDeclaration(const std::string& path);  // ConfigError (file, line, key) when malformed
 void WriteDeclaration(const std::string& path, const Declaration& d);
 
-// Applies `d` to the transaction open on its connector, unless the charger itself sent the
-// needs (NotifyEVChargingNeeds wins: it comes from the EV). False when no transaction is open
+// Applies `d` to the transaction open on its connector: its departure and energy unless the
+// charger itself sent the needs (NotifyEVChargingNeeds wins: it comes from the EV); its AC limit
+// always (the operator knows the EV's model; evMaxCurrent is in whole amps). False when no transaction is open
 // there: the declaration waits for the next one to start (the driver declared before plugging in).
 bool ApplyDeclaration(const Declaration& d, ChargerState* state);
 

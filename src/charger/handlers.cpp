@@ -197,6 +197,9 @@ json ChargePointLink::NotifyEVChargingNeeds(const json& p) {
   for (const char* kind : {"acChargingParameters", "dcChargingParameters"})
     if (needs.contains(kind) && needs[kind].contains("energyAmount"))
       t->need_wh = std::max(0.0, Value(json{{"value", needs[kind]["energyAmount"]}}));
+  const json* ac = needs.contains("acChargingParameters") ? &needs["acChargingParameters"] : nullptr;
+  if (ac && ac->contains("evMaxCurrent") && t->ev_max_w <= 0)  // a declared limit is finer than whole amps
+    t->ev_max_w = std::max(0.0, Value(json{{"value", (*ac)["evMaxCurrent"]}})) * config_.voltage_v * config_.phases;
   t->needs_source = "charger";
   Save();
   // K15.FR.07 wants a TxProfile in reply: the one from the commit in force, if any.

@@ -33,7 +33,8 @@ Candidate FromTransaction(const FleetConfig& config, int station, const charger:
   s.departure_slot = std::max(s.departure_slot, s.arrival_slot);  // gone within its first slot
   s.energy_kwh = t.need_wh / 1000.0;
   s.battery_kwh = s.energy_kwh;  // OCPP says no capacity
-  s.max_power_kw = spec.p_max_kw;  // nor the EV's limit: the charger's rating stands for it
+  // The EV's AC limit when declared or sent (evMaxCurrent), else the charger's rating stands for it.
+  s.max_power_kw = t.ev_max_w > 0 ? std::min(spec.p_max_kw, t.ev_max_w / 1000.0) : spec.p_max_kw;
   s.ev_model = "ocpp:" + t.id;
   const double scenario_per_ocpp = 900.0 / static_cast<double>(slot_s);
   c.delivered_kwh = spec.eta * t.EnergyWh() / 1000.0 * scenario_per_ocpp;

@@ -31,6 +31,8 @@
 #include "io/output_dir.hpp"
 #include "charging/config/fleet_config.hpp"
 #include "charging/state/station_state.hpp"
+#include "charger/utc_time.hpp"
+#include "fleet/ocpp_sessions.hpp"
 
 using namespace pevsched;
 namespace fs = std::filesystem;
@@ -135,6 +137,9 @@ int Report(Args a) {
   const std::string progress_path = a.progress.empty() ? (fs::path(a.state_dir) / "day.json").string() : a.progress;
   ReconcileWithDay(&a, progress_path);
   FleetInputs in = LoadFleetInputs(LoadFleetConfig(a.config, a.overrides));
+  // chargers.source: ocpp: the sessions are the chargers', numbered as the day's last horizon
+  // numbered them in the station files (docs/ocpp.md "The station's side").
+  if (in.config.chargers.ocpp) in.sessions = OcppSessions(in.config, a.state_dir, a.k1, charger::NowUtc()).sessions;
   // A signalled day is scored against its events as last fetched, not judged stale by the time
   // pev-day runs (docs/openadr.md "Scoring a signalled day").
   in.data.grid_signal.now_unix_s = in.data.grid_signal.fetched_unix_s;

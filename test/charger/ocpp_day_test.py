@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""A day over OCPP (docs/ocpp.md "A day over OCPP") equals `pev-sim --day` on the same scenario.
+
+tools/run_day.sh --chargers ocpp runs the real fleet over LCM with one pev-charger per station
+and 40 simulated charge points (tools/ocpp/day_charge_points.py: 1.6 and 2.0.1, amps-only
+ones, ones with 24 periods at most) for the window [K0, K1]; pev-sim --day runs the same window
+in process from the scenario file. Checked:
+- every charge point's session, as its meter saw it (stored energy: eta times what it drew),
+  against pev-sim's energy for the same session (station, arrival), within 0.1 % of what the
+  session asked for;
+- what each charger drew never above what its station applied in that slot (the fleet's plan,
+  whose slots pev-day checks against P(t)), and pev-day's kW·slot over the cap 0 on both days;
+- pev-day's energy KPIs of both days within 0.1 % of the energy requested;
+- no charge point saw a schema failure, a CALLERROR of ours or a wait that ran out, and every
+  EV got an accepted TxProfile in its charger's unit.
+Usage: ocpp_day_test.py REPO_ROOT BIN_DIR [K0 K1] (exit 0 on success)."""
+import csv
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+k0, k1 = (int(sys.argv[3]), int(sys.argv[4])) if len(sys.argv) > 4 else (64, 71)
+config = root / "config" / "fleet.yaml"
+work = pathlib.Path(tempfile.mkdtemp(prefix="pevsched_ocpp_day_"))
+env = dict(os.environ, PEV_BIN_DIR=str(bin_dir))
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+
+
+def run(cmd):
+    started = time.time()
+    r = subprocess.run([str(c) for c in cmd], env=env, capture_output=True, text=True)
+    print(f"[ocpp_day] {' '.join(str(c) for c in cmd[:2])}: exit {r.returncode}, {time.time() - started:.1f} s")
+    if r.returncode != 0:
+        print(r.stdout[-4000:], r.stderr[-4000:])
+    return r.returncode
+
+
+ocpp, simd = work / "ocpp", work / "sim"
+code = run([root / "tools" / "run_day.sh", "--config", config, "--from", k0, "--to", k1, "--out", ocpp,
+            "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots", "--no-baselines"])
+check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
+code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd])
+code = code or run([bin_dir / "pev-day", "--state", simd / "state", "--out", simd / "score", "--no-plots",
+                    "--no-baselines"])
+if code != 0:
+    for f in (ocpp / "ocpp" / "logs").glob("*.log") if (ocpp / "ocpp" / "logs").exists() else []:
+        text = f.read_text()
+        if text.strip():
+            print(f"--- {f.name}\n{text[-1500:]}")
+    print("\n".join(failures) or "a step failed")
+    sys.exit(1)
+
+# pev-sim's energy per session: its station files name the scenario's sessions by row.
+rows = [r for r in csv.DictReader(line for line in open(root / "config" / "data" / "default_sessions.csv")
+                                  if not line.startswith("#"))]
+sim_kwh = {}
+for path in (simd / "state").glob("station_*.json"):
+    for k, c in json.loads(path.read_text())["committed"].items():
+        if c["session"] >= 0 and k0 <= int(k) <= k1:
+            r = rows[c["session"]]
+            key = (int(r["station"]), int(r["arrival_slot"]))
+            sim_kwh[key] = sim_kwh.get(key, 0.0) + c["energy_kwh"]
+
+# The OCPP day's station files: what each station applied per slot.
+applied = {}
+for path in (ocpp / "state").glob("station_*.json"):
+    station = int(path.stem.split("_")[1])
+    for k, c in json.loads(path.read_text())["committed"].items():
+        applied[(station, int(k))] = c["power_kw"]
+
+log = json.loads((ocpp / "ocpp" / "charge_points.json").read_text())
+worst, compared = 0.0, 0
+for i, cp in enumerate(log["charge_points"]):
+    bad = [e for e in cp["events"] if e["dir"] in ("failure", "error_out", "timeout")]
+    check(not bad, f"{cp['id']}: {bad[:3]}")
+    tx = [e for e in cp["events"] if e["dir"] == "profile" and e["purpose"] == "TxProfile"]
+    check(all(e["status"] == "Accepted" for e in tx), f"{cp['id']}: a TxProfile was not accepted")
+    check(all(e["unit"] in cp["units"] for e in tx), f"{cp['id']}: a TxProfile in a unit it does not take")
+    check(tx or not cp["sessions"], f"{cp['id']}: an EV plugged in and no TxProfile")
+    for s in cp["sessions"]:
+        key = (i, s["arrival"])
+        want = sim_kwh.get(key, 0.0)
+        err = abs(s["stored_kwh"] - want)
+        worst = max(worst, err / s["energy_kwh"])
+        compared += 1
+        check(err <= 1e-3 * s["energy_kwh"] + 1e-9,
+              f"station {i} session from slot {s['arrival']}: metered {s['stored_kwh']:.6f} kWh, pev-sim {want:.6f}")
+        for k, p in s["drawn_kw"].items():
+            check(p <= applied.get((i, int(k)), 0.0) + 1e-9,
+                  f"station {i} slot {k}: drew {p} kW, the station applied {applied.get((i, int(k)))}")
+check(compared > 0, "no session in the window")
+check(sum(1 for v in sim_kwh.values() if v > 0) <= compared, "pev-sim charged a session no charge point had")
+
+a = json.loads((ocpp / "summary.json").read_text())
+b = json.loads((simd / "score" / "summary.json").read_text())
+scale = max(b.get("energy_requested_kwh", 0.0), 1.0)
+for key in ("energy_requested_kwh", "energy_delivered_kwh", "unmet_energy_kwh", "energy_delivered_open_kwh",
+            "energy_drawn_kwh"):
+    check(abs(a[key] - b[key]) <= 1e-3 * scale, f"pev-day {key}: OCPP {a[key]}, pev-sim {b[key]}")
+for key in ("sessions_departed", "sessions_open_at_end"):
+    check(a[key] == b[key], f"pev-day {key}: OCPP {a[key]}, pev-sim {b[key]}")
+for s in (a, b):
+    check(s["capacity_violation_kw_slots"] == 0, f"kW·slot over the cap: {s['capacity_violation_kw_slots']}")
+print(f"[ocpp_day] slots {k0}..{k1}: {compared} sessions, worst |metered - pev-sim| / asked = {worst:.2e}; "
+      f"delivered {a['energy_delivered_kwh']:.4f} vs {b['energy_delivered_kwh']:.4f} kWh, "
+      f"drawn {a['energy_drawn_kwh']:.4f} vs {b['energy_drawn_kwh']:.4f} kWh")
+for f in failures:
+    print(f)
+if not failures:
+    shutil.rmtree(work, ignore_errors=True)
+sys.exit(1 if failures else 0)
