@@ -2,7 +2,7 @@
 """The charge point simulator's own rules (tools/ocpp/charge_point_sim.py), checked apart from
 pev-charger so that a profile it accepts is known to have passed a check that can fail: each
 shape rule of pitfall 5 refuses its own break, and the composite answer of pitfall 3 converts
-units and phases as hand arithmetic at 230 V says.
+units and phases as hand arithmetic at 230 V says, and pitfall 8's stalls are the limits in (0, min).
 Usage: sim_rules_test.py REPO_ROOT (run with the venv's python; exit 0 on success)."""
 import pathlib
 import sys
@@ -48,6 +48,15 @@ check("in force", sim.composite_period({"composite_unit": "W"}, dict(amps, start
       4140.0)  # 6 A * 230 V * 3 phases (left out: 3)
 check("scaled", sim.composite_period({"composite_scale": 2}, amps, "A")[0]["limit"], 20.2)
 check("none", sim.composite_period({}, None, "W"), (None, "W"))
+
+# Pitfall 8: 6 A per phase is 4140 W on three phases, 1380 W on one; 0 is a pause, not a stall.
+w = [{"start_period": 0, "limit": 4139.9}, {"start_period": 900, "limit": 4140.0}, {"start_period": 1800, "limit": 0}]
+check("stall W", [p["limit"] for p in sim.stalling_periods({"ev_min_current_a": 6}, "W", w)], [4139.9])
+one = [{"start_period": 0, "limit": 1380.0, "number_phases": 1}, {"start_period": 900, "limit": 1379.9, "number_phases": 1}]
+check("stall W 1 phase", [p["limit"] for p in sim.stalling_periods({"ev_min_current_a": 6}, "W", one)], [1379.9])
+a = [{"start_period": 0, "limit": 5.9}, {"start_period": 900, "limit": 6.0}, {"start_period": 1800, "limit": 0.0}]
+check("stall A", [p["limit"] for p in sim.stalling_periods({"ev_min_current_a": 6}, "A", a)], [5.9])
+check("no minimum", sim.stalling_periods({}, "A", a), [])
 
 for f in failures:
     print(f)

@@ -11,7 +11,10 @@ runs the charge points of a spec file, each following its own steps, and writes 
 A spec: {"url": "ws://127.0.0.1:PORT", "ca": null or a CA PEM path, "t0_utc": epoch seconds,
 "charge_points": [{"id", "password", "version": "1.6" | "2.0.1", "url" (overrides the spec's), "units": ["W", "A"],
 "max_periods": 96, "max_stack_level": 3, "ignore_profiles": false, "voltage_v": 230,
-"composite_unit": "W" | "A", "composite_omit_phases": false, "composite_scale": 1, "steps": [...]}]}.
+"composite_unit": "W" | "A", "composite_omit_phases": false, "composite_scale": 1,
+"ev_min_current_a": 0, "steps": [...]}]}.
+An accepted TxProfile with a limit in (0, ev_min_current_a) per phase logs {"dir": "ev_stall"}
+per such period (stalling_periods: an EV that would stop for good, pitfall 8).
 A profile breaking a shape rule (shape_fault) is Rejected with why "shape:<rule>"; the
 GetCompositeSchedule answer reports the installed TxProfile's period in force (composite_period).
 Steps: "boot", {"plug": {"t": s, "meter_wh": Wh}}, {"wait_profile": seconds},
@@ -100,6 +103,16 @@ def profile_verdict(spec, profile, schedule, unit, periods):
     return "Accepted", ""
 
 
+def stalling_periods(spec, unit, periods):
+    """Pitfall 8: the periods whose limit is above 0 but below the EV's minimum current
+    (spec["ev_min_current_a"] per phase, IEC 61851's 6 A for most), which such an EV takes as a
+    stop it does not resume from. A limit of 0 is a pause it resumes from. [] without a minimum."""
+    least = spec.get("ev_min_current_a", 0)
+    volts = spec.get("voltage_v", 230)
+    amps = lambda p: float(p["limit"]) / (1 if unit == "A" else volts * p.get("number_phases", 3))
+    return [plain(p) for p in periods if least > 0 and 0 < amps(p) < least - 1e-9]
+
+
 def composite_period(spec, installed, asked_unit):
     """The installed TxProfile's period in force now, as this charger reports it (pitfall 3): in
     spec["composite_unit"] (default: the unit asked for), numberPhases left out when
@@ -148,6 +161,8 @@ class Mixin:
                      periods=periods, transaction_id=transaction_id, profile=profile)
         if status == "Accepted" and purpose == "TxProfile":
             self.installed = schedule
+            for period in stalling_periods(self.rec.spec, unit, periods):
+                self.rec.add(dir="ev_stall", period=period)
             self.rec.profile_event.set()
         return status
 

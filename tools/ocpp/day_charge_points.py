@@ -33,6 +33,7 @@ import base64
 import asyncio
 import csv
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -147,6 +148,7 @@ class DayPoint:
         self.ev = dict(s, stored_kwh=0.0, drawn_kw={})
         self.delivered.append(self.ev)
         self.cp.installed = None
+        self.register_wh = math.ceil(self.register_wh)  # 1.6's meterStart is whole Wh
         await self.runner.plug({"t": SLOT_S * s["arrival"], "meter_wh": self.register_wh,
                                 "transaction_id": f"tx-{self.spec['id']}-{s['arrival']}"})
         departure, energy_wh = self.utc(s["departure"]), s["energy_kwh"] * 1000.0
