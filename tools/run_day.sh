@@ -14,8 +14,8 @@
 # file (--set chargers.source=ocpp): one pev-charger per station (station i on
 # 127.0.0.(2 + i):P, --charger-port, 9200 by default) and one process of simulated charge points
 # (tools/ocpp/day_charge_points.py, which plug in the scenario's EVs) run in lockstep with the
-# horizons on a compressed scenario clock (tools/lib/ocpp_day.sh; docs/ocpp.md "A day over
-# OCPP"); --ignore-chargers lists stations whose chargers ignore their profiles. Such a day
+# horizons on a compressed scenario clock (tools/lib/ocpp_day.sh;
+# docs/ocpp.md "A day over OCPP"); --ignore-chargers lists stations whose chargers ignore their profiles. Such a day
 # cannot resume (the simulated EVs live in one process): give it a fresh --out.
 #
 # --horizon-hook EXE: before each horizon k, runs `EXE k OUT`; each line it prints is one more

@@ -23,6 +23,7 @@ struct OcppConfig {
   int stack_level = 1;       // of the TxProfile; the TxDefaultProfile sits at 0
   int max_periods = 24;      // ChargingScheduleMaxPeriods / PeriodsPerSchedule
   double safe_share_kw = 0;  // the TxDefaultProfile's limit (pitfall 9)
+  double min_current_a = 0;  // per phase: a limit in (0, this) goes out as 0 (pitfall 8); 0 = off
   int heartbeat_s = 300;
   int security_profile = 2;  // 1: Basic auth over ws, 2: Basic auth over TLS
   bool allow_insecure = false;  // profile 1 off loopback

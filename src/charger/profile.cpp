@@ -16,6 +16,9 @@ double RoundDownTenth(double value) {
 }
 
 double LimitInUnit(double kw, const OcppConfig& c) {
+  // Pitfall 8: some EVs take a limit under their minimum current as a stop they never resume
+  // from; a pause at 0 they resume from. Below the minimum is therefore 0 (down, never up).
+  if (kw * 1000.0 < c.min_current_a * c.voltage_v * c.phases - 1e-9) return 0.0;
   const double native = c.rate_unit == RateUnit::kW ? kw * 1000.0 : kw * 1000.0 / (c.voltage_v * c.phases);
   return RoundDownTenth(native);
 }

@@ -1,5 +1,6 @@
 #include "fleet/station_phases.hpp"
 
+#include <algorithm>
 #include <iostream>
 
 #include "protocol/problem_messages.hpp"
@@ -74,6 +75,19 @@ ServiceExit StationExit(const StationContext& s, bool got_plan, const Negotiatio
   return ServiceExit::kOk;
 }
 
+// What the session has received, for the station file's record of slot k. With chargers.source:
+// ocpp it is the meter's (FleetState::delivered_kwh), but never below what the file already
+// records for it: a charger rounds its limit down (0.1 W or 0.1 A), so the meter may trail the
+// record by a rounding, and the record must stay within the session's need. The horizon's
+// targets still use the meter (docs/ocpp.md "The station's side").
+static double DeliveredForRecord(const FleetProcess& fp, const StationState& state, int session, int64_t k) {
+  if (session < 0) return 0.0;
+  double recorded = 0.0;
+  for (const auto& [slot, c] : state.committed)
+    if (slot < k && c.session == session) recorded += c.energy_kwh;
+  return fp.config.chargers.ocpp ? std::max(fp.state.delivered_kwh[session], recorded) : fp.state.delivered_kwh[session];
+}
+
 // Keyed by k: a rerun replaces, never adds.
 void ApplySlot(StationContext& s, const std::string& state_dir, bool committed, nlohmann::json* stats) {
   const FleetProcess& fp = s.fp;
@@ -83,7 +97,7 @@ void ApplySlot(StationContext& s, const std::string& state_dir, bool committed, 
   const double planned = row ? (*row)[0] : state.PlanBefore(k).PowerAt(k);
   const int session = s.h.session_of_station[s.self];
   const CommittedSlot applied = ApplyHorizonSlot(fp.sessions, fp.station_specs[s.self], k, session, row,
-                                                 session >= 0 ? fp.state.delivered_kwh[session] : 0.0, &state);
+                                                 DeliveredForRecord(fp, state, session, k), &state);
   SaveStationState(state_dir, state);
   if (row && fp.config.chargers.ocpp) WriteOcppCommit(fp.config, state_dir, s.self, k, *row);
   (*stats)["planned_kw"] = planned;

@@ -1,4 +1,4 @@
-// pev-charger's pitfalls 3 and 5 (docs/ocpp.md "The charger simulator") against the
+// pev-charger's pitfalls 3, 5 and 8 (docs/ocpp.md "The charger simulator") against the
 // independent charge points, in both versions, and the station's side of a charger that ignores
 // its profiles: the next horizon reserves its full power
 // (docs/ocpp.md "Faults keep the feeder safe"). Real processes on their own ports (docs/testing.md "Tests"); expected values come from
@@ -99,6 +99,35 @@ void ExpectComposites(const std::string& version, int port) {
 
 TEST(ChargerProcess, ACompositeInTheOtherUnitIsReadInIts16) { ExpectComposites("1.6", 31114); }
 TEST(ChargerProcess, ACompositeInTheOtherUnitIsReadInIts201) { ExpectComposites("2.0.1", 31115); }
+
+// Pitfall 8: an EV that takes a limit under its minimum current (6 A per phase here, 4.14 kW
+// on three phases at 230 V) as a stop it never resumes from. With ocpp.min_current_a the
+// endpoint sends 0 (a pause) for every slot planned under it, so the EV never stalls; without
+// it the same commit stalls it (the check can fail).
+void ExpectMinimumCurrent(const std::string& version, int port) {
+  for (const bool guarded : {true, false}) {
+    SCOPED_TRACE(guarded);
+    ChargerRun run("mincurrent" + version + (guarded ? "1" : "0"), port);
+    run.WriteConfig(std::string("  security_profile: 1\n  max_periods: 96\n") + (guarded ? "  min_current_a: 6\n" : ""));
+    charger::WriteCommit(charger::CommitPath(run.state().string(), 0), {kT0, 900, {3.0, 2.0, 0.0, 4.2, 11.0}});
+    ASSERT_TRUE(run.Start());
+    json cp = ChargePoint(version, {"boot", {{"plug", {{"t", 0}, {"meter_wh", 0}}}}, {{"wait_profile", 10}}});
+    cp["ev_min_current_a"] = 6;
+    const json log = run.Simulate({{"t0_utc", kT0}, {"charge_points", {cp}}});
+    ASSERT_FALSE(log.is_null());
+    const json& c = log["charge_points"][0];
+    ExpectClean(c);
+    const json periods = TxProfiles(c).at(0)["periods"];
+    const std::vector<double> limits = guarded ? std::vector<double>{0.0, 4200.0, 11000.0}
+                                               : std::vector<double>{3000.0, 2000.0, 0.0, 4200.0, 11000.0};
+    ASSERT_EQ(periods.size(), limits.size()) << periods.dump();
+    for (size_t i = 0; i < limits.size(); ++i) EXPECT_DOUBLE_EQ(periods[i]["limit"].get<double>(), limits[i]) << i;
+    EXPECT_EQ(Events(c, "ev_stall").size(), guarded ? 0u : 2u) << c.dump();
+  }
+}
+
+TEST(ChargerProcess, NoLimitUnderTheEvsMinimumCurrent16) { ExpectMinimumCurrent("1.6", 31118); }
+TEST(ChargerProcess, NoLimitUnderTheEvsMinimumCurrent201) { ExpectMinimumCurrent("2.0.1", 31119); }
 
 // config/fleet.yaml's slot 0 in UTC (2023-06-05 00:00 CEST), and the horizon the test plans.
 constexpr int64_t kSlotZeroUtc = 1685916000;

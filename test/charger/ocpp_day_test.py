@@ -7,9 +7,13 @@ ones, ones with 24 periods at most) for the window [K0, K1]; pev-sim --day runs 
 in process from the scenario file. Checked:
 - every charge point's session, as its meter saw it (stored energy: eta times what it drew),
   against pev-sim's energy for the same session (station, arrival), within 0.1 % of what the
-  session asked for;
-- what each charger drew never above what its station applied in that slot (the fleet's plan,
-  whose slots pev-day checks against P(t)), and pev-day's kW·slot over the cap 0 on both days;
+  session asked for plus the actuator's resolution: a charger takes its limit rounded down to
+  0.1 of its unit, and 0.1 A per phase is 69 W at 3 x 230 V, so each slot the session was
+  plugged in within the window may differ by eta * slot_h * 69 W (16.4 Wh; through the shared
+  cap the rounding of one station moves the plans of the others too);
+- what each charger drew never above the plan its station committed for that slot
+  (plan.json; its column sums are what pev-grid kept under P(t)), and pev-day's kW·slot over
+  the cap 0 on both days;
 - pev-day's energy KPIs of both days within 0.1 % of the energy requested;
 - no charge point saw a schema failure, a CALLERROR of ours or a wait that ran out, and every
   EV got an accepted TxProfile in its charger's unit.
@@ -47,10 +51,14 @@ def run(cmd):
 
 
 ocpp, simd = work / "ocpp", work / "sim"
-code = run([root / "tools" / "run_day.sh", "--config", config, "--from", k0, "--to", k1, "--out", ocpp,
-            "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots", "--no-baselines"])
+# A small iteration budget keeps the window short on a shared machine; both days run with it
+# (pev-sim's kernel reproduces the fleet's bit for bit, whatever the budget).
+sets = ["--set", "termination.max_iterations=300", "--set", "fleet.warm_max_iterations=100"]
+code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", config, "--from", k0, "--to", k1,
+            "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
+            "--no-baselines"] + sets)
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
-code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd])
+code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd] + sets)
 code = code or run([bin_dir / "pev-day", "--state", simd / "state", "--out", simd / "score", "--no-plots",
                     "--no-baselines"])
 if code != 0:
@@ -72,15 +80,22 @@ for path in (simd / "state").glob("station_*.json"):
             key = (int(r["station"]), int(r["arrival_slot"]))
             sim_kwh[key] = sim_kwh.get(key, 0.0) + c["energy_kwh"]
 
-# The OCPP day's station files: what each station applied per slot.
-applied = {}
-for path in (ocpp / "state").glob("station_*.json"):
-    station = int(path.stem.split("_")[1])
-    for k, c in json.loads(path.read_text())["committed"].items():
-        applied[(station, int(k))] = c["power_kw"]
+# The OCPP day's committed plans: slot k's column of horizon k's plan; a horizon that committed
+# nothing leaves the plan in force (the last committed one, its column for k).
+planned, in_force = {}, None
+for k in range(k0, k1 + 1):
+    try:
+        plan = json.loads((ocpp / "horizons" / str(k) / "plan.json").read_text())
+    except (OSError, ValueError):
+        plan = {}
+    if plan.get("committed"):
+        in_force = (k, plan["x_kw"])
+    if in_force:
+        for i, row in enumerate(in_force[1]):
+            planned[(i, k)] = row[k - in_force[0]] if k - in_force[0] < len(row) else 0.0
 
 log = json.loads((ocpp / "ocpp" / "charge_points.json").read_text())
-worst, compared = 0.0, 0
+worst_plain, worst_watts, compared = 0.0, 0.0, 0
 for i, cp in enumerate(log["charge_points"]):
     bad = [e for e in cp["events"] if e["dir"] in ("failure", "error_out", "timeout")]
     check(not bad, f"{cp['id']}: {bad[:3]}")
@@ -92,13 +107,17 @@ for i, cp in enumerate(log["charge_points"]):
         key = (i, s["arrival"])
         want = sim_kwh.get(key, 0.0)
         err = abs(s["stored_kwh"] - want)
-        worst = max(worst, err / s["energy_kwh"])
         compared += 1
-        check(err <= 1e-3 * s["energy_kwh"] + 1e-9,
+        slots = sum(1 for k in range(k0, k1 + 1) if s["arrival"] <= k < s["departure"])
+        allowed = 1e-3 * s["energy_kwh"] + slots * 0.95 * 0.25 * 0.069
+        worst_plain = max(worst_plain, err / s["energy_kwh"])
+        if "A" not in cp["units"]:
+            worst_watts = max(worst_watts, err / s["energy_kwh"])
+        check(err <= allowed + 1e-9,
               f"station {i} session from slot {s['arrival']}: metered {s['stored_kwh']:.6f} kWh, pev-sim {want:.6f}")
         for k, p in s["drawn_kw"].items():
-            check(p <= applied.get((i, int(k)), 0.0) + 1e-9,
-                  f"station {i} slot {k}: drew {p} kW, the station applied {applied.get((i, int(k)))}")
+            check(p <= planned.get((i, int(k)), 0.0) + 1e-9,
+                  f"station {i} slot {k}: drew {p} kW, its plan {planned.get((i, int(k)))}")
 check(compared > 0, "no session in the window")
 check(sum(1 for v in sim_kwh.values() if v > 0) <= compared, "pev-sim charged a session no charge point had")
 
@@ -112,7 +131,8 @@ for key in ("sessions_departed", "sessions_open_at_end"):
     check(a[key] == b[key], f"pev-day {key}: OCPP {a[key]}, pev-sim {b[key]}")
 for s in (a, b):
     check(s["capacity_violation_kw_slots"] == 0, f"kW·slot over the cap: {s['capacity_violation_kw_slots']}")
-print(f"[ocpp_day] slots {k0}..{k1}: {compared} sessions, worst |metered - pev-sim| / asked = {worst:.2e}; "
+print(f"[ocpp_day] slots {k0}..{k1}: {compared} sessions, worst |metered - pev-sim| / asked = {worst_plain:.2e} "
+      f"(on chargers that take watts {worst_watts:.2e}); "
       f"delivered {a['energy_delivered_kwh']:.4f} vs {b['energy_delivered_kwh']:.4f} kWh, "
       f"drawn {a['energy_drawn_kwh']:.4f} vs {b['energy_drawn_kwh']:.4f} kWh")
 for f in failures:

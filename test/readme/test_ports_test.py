@@ -24,7 +24,7 @@ if not rows:
 # Where a test hands a port to a bus or a launcher. A udpm URL on a line that only parses or
 # compares it (ParseUdpmUrl, FleetGroups::For, EXPECT_, a config default) is not opened.
 opened = [r"UdpmUrl\((\d+)", r"--port (\d+)", r"RunHorizon\([^,]*, (\d+)", r"DayCommand\([^,]*, (\d+)",
-          r"NetnsFleet\([^,]*, (\d+)", r"Expect(?:Shapes|Composites|Reserved)\(\"[\d.]+\", (\d+)",
+          r"NetnsFleet\([^,]*, (\d+)", r"Expect(?:Shapes|Composites|Reserved|MinimumCurrent)\(\"[\d.]+\", (\d+)",
           r"ExpectFleetEqualsSimulator\(\"\w+\", (\d+)", r"\bport = (\d+)", r"std::to_string\((\d+)",
           r"udpm://[\d.]+:(\d+)"]
 not_opened = re.compile(r"ParseUdpmUrl|FleetGroups::For|EXPECT_|ASSERT_|lcm\.url")
