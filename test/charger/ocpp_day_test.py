@@ -111,7 +111,7 @@ for i, cp in enumerate(log["charge_points"]):
         slots = sum(1 for k in range(k0, k1 + 1) if s["arrival"] <= k < s["departure"])
         allowed = 1e-3 * s["energy_kwh"] + slots * 0.95 * 0.25 * 0.069
         worst_plain = max(worst_plain, err / s["energy_kwh"])
-        if "A" not in cp["units"]:
+        if cp["units"] != ["A"]:
             worst_watts = max(worst_watts, err / s["energy_kwh"])
         check(err <= allowed + 1e-9,
               f"station {i} session from slot {s['arrival']}: metered {s['stored_kwh']:.6f} kWh, pev-sim {want:.6f}")
