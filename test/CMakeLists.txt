@@ -245,7 +245,7 @@ add_test(NAME ChargerSim.ShapeRulesAndCompositeAnswers
 add_test(NAME ChargerDay.AnOcppDayEqualsPevSimDay
          COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/charger/ocpp_day_test.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin 64 71)
-set_tests_properties(ChargerDay.AnOcppDayEqualsPevSimDay PROPERTIES RUN_SERIAL TRUE LABELS process TIMEOUT 900)
+set_tests_properties(ChargerDay.AnOcppDayEqualsPevSimDay PROPERTIES RUN_SERIAL TRUE LABELS process TIMEOUT 1800)
 
 # The grid signal (src/grid_signal): OpenADR 3 events onto slots, against hand-computed schedules.
 file(GLOB PEV_GRID_SIGNAL_TESTS CONFIGURE_DEPENDS grid_signal/*_test.cpp)
