@@ -8,14 +8,15 @@
 #                    [--timeout-s S] [--round-timeout-ms MS] [--keep-logs all|first|none]
 #                    [--no-baselines] [--no-plots] [--log lean|full] [--set key=value]...
 #                    [--horizon-hook EXE] [--chargers file|ocpp] [--charger-port P]
-#                    [--ignore-chargers I,J]
+#                    [--ignore-chargers I,J] [--charger-mix mixed|watts]
 #
 # --chargers ocpp: the stations' sessions come from their chargers over OCPP, not the scenario
 # file (--set chargers.source=ocpp): one pev-charger per station (station i on
 # 127.0.0.(2 + i):P, --charger-port, 9200 by default) and one process of simulated charge points
 # (tools/ocpp/day_charge_points.py, which plug in the scenario's EVs) run in lockstep with the
 # horizons on a compressed scenario clock (tools/lib/ocpp_day.sh;
-# docs/ocpp.md "A day over OCPP"); --ignore-chargers lists stations whose chargers ignore their profiles. Such a day
+# docs/ocpp.md "A day over OCPP"); --ignore-chargers lists stations whose chargers ignore their
+# profiles; --charger-mix watts makes every charger take watts (no amps-only ones). Such a day
 # cannot resume (the simulated EVs live in one process): give it a fresh --out.
 #
 # --horizon-hook EXE: before each horizon k, runs `EXE k OUT`; each line it prints is one more
@@ -39,7 +40,7 @@ source "$here/tools/lib/relay.sh"
 bin="${PEV_BIN_DIR:-$here/build/bin}"
 config="$here/config/fleet.yaml"; k0=""; k1=""; out="out/day"; port=7667; timeout_s=600
 round_ms=""; keep_logs="first"; report_flags=(); set_args=(); hook=""; log_mode=lean
-chargers=file; charger_port=9200; ignore_chargers=""
+chargers=file; charger_port=9200; ignore_chargers=""; charger_mix=mixed
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) usage_value run_day $# "$1"; config="$2"; shift 2 ;;
@@ -57,6 +58,7 @@ while [ $# -gt 0 ]; do
     --chargers) usage_value run_day $# "$1"; chargers="$2"; shift 2 ;;
     --charger-port) usage_value run_day $# "$1"; charger_port="$2"; shift 2 ;;
     --ignore-chargers) usage_value run_day $# "$1"; ignore_chargers="$2"; shift 2 ;;
+    --charger-mix) usage_value run_day $# "$1"; charger_mix="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage_unknown run_day "$1" ;;
   esac
@@ -66,6 +68,7 @@ case "$keep_logs" in all|first|none) ;; *) echo "run_day: --keep-logs must be al
 case "$chargers" in file|ocpp) ;; *) echo "run_day: --chargers: expected file or ocpp, got '$chargers'" >&2; exit 2 ;; esac
 [[ "$charger_port" =~ ^[1-9][0-9]{0,4}$ ]] && [ "$charger_port" -le 65535 ] || { echo "run_day: --charger-port: expected a TCP port, got '$charger_port'" >&2; exit 2; }
 [[ "$ignore_chargers" =~ ^([0-9]+(,[0-9]+)*)?$ ]] || { echo "run_day: --ignore-chargers: expected station numbers like 3,7, got '$ignore_chargers'" >&2; exit 2; }
+case "$charger_mix" in mixed|watts) ;; *) echo "run_day: --charger-mix: expected mixed or watts, got '$charger_mix'" >&2; exit 2 ;; esac
 [ "$chargers" = file ] || set_args+=(--set chargers.source=ocpp)
 case "$log_mode" in lean|full) ;; *) echo "run_day: --log: expected lean or full, got '$log_mode'" >&2; exit 2 ;; esac
 [ -x "$bin/pev-day" ] && [ -x "$bin/pev-day-progress" ] || { echo "run_day: $bin/pev-day or pev-day-progress not built" >&2; exit 2; }

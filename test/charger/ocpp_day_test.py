@@ -17,7 +17,9 @@ in process from the scenario file. Checked:
 - pev-day's energy KPIs of both days within 0.1 % of the energy requested;
 - no charge point saw a schema failure, a CALLERROR of ours or a wait that ran out, and every
   EV got an accepted TxProfile in its charger's unit.
-Usage: ocpp_day_test.py REPO_ROOT BIN_DIR [K0 K1] (exit 0 on success)."""
+With MIX watts (run_day.sh --charger-mix watts: no amps-only charger) the resolution is 0.1 W,
+so each session must be within 0.1 % of its request plus 0.1 W per slot.
+Usage: ocpp_day_test.py REPO_ROOT BIN_DIR [K0 K1 [MIX]] (exit 0 on success)."""
 import csv
 import json
 import os
@@ -30,6 +32,8 @@ import time
 
 root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 k0, k1 = (int(sys.argv[3]), int(sys.argv[4])) if len(sys.argv) > 4 else (64, 71)
+mix = sys.argv[5] if len(sys.argv) > 5 else "mixed"
+step_kw = 0.069 if mix == "mixed" else 1e-4  # 0.1 A per phase at 3 x 230 V, or 0.1 W
 config = root / "config" / "fleet.yaml"
 work = pathlib.Path(tempfile.mkdtemp(prefix="pevsched_ocpp_day_"))
 env = dict(os.environ, PEV_BIN_DIR=str(bin_dir))
@@ -56,7 +60,7 @@ ocpp, simd = work / "ocpp", work / "sim"
 sets = ["--set", "termination.max_iterations=300", "--set", "fleet.warm_max_iterations=100"]
 code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", config, "--from", k0, "--to", k1,
             "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
-            "--no-baselines"] + sets)
+            "--no-baselines", "--charger-mix", mix] + sets)
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
 code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd] + sets)
 code = code or run([bin_dir / "pev-day", "--state", simd / "state", "--out", simd / "score", "--no-plots",
@@ -109,7 +113,7 @@ for i, cp in enumerate(log["charge_points"]):
         err = abs(s["stored_kwh"] - want)
         compared += 1
         slots = sum(1 for k in range(k0, k1 + 1) if s["arrival"] <= k < s["departure"])
-        allowed = 1e-3 * s["energy_kwh"] + slots * 0.95 * 0.25 * 0.069
+        allowed = 1e-3 * s["energy_kwh"] + slots * 0.95 * 0.25 * step_kw
         worst_plain = max(worst_plain, err / s["energy_kwh"])
         if cp["units"] != ["A"]:
             worst_watts = max(worst_watts, err / s["energy_kwh"])

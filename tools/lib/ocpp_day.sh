@@ -5,7 +5,8 @@
 # (tools/ocpp/day_charge_points.py) in lockstep with the horizons: before horizon k, ocpp_day_step
 # has every charge point meter slot k-1, unplug the EVs leaving at k and plug in (and declare) the
 # ones arriving at k, and waits until it has. Sourced by run_day.sh; needs $here, $bin, $out,
-# $state, $config, $k0, $k1, $charger_port, $ignore_chargers.
+# $state, $config, $k0, $k1, $charger_port, $ignore_chargers, $charger_mix (mixed, or watts: no
+# amps-only charger).
 
 ocpp_pids=()
 ocpp_sim_pid=""
@@ -28,7 +29,7 @@ ocpp_day_start() {
   n=$("$here/.venv/bin/python" -c 'import sys,yaml; print(int(yaml.safe_load(open(sys.argv[1]))["fleet"].get("stations", 40)))' "$config") || return 2
   for ((i = 0; i < n; i++)); do
     extra=""
-    [ $((i % 4)) -eq 1 ] && extra+="  rate_unit: A"$'\n'
+    [ "$charger_mix" = mixed ] && [ $((i % 4)) -eq 1 ] && extra+="  rate_unit: A"$'\n'
     [ $((i % 5)) -eq 2 ] && extra+="  max_periods: 24"$'\n' || extra+="  max_periods: 96"$'\n'
     printf 'ocpp:\n  listen_address: 127.0.0.%d\n  port: %d\n  charge_point_id: CP%d\n  station: %d\n  password_file: pw\n  safe_share_kw: 3.7\n  security_profile: 1\n  call_timeout_s: 30\n%s' \
       "$((2 + i))" "$charger_port" "$i" "$i" "$extra" > "$dir/charger_$i.yaml"
@@ -37,7 +38,7 @@ ocpp_day_start() {
   done
   "$here/.venv/bin/python" "$here/tools/ocpp/day_charge_points.py" --config "$config" --from "$k0" --to "$k1" \
     --port "$charger_port" --password-file "$dir/pw" --state "$state" --control "$dir/control" \
-    --declare "$bin/pev-declare" --log "$dir/charge_points.json" --ignore "$ignore_chargers" 2> "$dir/logs/charge_points.log" &
+    --declare "$bin/pev-declare" --log "$dir/charge_points.json" --ignore "$ignore_chargers" --mix "$charger_mix" 2> "$dir/logs/charge_points.log" &
   ocpp_sim_pid=$!
 }
 

@@ -24,6 +24,7 @@ EV's full power anyway.
 
     day_charge_points.py --config FLEET.yaml --from K0 --to K1 --port P --password-file F
         --state DIR --control DIR --declare PEV_DECLARE --log LOG.json [--ignore I,J]
+        [--mix mixed|watts]
 
 The fleet's stations, fleet.start, sessions_file and each station's p_max_kw and eta are read
 from the config file itself (a --set of the day does not reach them).
@@ -50,10 +51,10 @@ from ocpp.v201 import call as call201  # noqa: E402
 SLOT_S, SLOT_H, VOLTS, PHASES = 900, 0.25, 230.0, 3
 
 
-def station_kind(i, ignore):
-    """The charge point of station i in the day's mix."""
+def station_kind(i, ignore, mix="mixed"):
+    """The charge point of station i in the day's mix (--mix watts: none takes amps only)."""
     return {"id": f"CP{i}", "version": "1.6" if i % 2 == 0 else "2.0.1",
-            "units": ["A"] if i % 4 == 1 else ["W", "A"], "max_periods": 24 if i % 5 == 2 else 96,
+            "units": ["A"] if i % 4 == 1 and mix == "mixed" else ["W", "A"], "max_periods": 24 if i % 5 == 2 else 96,
             "max_stack_level": 3, "ignore_profiles": i in ignore}
 
 
@@ -86,7 +87,7 @@ class DayPoint:
 
     def __init__(self, args, i, sessions):
         self.args, self.i, self.sessions = args, i, sessions
-        self.spec = station_kind(i, args.ignore)
+        self.spec = station_kind(i, args.ignore, args.mix)
         self.rec = sim.Recorder(self.spec)
         self.ev = None
         self.register_wh = 1000.0 * (17 + i)  # a lifetime register, not session energy (pitfall 11)
@@ -241,6 +242,7 @@ def main():
         dest = {"from": "from_slot", "to": "to_slot"}.get(name, name.replace("-", "_"))
         parser.add_argument("--" + name, type=kind, required=True, dest=dest)
     parser.add_argument("--ignore", default="")
+    parser.add_argument("--mix", choices=("mixed", "watts"), default="mixed")
     args = parser.parse_args()
     args.ignore = {int(x) for x in args.ignore.split(",") if x}
     args.password = pathlib.Path(args.password_file).read_text().strip()
