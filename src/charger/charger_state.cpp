@@ -17,7 +17,7 @@ constexpr double kMaxRegisterWh = 1e12;
 nlohmann::json ToJson(const Transaction& t) {
   return {{"connector", t.connector}, {"started_utc", t.started_utc}, {"meter_start_wh", t.meter_start_wh},
           {"register_wh", t.register_wh}, {"register_utc", t.register_utc}, {"ended_utc", t.ended_utc}, {"departure_utc", t.departure_utc},
-          {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"profile_id", t.profile_id},
+          {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"ev_max_w", t.ev_max_w}, {"profile_id", t.profile_id},
           {"over_limit_samples", t.over_limit_samples},
           {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}};
 }
@@ -25,7 +25,7 @@ nlohmann::json ToJson(const Transaction& t) {
 Transaction FromJson(const JsonFile& f, const std::string& id) {
   const JsonFile::Keys at{"transactions", id};
   f.Object(at, {"connector", "started_utc", "meter_start_wh", "register_wh", "register_utc", "ended_utc", "departure_utc", "need_wh",
-                "needs_source", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
+                "needs_source", "ev_max_w", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
   auto key = [&](const char* k) {
     JsonFile::Keys p = at;
     p.push_back(k);
@@ -44,6 +44,7 @@ Transaction FromJson(const JsonFile& f, const std::string& id) {
   t.needs_source = f.String(key("needs_source"));
   if (t.needs_source != "charger" && t.needs_source != "declared" && t.needs_source != "default")
     f.Fail(key("needs_source"), "charger, declared or default");
+  if (f.At(at).contains("ev_max_w")) t.ev_max_w = f.Number(key("ev_max_w"), 0, 1e7, "W (0: not known)");
   t.profile_id = static_cast<int>(f.Integer(key("profile_id"), 0, 1 << 30));
   t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
   if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");
@@ -76,7 +77,8 @@ ChargerState LoadChargerState(const std::string& dir, int station, const std::st
   const JsonFile f = JsonFile::Read(path);
   f.Object({}, {"station", "charge_point_id", "next_transaction_id", "next_profile_id", "transactions"});
   if (f.Integer({"station"}, 0, 100000) != station) f.Fail({"station"}, fmt::format("{}, this file's station", station));
-  if (f.String({"charge_point_id"}) != charge_point_id)
+  if (charge_point_id.empty()) s.charge_point_id = f.String({"charge_point_id"});
+  else if (f.String({"charge_point_id"}) != charge_point_id)
     f.Fail({"charge_point_id"}, fmt::format("\"{}\", the configured charge_point_id", charge_point_id));
   s.next_transaction_id = f.Integer({"next_transaction_id"}, 1, int64_t{1} << 31);
   s.next_profile_id = static_cast<int>(f.Integer({"next_profile_id"}, 100, 1 << 30));
@@ -91,6 +93,19 @@ void SaveChargerState(const std::string& dir, const ChargerState& s) {
                             {"next_transaction_id", s.next_transaction_id}, {"next_profile_id", s.next_profile_id},
                             {"transactions", tx}};
   WriteFileAtomic(ChargerStatePath(dir, s.station), j.dump(2) + "\n");
+}
+
+std::string CountersPath(const std::string& dir, int station) {
+  return (std::filesystem::path(dir) / fmt::format("charger_{}.counters.json", station)).string();
+}
+
+bool ChargerOnline(const std::string& dir, int station, int64_t now_utc, int stale_after_s) {
+  const std::string path = CountersPath(dir, station);
+  if (!std::filesystem::exists(path)) return false;
+  const JsonFile f = JsonFile::Read(path);
+  if (!f.At({"connected"}).is_boolean()) f.Fail({"connected"}, "true or false");
+  const int64_t written = f.Integer({"written_utc"}, 0, kMaxUtc);
+  return f.At({"connected"}).get<bool>() && now_utc - written <= stale_after_s;
 }
 
 }  // namespace pevsched::charger

@@ -22,6 +22,7 @@ struct Transaction {
   int64_t departure_utc = 0;   // declared or defaulted
   double need_wh = 0;          // energy the EV asks for
   std::string needs_source = "default";  // "charger" (NotifyEVChargingNeeds), "declared", "default"
+  double ev_max_w = 0;         // the EV's AC limit: declared, or evMaxCurrent of its needs; 0 = not known
   int profile_id = 0;          // one per transaction (docs/ocpp.md "Profiles")
   int over_limit_samples = 0;  // consecutive meter samples above it (docs/ocpp.md "Ignored profiles")
   bool uncontrolled = false;   // ignored its profile: treat its full power as reserved
@@ -45,7 +46,15 @@ struct ChargerState {
 
 std::string ChargerStatePath(const std::string& dir, int station);
 // A missing file is a fresh state; a corrupt one is a ConfigError (exit 2) naming file and key.
+// An empty charge_point_id takes the file's (a reader that is not the endpoint: pev-station).
 ChargerState LoadChargerState(const std::string& dir, int station, const std::string& charge_point_id);
 void SaveChargerState(const std::string& dir, const ChargerState& state);
+
+// STATE_DIR/charger_<station>.counters.json, the endpoint's counters (docs/ocpp.md).
+std::string CountersPath(const std::string& dir, int station);
+// Whether the counters file says the charger is connected and was written at most
+// stale_after_s before now_utc (the endpoint rewrites it once a minute while alive). A missing
+// file is offline; a corrupt one a ConfigError naming file and key.
+bool ChargerOnline(const std::string& dir, int station, int64_t now_utc, int stale_after_s);
 
 }  // namespace pevsched::charger
