@@ -8,7 +8,7 @@
 #include "charger/charger_state.hpp"
 #include "charger/commit_file.hpp"
 #include "charger/utc_time.hpp"
-#include "in_process_fleet.hpp"
+#include "support/in_process_fleet.hpp"
 
 namespace pevsched::in_process_test {
 namespace {
