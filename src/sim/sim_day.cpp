@@ -64,7 +64,7 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
     }
     // Renamed into place unflushed (every later read sees them; a killed run resumes from
     // them), flushed once at the end: one fsync per station and horizon cost more than the
-    // whole negotiation on a virtual disk (docs/day.md "The same day in process").
+    // whole negotiation on a virtual disk (docs/day.md "The same day in process: pev-sim --day").
     SaveStationStates(state_dir, stations, /*flush=*/false);
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.push_back(row);

@@ -196,7 +196,9 @@ TEST(RunDay, ADayWhoseHorizonsAllFailExitsThree) {
                            "/config/fleet.yaml --from " + std::to_string(kFrom) + " --to " + std::to_string(kFrom + 1) +
                            " --out " + dir.string() + " --port 25100 --timeout-s 1 --no-plots --no-baselines --keep-logs none" +
                            " --set fleet.stations=8 --set fleet.slots=16 --set fleet.sessions_file=" + Scenario().string() +
-                           " --set termination.max_iterations=100000");
+                           " --set termination.max_iterations=100000" +
+                           // No EV is plugged in at kFrom: fleet.idle_stop would commit it after one iteration.
+                           " --set fleet.idle_stop=false");
   EXPECT_EQ(r.code, 3) << r.output;
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["horizons"].get<int>(), 2);

@@ -64,8 +64,11 @@ TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults
   const fs::path state = dir / "state";
   const int k = 64;
   const int port = 25200;  // and port + 100, port + 200: one block of 100 per fleet
+  // This small fleet has no EV plugged in at k + 1, which fleet.idle_stop would end after one
+  // iteration; off, the horizon runs the budgets under test.
+  const std::string sets = kSmallTracking + " --set fleet.idle_stop=false";
   // The defaults docs/config.md "config/fleet.yaml keys" states, as the grid resolves them for a cold horizon.
-  const nlohmann::json cold = Describe(k, state, kSmallTracking);
+  const nlohmann::json cold = Describe(k, state, sets);
   EXPECT_EQ(cold["max_iterations"], 3000);
   EXPECT_EQ(cold["dt"], kDefaultDt);
   EXPECT_EQ(cold["round_timeout_ms"], 2000);
@@ -73,7 +76,7 @@ TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults
   // 1. Spread termination inside the fleet: with tolerance 0.031 the neighbour-only consensus
   //    (pev-sim's, on this seed) fires at iteration 666, far from the first window and from
   //    the 3000 budget; its time is 666 default steps.
-  const Compared a = RunBoth(dir / "spread", port, k, state, kSmallTracking + " --set termination.spread_tolerance=0.031");
+  const Compared a = RunBoth(dir / "spread", port, k, state, sets + " --set termination.spread_tolerance=0.031");
   ASSERT_FALSE(a.fleet.is_null());
   EXPECT_EQ(a.fleet["termination"]["criterion"], "gradient_spread");
   const int stop = a.fleet["termination"]["iteration"].get<int>();
@@ -84,19 +87,19 @@ TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults
   EXPECT_GT(a.distance.moved_kw, 0.05);
 
   // 2. The next horizon starts warm from the plan just committed, and runs the warm budget.
-  const nlohmann::json warm = Describe(k + 1, state, kSmallTracking);
+  const nlohmann::json warm = Describe(k + 1, state, sets);
   EXPECT_EQ(warm["warm_started"], true);
-  EXPECT_EQ(warm["max_iterations"], 600);
-  const Compared b = RunBoth(dir / "warm", port + 100, k + 1, state, kSmallTracking);
+  EXPECT_EQ(warm["max_iterations"], 300);
+  const Compared b = RunBoth(dir / "warm", port + 100, k + 1, state, sets);
   ASSERT_FALSE(b.fleet.is_null());
   EXPECT_TRUE(b.fleet["warm_started"].get<bool>());
   EXPECT_EQ(b.fleet["termination"]["criterion"], "iteration_budget");
-  EXPECT_EQ(b.fleet["iterations"].get<int>(), 600);
+  EXPECT_EQ(b.fleet["iterations"].get<int>(), 300);
 
   // 3. The same horizon with fleet.warm_start=false: a cold start on the same state, stopped by
   //    termination.max_time = 0.3 (100 default steps).
   const Compared c = RunBoth(dir / "cold", port + 200, k + 1, state,
-                             kSmallTracking + " --set fleet.warm_start=false --set termination.max_time=0.3");
+                             sets + " --set fleet.warm_start=false --set termination.max_time=0.3");
   ASSERT_FALSE(c.fleet.is_null());
   EXPECT_FALSE(c.fleet["warm_started"].get<bool>());
   EXPECT_EQ(c.fleet["termination"]["criterion"], "time_budget");

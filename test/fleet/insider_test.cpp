@@ -20,7 +20,11 @@ namespace pevsched::fleet_test {
 namespace {
 
 constexpr int kStations = 10;
-const std::string kFleet = " --set fleet.stations=10 --set 'fleet.sessions_file=\"\"'" + CommonSets(200) + " --no-plots";
+// A 90 kW feeder: the houses leave less than the plugged-in EVs ask, so the plan is interior and
+// a lie has something to move (on the 150 kW default every EV charges at its limit, the commit
+// projection restores that plan exactly, and a lying station could move nothing).
+const std::string kFleet = " --set fleet.stations=10 --set 'fleet.sessions_file=\"\"' --set grid.transformer_kw=90" +
+                           CommonSets(200) + " --no-plots";
 
 // The clean run every dirty one is compared with, in its own state directory (its keys too).
 class FleetInsider : public ::testing::Test {

@@ -3,6 +3,7 @@ advance from a hand-written signal file: pev-sim --day (the fleet's in-process t
 on 8 stations, slots 68..79 (17:00-20:00 local), the cap cut from 60 kW to 20 kW over 70..77
 (two hours), then pev-day scoring both and pev-signals reporting the last committed slot."""
 import csv
+import decimal
 import json
 import pathlib
 import subprocess
@@ -82,10 +83,14 @@ def run_day_case(vtn, work, root, bin_dir):
     check(len(mine) == 1, f"one report of slot {K1}: {reports}")
     stations = [json.loads((vtn_out / "state" / f"station_{i}.json").read_text()) for i in range(8)]
     planned = sum(st["plans"][str(K1)][0] for st in stations)  # horizon K1's committed plan, slot K1
-    applied = sum(float(vtn_rows[-1][f"station_{i}_kw"]) for i in range(8))  # day.csv: what was applied
+    printed = [vtn_rows[-1][f"station_{i}_kw"] for i in range(8)]  # day.csv: what was applied
+    applied = sum(float(v) for v in printed)
+    # day.csv prints 6 significant digits: the sum is known to half a last digit of each value.
+    resolution = sum(0.5 * 10.0 ** decimal.Decimal(v).as_tuple().exponent for v in printed)
     values = {p["type"]: p["values"][0] for p in mine[0]["resources"][0]["intervals"][0]["payloads"]}
     check(abs(values["PLANNED_DEMAND"] - planned) <= 1e-9, f"planned {values} against plan.json's {planned}")
-    check(abs(values["DEMAND"] - applied) <= 1e-5, f"applied {values} against day.csv's {applied}")
+    check(abs(values["DEMAND"] - applied) <= resolution + 1e-9,
+          f"applied {values} against day.csv's {applied} (printed to {resolution:.1e})")
 
 
 def main_run(vtn, work, root, bin_dir):

@@ -63,6 +63,7 @@ TEST_F(InboxShape, AHorizonWithoutPresenceFlagsIsDroppedAsBadShape) {
   h.header.sender_id = 3;
   h.slots = 2;
   h.available_kw = Ramp(2, 100.0);
+  SetSignalRecord({}, &h);  // the per-slot signal record, for 2 slots
   h.stations = 0;
   h.present.clear();
   Deliver(channels_.horizon, h);

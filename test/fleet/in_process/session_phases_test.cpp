@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "protocol/signal_record.hpp"
+
 #include "fleet/fleet_publisher.hpp"
 #include "fleet/grid_phases.hpp"
 #include "fleet/grid_summary.hpp"
@@ -115,6 +117,7 @@ TEST(StationPhases, AwaitStartThenAdmissionRefusesAnotherConfigOrAnOmission) {
   start.config_hash = static_cast<int64_t>(fp.horizon.config_hash);
   start.start = 1;
   start.present = {1, 1, 0, 1};
+  SetSignalRecord({}, &start);  // grid.signals: file
   grid.Publish(fp.channels.horizon, &start, 0);
   const std::optional<pev::horizon_t> heard = AwaitStart(s);
   ASSERT_TRUE(heard.has_value());
