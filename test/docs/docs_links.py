@@ -4,7 +4,7 @@ A relative markdown link in README.md or docs/*.md must name an existing file an
 a heading of that file (GitHub's anchors). A citation anywhere in the repo names a docs file and,
 optionally, a section: docs/day.md "Chaos day" (the heading's text in quotes, backticks dropped)
 or docs/design.md §3.4 (a numbered heading). Nothing may point outside the repo: no ../shared,
-no bare DESIGN.md, no old README "Section" citations (those sections moved to docs/)."""
+no bare name of the shared design file outside the repo, no old README "Section" citations (those sections moved to docs/)."""
 import pathlib
 import re
 
