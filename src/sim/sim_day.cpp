@@ -22,10 +22,13 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
   const int n = c.stations;
   std::filesystem::create_directories(state_dir);
   std::vector<SimDayHorizon> out;
+  // Each station's file is read once, at the start (a resumed day's state, checked): after
+  // that the states in memory are what the files hold (SaveStationStates writes every double
+  // so that it reads back exactly), and reading 40 files back each horizon took more of the
+  // day's wall time than the negotiation itself.
+  std::vector<StationState> stations = LoadStationStates(state_dir, in.sessions, c.station_specs);
   for (int64_t k = k0; k <= k1; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    // Each station's file read once: the horizon is built from it, then its slot k applied.
-    std::vector<StationState> stations = LoadStationStates(state_dir, in.sessions, c.station_specs);
     const FleetState state = FleetStateOf(stations, in.sessions, k);
     FleetHorizon h;
     std::string error;
