@@ -91,14 +91,20 @@ noise:
   kind: gaussian
   std: 0.01                   # on every received gradient
 
-# With the fill start and the firm targets' multipliers, accel-sign reaches a relative residual
-# of 1e-3 in ~130 iterations on horizon 64 (docs/pev-sim.md "PEV horizon in pev-sim"); the chattering
-# floor (~1e-3) scales with dt. A smaller dt slows the warm horizons' arrivals on a whole day.
+# adaptive-sign since 2026-12-22: the sign dynamics with a step per edge and slot that grows
+# (x1.2) while its sign repeats and shrinks (x0.8) on a flip (docs/design.md §2), so the
+# chattering under noise dies out near F* instead of sitting at a floor set by dt. On the
+# default weekday (pev-sim --day 0:95, docs/day.md "Warm horizons that converge") against
+# accel-sign at the same dt and budgets: worst committed gap 1.06e-2 -> 5.4e-3, median
+# 5.0e-4 -> 6.6e-5, horizons over 2e-3 16 -> 2, fully served 72.3 -> 78.5 % (MPC 81.5 %), cost
+# 97.94 -> 97.56 (MPC 97.34); the cold evening 55.6 -> 70.4 % (= its MPC). Keep
+# step_grow * step_shrink < 1: at 1.3 * 0.8 a warm horizon diverged (gap 5.05). The paper's
+# accel-sign stays one line away (`dynamics: accel-sign` with `mu2_clip: 4`).
 dynamics:
-  dynamics: accel-sign
+  dynamics: adaptive-sign
   mode: edge
-  dt: 0.003
-  mu2_clip: 4                 # a faster start from s = P, x = 0 without Euler blow-up
+  dt: 0.003                   # adaptive-sign's first step
+  step_shrink: 0.8
   # Each station moves its per-session multipliers every 20 iterations (method of multipliers
   # on the firm targets, weight c; 0 would run on the kinked subgradient, which stalls).
   multiplier_every: 20

@@ -21,7 +21,8 @@ TEST(FleetConfig, ShippedFleetYaml) {
   EXPECT_EQ(c.graph.topology, Topology::kErdosRenyi);
   EXPECT_DOUBLE_EQ(c.graph.p, 0.2);
   EXPECT_EQ(c.graph.nodes, 40);
-  EXPECT_EQ(c.dynamics.kind, DynamicsKind::kAccelSign);
+  EXPECT_EQ(c.dynamics.kind, DynamicsKind::kAdaptiveSign);
+  EXPECT_DOUBLE_EQ(c.dynamics.step_shrink, 0.8);
   EXPECT_EQ(c.dynamics.mode, Accounting::kEdge);
   EXPECT_EQ(c.noise.kind, NoiseKind::kGaussian);
   EXPECT_DOUBLE_EQ(c.noise.std, 0.01);
@@ -157,7 +158,7 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
   // 40 stations: a random_regular degree must stay below 40.
   ExpectError("degree", "  topology: auto\n", "  topology: random_regular\n", "network.degree", "degree: 40",
               "  degree: 8\n", "  degree: 40\n");
-  ExpectError("dyn", "  dynamics: accel-sign", "  dynamics: accel-sine", "dynamics.dynamics", "accel-sine");
+  ExpectError("dyn", "  dynamics: adaptive-sign", "  dynamics: adaptive-sine", "dynamics.dynamics", "adaptive-sine");
   ExpectError("lcm", "  channel_prefix: PEV_", "  channel_prefix: PEV_\n  port: 1", "lcm.port", "port: 1");
   ExpectError("top", "lcm:\n", "extra: 1\nlcm:\n", "extra", "extra: 1");
   ExpectError("unserved", "  unserved_eur_per_kwh: 1.0", "  unserved_eur_per_kwh: -1", "station.unserved_eur_per_kwh",

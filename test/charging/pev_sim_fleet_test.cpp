@@ -43,7 +43,7 @@ TEST(PevSimFleet, DefaultHorizonConvergesAndWritesEveryFile) {
   EXPECT_EQ(s["slots"], 96);
   ASSERT_EQ(s["runs"].size(), 1u);
   const auto& run = s["runs"][0];
-  EXPECT_EQ(run["dynamics"], "accel-sign");
+  EXPECT_EQ(run["dynamics"], "adaptive-sign");
   EXPECT_EQ(run["mode"], "edge");
   EXPECT_LT(std::fabs(run["final_relative_residual"].get<double>()), 3e-3);
   ASSERT_TRUE(run["iterations_to_residual"].contains("1e-03")) << run.dump();

@@ -100,9 +100,10 @@ TEST(FleetInProcess, NoLossTrajectoryAndResultEqualTheSimulatorBitForBit) {
     for (int t = 0; t < T; ++t) result.Compare(r.stations[i].negotiation.x[t], sim.summary.x(i, t));
   for (int t = 0; t < T; ++t) result.Compare(r.grid.negotiation.x[t], sim.summary.x(n, t));
   EXPECT_EQ(result.count, 0) << "largest difference " << result.worst;
-  // The trajectory moved, so equality is not trivial (0.016 kW in 60 iterations with the
-  // default multiplier weight c = 4, 0.05 with c = 1: the start is nearer its fixed point).
-  EXPECT_GT((sim.x.at(sim.summary.iterations) - sim.x.at(0)).cwiseAbs().maxCoeff(), 0.01);
+  // The trajectory moved, so equality is not trivial: 0.004 kW in 60 iterations with the
+  // default adaptive-sign, whose steps start at dt = 0.003 (accel-sign moved 0.016 kW), about
+  // 1e12 times the last bit of these powers.
+  EXPECT_GT((sim.x.at(sim.summary.iterations) - sim.x.at(0)).cwiseAbs().maxCoeff(), 1e-3);
 
   // The committed plan: the simulator's result through the same commit (projected onto the
   // hard limits as pev-sim --day does), and exactly balanced. Not to the bit: pev-grid rebuilds
