@@ -46,7 +46,7 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& text)
   WriteFilesAtomic({{path, text}});
 }
 
-void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files, bool flush) {
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
   std::vector<std::string> temps;
   std::vector<int> fds;
   try {
@@ -62,7 +62,7 @@ void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::st
   size_t failed = 0;
   int error = 0;
   for (size_t f = 0; f < fds.size(); ++f)  // the first fsync commits the journal for all of them
-    if (((flush && ::fsync(fds[f]) != 0) || ::close(fds[f]) != 0) && flushed) flushed = false, failed = f, error = errno;
+    if ((::fsync(fds[f]) != 0 || ::close(fds[f]) != 0) && flushed) flushed = false, failed = f, error = errno;
   if (!flushed) Abandon(temps, fmt::format("cannot flush {}: {}", temps[failed], std::strerror(error)));
   for (size_t f = 0; f < files.size(); ++f)
     if (::rename(temps[f].c_str(), files[f].first.c_str()) != 0) {
@@ -72,14 +72,6 @@ void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::st
     }
 }
 
-void SyncFilesystem(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", dir.string(), std::strerror(errno)));
-  const int rc = ::syncfs(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw std::runtime_error(fmt::format("cannot flush {}: {}", dir.string(), std::strerror(err)));
-}
 
 StagedOutputDir::StagedOutputDir(std::filesystem::path final_dir) : final_(std::move(final_dir)) {
   // An existing file is a mistyped --out, not an output directory to replace.

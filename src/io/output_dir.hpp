@@ -30,10 +30,7 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& text)
 // The same for several files at once: every temp file written, then all flushed (the first
 // fsync commits the journal for the rest, so N files cost about one flush), then each renamed.
 // Each file is replaced atomically; a crash between two renames leaves some files new and the
-// others old, as N calls of WriteFileAtomic would. `flush` false: no fsync (each file still
-// replaced atomically for every other process; durable only after SyncFilesystem).
-void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files, bool flush = true);
-// Flushes the filesystem holding `dir` (syncfs).
-void SyncFilesystem(const std::filesystem::path& dir);
+// others old, as N calls of WriteFileAtomic would.
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 }  // namespace pevsched

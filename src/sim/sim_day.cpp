@@ -22,10 +22,11 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
   const int n = c.stations;
   std::filesystem::create_directories(state_dir);
   std::vector<SimDayHorizon> out;
-  // Each station's file is read once, at the start (a resumed day's state, checked): after
-  // that the states in memory are what the files hold (SaveStationStates writes every double
-  // so that it reads back exactly), and reading 40 files back each horizon took more of the
-  // day's wall time than the negotiation itself.
+  // Each station's file is read once, at the start (a state directory that already holds
+  // horizons, checked as pev-station checks it); after that the day runs on the states in
+  // memory, which are what the files would hold (SaveStationStates writes every double so that
+  // it reads back exactly): reading 40 files back each horizon took more of the day's wall time
+  // than the negotiation itself.
   std::vector<StationState> stations = LoadStationStates(state_dir, in.sessions, c.station_specs);
   for (int64_t k = k0; k <= k1; ++k) {
     const auto start = std::chrono::steady_clock::now();
@@ -65,15 +66,14 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
       ApplyHorizonSlot(in.sessions, c.station_specs[i], k, session, committed ? &committed_row : nullptr,
                        session >= 0 ? state.delivered_kwh[session] : 0.0, &stations[i]);
     }
-    // Renamed into place unflushed (every later read sees them; a killed run resumes from
-    // them), flushed once at the end: one fsync per station and horizon cost more than the
-    // whole negotiation on a virtual disk (docs/day.md "The same day in process: pev-sim --day").
-    SaveStationStates(state_dir, stations, /*flush=*/false);
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.push_back(row);
     if (progress) progress(row);
   }
-  SyncFilesystem(state_dir);
+  // Written once, when the day is done: nothing reads them during the day (pev-sim stages its
+  // --out and discards it unless the day completes), and serialising 40 files every horizon
+  // took a quarter of the day's time outside Ipopt (docs/day.md "The same day in process").
+  SaveStationStates(state_dir, stations);
   return out;
 }
 

@@ -31,9 +31,10 @@ struct SimDayHorizon {
   double benchmark_s = 0.0;  // of wall_s, Ipopt's f_star (the fleet solves that elsewhere)
 };
 
-// Runs horizons k0..k1, reading and writing the station state files in `state_dir` (created
-// if missing; a state directory that already holds horizons continues from them, as the fleet
-// would). Calls `progress` after every horizon. Throws ConfigError on corrupt state files and
+// Runs horizons k0..k1 from the station state files in `state_dir` (created if missing; a
+// state directory that already holds horizons continues from them, as the fleet would), and
+// writes them back once, after the last horizon: a day that throws leaves `state_dir` as it
+// was. Calls `progress` after every horizon. Throws ConfigError on corrupt state files and
 // std::runtime_error when a horizon cannot be built.
 std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, int64_t k1, const std::string& state_dir,
                                            const std::function<void(const SimDayHorizon&)>& progress = {});

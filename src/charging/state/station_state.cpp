@@ -153,11 +153,11 @@ std::string StationStateText(const StationState& state) {
 
 void SaveStationState(const std::string& dir, const StationState& state) { SaveStationStates(dir, {state}); }
 
-void SaveStationStates(const std::string& dir, const std::vector<StationState>& states, bool flush) {
+void SaveStationStates(const std::string& dir, const std::vector<StationState>& states) {
   std::filesystem::create_directories(dir);
   std::vector<std::pair<std::filesystem::path, std::string>> files;
   for (const StationState& state : states) files.emplace_back(StationStatePath(dir, state.station), StationStateText(state));
-  WriteFilesAtomic(files, flush);
+  WriteFilesAtomic(files);
 }
 
 }  // namespace pevsched

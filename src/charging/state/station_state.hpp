@@ -70,10 +70,8 @@ StationState LoadStationState(const std::string& dir, int station, const std::ve
 StationState ParseStationState(const JsonFile& file, int station, const std::vector<Session>& sessions,
                                const StationSpec& spec);
 void SaveStationState(const std::string& dir, const StationState& state);
-// The same file for each of `states`, written together (io/output_dir.hpp WriteFilesAtomic);
-// `flush` false: renamed into place unflushed (pev-sim --day, which flushes the directory once
-// at the end of the day: SyncFilesystem).
-void SaveStationStates(const std::string& dir, const std::vector<StationState>& states, bool flush = true);
+// The same file for each of `states`, written together (io/output_dir.hpp WriteFilesAtomic).
+void SaveStationStates(const std::string& dir, const std::vector<StationState>& states);
 std::string StationStatePath(const std::string& dir, int station);
 
 }  // namespace pevsched
