@@ -1,7 +1,7 @@
 // The fleet's other modes and its defaults, on the real udpm bus, each run against pev-sim on
 // the same horizon (8 stations, so three small fleets): grid tracking mode with spread
 // termination, at the default round timeout, dt and budgets; then the next horizon warm (the
-// default: 600 iterations), and again with fleet.warm_start=false stopped by
+// default: 300 iterations), and again with fleet.warm_start=false stopped by
 // termination.max_time.
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ namespace pevsched::fleet_test {
 namespace {
 
 // Tracking mode (κ s², no σ_g), 8 stations whose sessions the sampler draws. No budget, no dt
-// and no round timeout given: the defaults (3000 cold, 600 warm, dt 0.003, 2000 ms) apply.
+// and no round timeout given: the defaults (3000 cold, 300 warm, dt 0.003, 2000 ms) apply.
 const std::string kSmallTracking =
     " --set fleet.stations=8 --set 'fleet.sessions_file=\"\"'"
     " --set 'grid={mode: tracking, quadratic: 1.0e-3, transformer_kw: 150, households: 25}'"
@@ -73,10 +73,12 @@ TEST(FleetModes, TrackingSpreadWarmAndColdHorizonsEqualTheSimulatorAtTheDefaults
   EXPECT_EQ(cold["dt"], kDefaultDt);
   EXPECT_EQ(cold["round_timeout_ms"], 2000);
   EXPECT_EQ(cold["warm_started"], false);
-  // 1. Spread termination inside the fleet: with tolerance 0.031 the neighbour-only consensus
-  //    (pev-sim's, on this seed) fires at iteration 666, far from the first window and from
-  //    the 3000 budget; its time is 666 default steps.
-  const Compared a = RunBoth(dir / "spread", port, k, state, sets + " --set termination.spread_tolerance=0.031");
+  // 1. Spread termination inside the fleet: with tolerance 1e-3 the neighbour-only consensus
+  //    (pev-sim's, on this seed, with the default adaptive-sign) fires at iteration 420, far
+  //    from the first window and from the 3000 budget; its time is 420 default steps. (With
+  //    accel-sign, the default until 2026-12-22, 0.031 fired at 666; adaptive-sign is within
+  //    5e-6 of F* after 18 iterations here, so 0.031 fires at its second window.)
+  const Compared a = RunBoth(dir / "spread", port, k, state, sets + " --set termination.spread_tolerance=0.001");
   ASSERT_FALSE(a.fleet.is_null());
   EXPECT_EQ(a.fleet["termination"]["criterion"], "gradient_spread");
   const int stop = a.fleet["termination"]["iteration"].get<int>();
