@@ -65,15 +65,15 @@ QuadraticBoxInstanceOptions ReadInstance(const ConfigNode& node, uint64_t seed) 
 void ReadNetwork(const ConfigNode& node, uint64_t seed, GraphOptions* g, EdgeScheduleOptions* s) {
   // `auto` is resolved here, the one place options become a graph, from the nodes already set.
   const std::string topology = node.String("topology", ToString(g->topology));
-  if (topology == kAutoTopologyName) g->topology = AutoTopology(g->nodes);
-  else if (!ParseTopology(topology, &g->topology))
-    node.Fail("topology", "expected auto, erdos_renyi, ring, path, star, complete, grid_2d or random_regular");
   g->p = node.Double("p", g->p);
   g->grid_rows = static_cast<int>(node.Int("grid_rows", g->grid_rows));
   const int64_t degree = node.Int("degree", g->degree);
   // Bounded both ways before the narrowing cast; generators.cpp says what a valid degree is.
   node.RequireAtMost("degree", static_cast<double>(degree), limits::kMaxAgents, "neighbours");
   g->degree = static_cast<int>(std::max<int64_t>(degree, -1));
+  if (topology == kAutoTopologyName) g->topology = AutoTopology(g->nodes, g->p, g->degree);
+  else if (!ParseTopology(topology, &g->topology))
+    node.Fail("topology", "expected auto, erdos_renyi, ring, path, star, complete, grid_2d or random_regular");
   g->require_connected = node.Bool("require_connected", g->require_connected);
   if (!ParseWeightKind(node.String("weights", ToString(g->weights)), &g->weights))
     node.Fail("weights", "expected uniform, metropolis_hastings or random_range");

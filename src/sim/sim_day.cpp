@@ -72,7 +72,7 @@ std::vector<SimDayHorizon> RunSimulatedDay(const FleetInputs& in, int64_t k0, in
   }
   // Written once, when the day is done: nothing reads them during the day (pev-sim stages its
   // --out and discards it unless the day completes), and serialising 40 files every horizon
-  // took a quarter of the day's time outside Ipopt (docs/day.md "The same day in process").
+  // took a quarter of the day's time outside Ipopt (docs/day.md "The same day in process: pev-sim --day").
   SaveStationStates(state_dir, stations);
   return out;
 }

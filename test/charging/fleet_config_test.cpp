@@ -85,6 +85,13 @@ TEST(FleetConfig, AutoTopologyKeepsTheDefaultFleetsGraphAndBoundsTheDegreeAbove1
     EXPECT_TRUE(auto40.edges[e].i == er40.edges[e].i && auto40.edges[e].j == er40.edges[e].j) << e;
   const auto s100 = LoadFleetConfig(testing::FleetYaml(), {"fleet.stations=100", "fleet.sessions_file=\"\""});
   EXPECT_EQ(s100.graph.topology, Topology::kErdosRenyi);
+  // Above 100 nodes a p that keeps G(n, p) sparse is drawn, not ignored: mean degree
+  // p (n - 1) = 0.04 * 299 = 12 <= 2 * 8; at 0.06 (17.9) the degree bound wins.
+  const auto sparse = LoadFleetConfig(testing::FleetYaml(), {"fleet.stations=300", "fleet.sessions_file=\"\"", "network.p=0.04"});
+  EXPECT_EQ(sparse.graph.topology, Topology::kErdosRenyi);
+  EXPECT_DOUBLE_EQ(sparse.graph.p, 0.04);
+  const auto dense = LoadFleetConfig(testing::FleetYaml(), {"fleet.stations=300", "fleet.sessions_file=\"\"", "network.p=0.06"});
+  EXPECT_EQ(dense.graph.topology, Topology::kRandomRegular);
   for (const int n : {101, 300}) {
     const Graph g = DrawnGraph({"fleet.stations=" + std::to_string(n), "fleet.sessions_file=\"\""});
     ASSERT_EQ(g.nodes, n);

@@ -11,13 +11,16 @@ enum class Topology { kErdosRenyi, kRing, kPath, kStar, kComplete, kGrid2d, kRan
 const char* ToString(Topology t);
 bool ParseTopology(const std::string& name, Topology* out);
 
-// `network.topology: auto` (docs/design.md §2.7): Erdős–Rényi up to this many nodes, where the
-// paper's p = 0.2 gives a degree near a bounded graph's (about 8 at 40 nodes), random regular
-// above it, where a fixed p would grow the degree, and the deliveries per iteration, as n.
+// `network.topology: auto` (docs/design.md §2.7): Erdős–Rényi with p up to this many nodes,
+// where the paper's p = 0.2 gives a degree near a bounded graph's (about 8 at 40 nodes); above
+// it random regular of `degree`, where a fixed p would grow the degree, and the deliveries per
+// iteration, as n; unless p itself keeps G(n, p) sparse (a mean degree p(n - 1) of at most
+// twice `degree`), so that a p chosen for a large n (1.5e-4 at 10^5 nodes) is drawn, not ignored.
 inline constexpr const char* kAutoTopologyName = "auto";
 inline constexpr int kAutoDenseMaxNodes = 100;
-inline Topology AutoTopology(int nodes) {
-  return nodes <= kAutoDenseMaxNodes ? Topology::kErdosRenyi : Topology::kRandomRegular;
+inline Topology AutoTopology(int nodes, double p, int degree) {
+  const bool sparse_enough = p * (nodes - 1) <= 2.0 * degree;
+  return nodes <= kAutoDenseMaxNodes || sparse_enough ? Topology::kErdosRenyi : Topology::kRandomRegular;
 }
 
 enum class WeightKind { kUniform, kMetropolisHastings, kRandomRange };
