@@ -43,7 +43,7 @@ target_link_libraries(pevsched_signal_file PUBLIC pevsched_grid_signal pevsched_
 # arrive), config/ (the fleet config), horizon/ (FleetHorizon and its builder, the top). A floor includes only floors below it.
 file(GLOB_RECURSE PEV_CHARGING_SOURCES CONFIGURE_DEPENDS charging/*.cpp)
 add_library(pevsched_charging STATIC ${PEV_CHARGING_SOURCES})
-target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io pevsched_signal_file nlohmann_json::nlohmann_json
+target_link_libraries(pevsched_charging PUBLIC pevsched_core pevsched_config pevsched_io pevsched_signal_file pevsched_ocpp nlohmann_json::nlohmann_json
                       yaml-cpp fmt::fmt)
 # pev-sim runs fleet horizons (sim/fleet_sim_config.cpp).
 target_link_libraries(pevsched_sim PUBLIC pevsched_charging)
@@ -95,7 +95,8 @@ target_link_libraries(pevsched_day PUBLIC pevsched_fleet pevsched_charging pevsc
                       nlohmann_json::nlohmann_json fmt::fmt)
 
 # OCPP-J framing, the charger link's first layer: frames to typed messages and back, the
-# CALLERROR each malformed frame gets per version (docs/ocpp.md). No networking, files or clock.
+# CALLERROR each malformed frame gets per version (docs/ocpp.md), and what a charger takes of a
+# limit (charging_limit: the charging model's actuator calls it too). No networking, files or clock.
 file(GLOB PEV_OCPP_SOURCES CONFIGURE_DEPENDS ocpp/*.cpp)
 add_library(pevsched_ocpp STATIC ${PEV_OCPP_SOURCES})
 target_include_directories(pevsched_ocpp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,7 +16,8 @@
 # (tools/ocpp/day_charge_points.py, which plug in the scenario's EVs) run in lockstep with the
 # horizons on a compressed scenario clock (tools/lib/ocpp_day.sh;
 # docs/ocpp.md "A day over OCPP"); --ignore-chargers lists stations whose chargers ignore their
-# profiles; --charger-mix watts makes every charger take watts (no amps-only ones). Such a day
+# profiles; --charger-mix watts makes every charger take watts (no amps-only ones); every fleet
+# process gets --set station.charger_unit with the chargers' units (OUT/ocpp/fleet_set). Such a day
 # cannot resume (the simulated EVs live in one process): give it a fresh --out.
 #
 # --horizon-hook EXE: before each horizon k, runs `EXE k OUT`; each line it prints is one more
@@ -69,7 +70,11 @@ case "$chargers" in file|ocpp) ;; *) echo "run_day: --chargers: expected file or
 [[ "$charger_port" =~ ^[1-9][0-9]{0,4}$ ]] && [ "$charger_port" -le 65535 ] || { echo "run_day: --charger-port: expected a TCP port, got '$charger_port'" >&2; exit 2; }
 [[ "$ignore_chargers" =~ ^([0-9]+(,[0-9]+)*)?$ ]] || { echo "run_day: --ignore-chargers: expected station numbers like 3,7, got '$ignore_chargers'" >&2; exit 2; }
 case "$charger_mix" in mixed|watts) ;; *) echo "run_day: --charger-mix: expected mixed or watts, got '$charger_mix'" >&2; exit 2 ;; esac
-[ "$chargers" = file ] || set_args+=(--set chargers.source=ocpp)
+if [ "$chargers" = ocpp ]; then
+  # Every station's charger as the fleet's actuator (before the caller's --set, which wins).
+  source "$here/tools/lib/ocpp_day.sh"
+  set_args=(--set "$(ocpp_day_fleet_set)" "${set_args[@]}" --set chargers.source=ocpp)
+fi
 case "$log_mode" in lean|full) ;; *) echo "run_day: --log: expected lean or full, got '$log_mode'" >&2; exit 2 ;; esac
 [ -x "$bin/pev-day" ] && [ -x "$bin/pev-day-progress" ] || { echo "run_day: $bin/pev-day or pev-day-progress not built" >&2; exit 2; }
 # No value from a file or an argument is ever evaluated as shell: --from/--to are checked as
@@ -126,7 +131,6 @@ if [ "$chargers" = ocpp ]; then
   [ "$first" = "$k0" ] || { echo "run_day: --chargers ocpp: a day over OCPP cannot resume; give it a fresh --out" >&2; exit 2; }
   [ -x "$bin/pev-charger" ] && [ -x "$bin/pev-declare" ] && [ -x "$here/.venv/bin/python" ] ||
     { echo "run_day: --chargers ocpp needs $bin/pev-charger, pev-declare and the venv (tools/setup.sh)" >&2; exit 2; }
-  source "$here/tools/lib/ocpp_day.sh"
   trap ocpp_day_stop EXIT
   ocpp_day_start || exit 2
 fi

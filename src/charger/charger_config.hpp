@@ -8,10 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "config/config_node.hpp"
+#include "ocpp/charging_limit.hpp"
 
 namespace pevsched::charger {
 
-enum class RateUnit { kW, kA };  // OCPP's chargingRateUnit "W" or "A"
+using ocpp::RateUnit;  // OCPP's chargingRateUnit "W" or "A"
 
 struct OcppConfig {
   std::string listen_address = "127.0.0.1";
@@ -37,6 +38,10 @@ struct OcppConfig {
   double default_departure_h = 8.0;   // sessions that declare nothing (docs/ocpp.md "Sessions and the state file")
   double default_energy_kwh = 20.0;
   int slot_minutes = 15;
+
+  // What this charger takes of a limit (ocpp/charging_limit.hpp): unit, phases, voltage and
+  // minimum current; the fleet's station.charger_* keys must say the same.
+  ocpp::ChargerResolution Resolution() const { return {rate_unit, phases, voltage_v, min_current_a}; }
 };
 
 // Reads root["ocpp"] strictly: every key type- and range-checked, unknown keys refused, the

@@ -12,17 +12,15 @@
 #include <nlohmann/json.hpp>
 
 #include "charger/charger_config.hpp"
+#include "ocpp/charging_limit.hpp"
 #include "ocpp/version.hpp"
 
 namespace pevsched::charger {
 
-// floor to a multiple of 0.1, robust to the binary representation of values already on the
-// grid (7.3 stays 7.3, never 7.2). Negative values become 0.
-double RoundDownTenth(double value);
-// kW to the charger's unit: W = 1000 kW; A per phase = 1000 kW / (V * phases), rounded down.
-double LimitInUnit(double kw, const OcppConfig& config);
-// The limit back in kW (what the charger may draw at most under `limit`).
-double LimitToKw(double limit, const OcppConfig& config);
+// The one rule of what a charger takes of a limit (ocpp/charging_limit.hpp), for this charger.
+using ocpp::RoundDownTenth;
+inline double LimitInUnit(double kw, const OcppConfig& config) { return ocpp::LimitInUnit(kw, config.Resolution()); }
+inline double LimitToKw(double limit, const OcppConfig& config) { return ocpp::LimitToKw(limit, config.Resolution()); }
 
 struct TxPlan {
   int profile_id = 0;          // one per transaction, stable across commits

@@ -7,21 +7,24 @@ ones, ones with 24 periods at most) for the window [K0, K1]; pev-sim --day runs 
 in process from the scenario file. Checked:
 - every charge point's session, as its meter saw it (stored energy: eta times what it drew),
   against pev-sim's energy for the same session (station, arrival), within 0.1 % of what the
-  session asked for plus the actuator's resolution: a charger takes its limit rounded down to
-  0.1 of its unit, and 0.1 A per phase is 69 W at 3 x 230 V, so each slot the session was
-  plugged in within the window may differ by eta * slot_h * 69 W (16.4 Wh; through the shared
-  cap the rounding of one station moves the plans of the others too);
+  session asked for (the issue's target). pev-sim runs with the day's own
+  station.charger_unit (OUT/ocpp/fleet_set, the units its endpoints send): its actuator takes
+  each limit rounded down as the chargers do (ocpp/charging_limit.hpp, the one rule);
+- that this equality is not trivial: some EV drew less than its own limit (the plan, not the
+  EV, decided), some charger's rounding cut a limit below the committed x (the resolution
+  mattered), and pev-sim without the chargers' units (the exact actuator) is further off than
+  with them;
 - what each charger drew never above the plan its station committed for that slot
   (plan.json; its column sums are what pev-grid kept under P(t)), and pev-day's kW·slot over
   the cap 0 on both days;
 - pev-day's energy KPIs of both days within 0.1 % of the energy requested;
 - no charge point saw a schema failure, a CALLERROR of ours or a wait that ran out, and every
   EV got an accepted TxProfile in its charger's unit.
-With MIX watts (run_day.sh --charger-mix watts: no amps-only charger) the resolution is 0.1 W,
-so each session must be within 0.1 % of its request plus 0.1 W per slot.
+MIX watts (run_day.sh --charger-mix watts) leaves out the amps-only chargers.
 Usage: ocpp_day_test.py REPO_ROOT BIN_DIR [K0 K1 [MIX]] (exit 0 on success)."""
 import csv
 import json
+import math
 import os
 import pathlib
 import shutil
@@ -33,7 +36,6 @@ import time
 root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 k0, k1 = (int(sys.argv[3]), int(sys.argv[4])) if len(sys.argv) > 4 else (64, 71)
 mix = sys.argv[5] if len(sys.argv) > 5 else "mixed"
-step_kw = 0.069 if mix == "mixed" else 1e-4  # 0.1 A per phase at 3 x 230 V, or 0.1 W
 config = root / "config" / "fleet.yaml"
 work = pathlib.Path(tempfile.mkdtemp(prefix="pevsched_ocpp_day_"))
 env = dict(os.environ, PEV_BIN_DIR=str(bin_dir))
@@ -62,9 +64,13 @@ code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", con
             "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
             "--no-baselines", "--charger-mix", mix] + sets)
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
-code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd] + sets)
+# The day's chargers as pev-sim's actuator: the --set run_day.sh gave every fleet process.
+fleet_set = ["--set", (ocpp / "ocpp" / "fleet_set").read_text().strip()] if code == 0 else []
+exact = work / "sim_exact"
+code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", simd] + sets + fleet_set)
 code = code or run([bin_dir / "pev-day", "--state", simd / "state", "--out", simd / "score", "--no-plots",
-                    "--no-baselines"])
+                    "--no-baselines"])  # with day.json's --sets, fleet_set among them
+code = code or run([bin_dir / "pev-sim", "--config", config, "--day", f"{k0}:{k1}", "--out", exact] + sets)
 if code != 0:
     for f in (ocpp / "ocpp" / "logs").glob("*.log") if (ocpp / "ocpp" / "logs").exists() else []:
         text = f.read_text()
@@ -76,13 +82,20 @@ if code != 0:
 # pev-sim's energy per session: its station files name the scenario's sessions by row.
 rows = [r for r in csv.DictReader(line for line in open(root / "config" / "data" / "default_sessions.csv")
                                   if not line.startswith("#"))]
-sim_kwh = {}
-for path in (simd / "state").glob("station_*.json"):
-    for k, c in json.loads(path.read_text())["committed"].items():
-        if c["session"] >= 0 and k0 <= int(k) <= k1:
-            r = rows[c["session"]]
-            key = (int(r["station"]), int(r["arrival_slot"]))
-            sim_kwh[key] = sim_kwh.get(key, 0.0) + c["energy_kwh"]
+
+
+def sim_energy(state):
+    out = {}
+    for path in (state / "state").glob("station_*.json"):
+        for k, c in json.loads(path.read_text())["committed"].items():
+            if c["session"] >= 0 and k0 <= int(k) <= k1:
+                r = rows[c["session"]]
+                key = (int(r["station"]), int(r["arrival_slot"]))
+                out[key] = out.get(key, 0.0) + c["energy_kwh"]
+    return out
+
+
+sim_kwh, exact_kwh = sim_energy(simd), sim_energy(exact)
 
 # The OCPP day's committed plans: slot k's column of horizon k's plan; a horizon that committed
 # nothing leaves the plan in force (the last committed one, its column for k).
@@ -98,8 +111,15 @@ for k in range(k0, k1 + 1):
         for i, row in enumerate(in_force[1]):
             planned[(i, k)] = row[k - in_force[0]] if k - in_force[0] < len(row) else 0.0
 
+def taken(x_kw, units):
+    """What a charger takes of x, by OCPP's rule (docs/ocpp.md "Profiles"), computed here apart:
+    W to 0.1 W, or A per phase on 3 x 230 V to 0.1 A, rounded down."""
+    per = 1.0 if units != ["A"] else 0.69  # kW per unit, times 1000
+    return math.floor(x_kw / per * 1e4 * (1 + 1e-12) + 1e-9) / 1e4 * per
+
+
 log = json.loads((ocpp / "ocpp" / "charge_points.json").read_text())
-worst_plain, worst_watts, compared = 0.0, 0.0, 0
+worst_plain, worst_watts, worst_exact, compared, interior, rounded = 0.0, 0.0, 0.0, 0, 0, 0
 for i, cp in enumerate(log["charge_points"]):
     bad = [e for e in cp["events"] if e["dir"] in ("failure", "error_out", "timeout")]
     check(not bad, f"{cp['id']}: {bad[:3]}")
@@ -112,17 +132,23 @@ for i, cp in enumerate(log["charge_points"]):
         want = sim_kwh.get(key, 0.0)
         err = abs(s["stored_kwh"] - want)
         compared += 1
-        slots = sum(1 for k in range(k0, k1 + 1) if s["arrival"] <= k < s["departure"])
-        allowed = 1e-3 * s["energy_kwh"] + slots * 0.95 * 0.25 * step_kw
         worst_plain = max(worst_plain, err / s["energy_kwh"])
+        worst_exact = max(worst_exact, abs(s["stored_kwh"] - exact_kwh.get(key, 0.0)) / s["energy_kwh"])
         if cp["units"] != ["A"]:
             worst_watts = max(worst_watts, err / s["energy_kwh"])
-        check(err <= allowed + 1e-9,
+        check(err <= 1e-3 * s["energy_kwh"] + 1e-9,
               f"station {i} session from slot {s['arrival']}: metered {s['stored_kwh']:.6f} kWh, pev-sim {want:.6f}")
         for k, p in s["drawn_kw"].items():
-            check(p <= planned.get((i, int(k)), 0.0) + 1e-9,
-                  f"station {i} slot {k}: drew {p} kW, its plan {planned.get((i, int(k)))}")
+            plan = planned.get((i, int(k)), 0.0)
+            check(p <= plan + 1e-9, f"station {i} slot {k}: drew {p} kW, its plan {plan}")
+            interior += 1e-3 < p < min(s["max_power_kw"], 11.0) - 1e-3
+            rounded += abs(p - taken(plan, cp["units"])) < 1e-12 and p < plan - 1e-12
 check(compared > 0, "no session in the window")
+# Equality is not trivial: the negotiation, not the EVs' limits, set some draws; the chargers'
+# rounding cut some (by at most one 0.1 A step, 69 W); and the exact actuator is further off.
+check(interior > 0, "every EV drew 0 or its own limit: the plans decided nothing")
+check(rounded > 0, "no charger's rounding cut a limit: the resolution was never tested")
+check(worst_exact > worst_plain, f"pev-sim without the chargers' units is as close ({worst_exact:.2e}) as with them")
 check(sum(1 for v in sim_kwh.values() if v > 0) <= compared, "pev-sim charged a session no charge point had")
 
 a = json.loads((ocpp / "summary.json").read_text())
@@ -136,7 +162,8 @@ for key in ("sessions_departed", "sessions_open_at_end"):
 for s in (a, b):
     check(s["capacity_violation_kw_slots"] == 0, f"kW·slot over the cap: {s['capacity_violation_kw_slots']}")
 print(f"[ocpp_day] slots {k0}..{k1}: {compared} sessions, worst |metered - pev-sim| / asked = {worst_plain:.2e} "
-      f"(on chargers that take watts {worst_watts:.2e}); "
+      f"(on chargers that take watts {worst_watts:.2e}; pev-sim's exact actuator {worst_exact:.2e}); "
+      f"{interior} draws below the EV's limit, {rounded} cut by a charger's rounding; "
       f"delivered {a['energy_delivered_kwh']:.4f} vs {b['energy_delivered_kwh']:.4f} kWh, "
       f"drawn {a['energy_drawn_kwh']:.4f} vs {b['energy_drawn_kwh']:.4f} kWh")
 for f in failures:

@@ -169,6 +169,10 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
               "fleet.forecast_congestion_eur_per_kwh", "forecast_congestion_eur_per_kwh: -0.1");
   ExpectError("priority", "  departure_priority: 4", "  departure_priority: -2", "station.departure_priority",
               "departure_priority: -2");
+  ExpectError("unit", "  departure_priority: 4", "  departure_priority: 4\n  charger_unit: [W, kW]", "station.charger_unit",
+              "charger_unit: [W, kW]");
+  ExpectError("phases", "  departure_priority: 4", "  departure_priority: 4\n  charger_phases: 4", "station.charger_phases",
+              "charger_phases: 4");
   ExpectError("mweight", "  multiplier_every: 20", "  multiplier_every: 20\n  multiplier_weight: 0",
               "dynamics.multiplier_weight", "multiplier_weight: 0");
 }
@@ -187,6 +191,14 @@ TEST(FleetConfig, DefaultsWithOnlyAFleetSection) {
   EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
   EXPECT_EQ(c.lcm.channel_prefix, "PEV_");
   EXPECT_EQ(c.dynamics_label, "accel-sign/edge");
+  for (const StationSpec& s : c.station_specs) EXPECT_FALSE(s.charger) << "the exact actuator by default";
+  // station.charger_*: cycled over the stations like the other station keys.
+  const FleetConfig m = LoadFleetConfig(path.string(), {"station.charger_unit=[W, A, exact]", "station.charger_phases=[3, 1]",
+                                                        "station.charger_min_current_a=6"});
+  ASSERT_TRUE(m.station_specs[0].charger && m.station_specs[1].charger);
+  EXPECT_EQ(*m.station_specs[0].charger, (ocpp::ChargerResolution{ocpp::RateUnit::kW, 3, 230.0, 6.0}));
+  EXPECT_EQ(*m.station_specs[1].charger, (ocpp::ChargerResolution{ocpp::RateUnit::kA, 1, 230.0, 6.0}));
+  EXPECT_FALSE(m.station_specs[2].charger);
 }
 
 }  // namespace

@@ -11,6 +11,14 @@
 ocpp_pids=()
 ocpp_sim_pid=""
 
+# Each endpoint's rate unit, cycled over the stations: the charge point mix of
+# day_charge_points.py (with --charger-mix mixed, stations 1 mod 4 take amps only). The fleet is
+# told the same as station.charger_unit (run_day.sh adds this --set to every fleet process and
+# pev-day, and ocpp_day_start writes it to OUT/ocpp/fleet_set for a pev-sim of the same day), so
+# the fleet's actuator rounds each limit as that station's charger does (docs/ocpp.md "Profiles").
+ocpp_day_units() { if [ "$charger_mix" = mixed ]; then echo "W A W W"; else echo "W"; fi; }
+ocpp_day_fleet_set() { local u; u=$(ocpp_day_units); echo "station.charger_unit=[${u// /,}]"; }
+
 ocpp_day_stop() {
   local p
   [ -z "$ocpp_sim_pid" ] || kill "$ocpp_sim_pid" 2>/dev/null
@@ -19,17 +27,19 @@ ocpp_day_stop() {
   ocpp_pids=(); ocpp_sim_pid=""
 }
 
-# The endpoints' configs (one per station, the charge point mix of day_charge_points.py:
-# stations 1 mod 4 amps only, 2 mod 5 at most 24 periods), then the endpoints and the charge points.
+# The endpoints' configs (one per station, the charge point mix of day_charge_points.py: the
+# units of ocpp_day_units, stations 2 mod 5 at most 24 periods), then the endpoints and the
+# charge points.
 ocpp_day_start() {
-  local dir="$out/ocpp" n i extra
+  local dir="$out/ocpp" n i extra units
   mkdir -p "$dir/control" "$dir/logs"
+  read -r -a units <<< "$(ocpp_day_units)"
+  ocpp_day_fleet_set > "$dir/fleet_set"
   rm -f "$dir/control/go" "$dir/control/done"
   printf 'pevsched-day-password-0001\n' > "$dir/pw"
   n=$("$here/.venv/bin/python" -c 'import sys,yaml; print(int(yaml.safe_load(open(sys.argv[1]))["fleet"].get("stations", 40)))' "$config") || return 2
   for ((i = 0; i < n; i++)); do
-    extra=""
-    [ "$charger_mix" = mixed ] && [ $((i % 4)) -eq 1 ] && extra+="  rate_unit: A"$'\n'
+    extra="  rate_unit: ${units[i % ${#units[@]}]}"$'\n'
     [ $((i % 5)) -eq 2 ] && extra+="  max_periods: 24"$'\n' || extra+="  max_periods: 96"$'\n'
     printf 'ocpp:\n  listen_address: 127.0.0.%d\n  port: %d\n  charge_point_id: CP%d\n  station: %d\n  password_file: pw\n  safe_share_kw: 3.7\n  security_profile: 1\n  call_timeout_s: 30\n%s' \
       "$((2 + i))" "$charger_port" "$i" "$i" "$extra" > "$dir/charger_$i.yaml"

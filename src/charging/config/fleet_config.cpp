@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "config/limits.hpp"
 #include "config/read_file.hpp"
 #include "config/seeds.hpp"
+#include "ocpp/charging_limit.hpp"
 
 namespace pevsched {
 namespace {
@@ -122,6 +124,33 @@ void ReadDataSection(const ConfigNode& n, const fs::path& base, DataFiles* d) {
   d->dir = Resolve(base, d->dir);
 }
 
+// station.charger_*: each station's charger as an actuator (ocpp/charging_limit.hpp), cycled
+// over the stations like the other station keys; `exact` (the default): the model's own.
+std::vector<std::optional<ocpp::ChargerResolution>> ReadChargerResolutions(const ConfigNode& n, int stations) {
+  const auto units = n.Has("charger_unit") ? Names(n, "charger_unit") : std::vector<std::string>{"exact"};
+  const auto phases = Numbers(n, "charger_phases", 3);
+  const auto volts = Numbers(n, "charger_voltage_v", 230.0);
+  const auto min_current = Numbers(n, "charger_min_current_a", 0.0);
+  for (const auto& u : units)
+    if (u != "exact" && u != "W" && u != "A")
+      n.Fail("charger_unit", "expected exact (the model's actuator), W or A (the charger's chargingRateUnit), got '" + u + "'");
+  for (double v : phases)
+    if (v != 1 && v != 3) n.Fail("charger_phases", "expected 1 or 3 phases (as ocpp.phases)");
+  for (double v : volts)
+    if (!(v > 0 && v <= 1000)) n.Fail("charger_voltage_v", "expected a phase voltage in (0, 1000] V");
+  for (double v : min_current)
+    if (!(v >= 0 && v <= 80)) n.Fail("charger_min_current_a", "expected a current in [0, 80] A per phase (0: off)");
+  std::vector<std::optional<ocpp::ChargerResolution>> out;
+  for (int i = 0; i < stations; ++i) {
+    const std::string& u = units[i % units.size()];
+    if (u == "exact") out.emplace_back();
+    else out.push_back(ocpp::ChargerResolution{u == "W" ? ocpp::RateUnit::kW : ocpp::RateUnit::kA,
+                                               static_cast<int>(phases[i % phases.size()]), volts[i % volts.size()],
+                                               min_current[i % min_current.size()]});
+  }
+  return out;
+}
+
 void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   const StationSpec defaults;
   const auto p_max = Numbers(n, "p_max_kw", defaults.p_max_kw);
@@ -152,12 +181,13 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   else n.Fail("penalty", "expected 'exact' (0 <= x <= p_max held exactly), 'squared_hinge' or 'hinge', got '" + penalty + "'");
   c->station_penalty.weight = n.Double("penalty_weight", c->station_penalty.weight);
   if (!(c->station_penalty.weight > 0)) n.Fail("penalty_weight", "expected a weight > 0");
+  const auto chargers = ReadChargerResolutions(n, c->stations);
   n.RejectUnknownKeys();
   c->station_specs.clear();
   for (int i = 0; i < c->stations; ++i)
     c->station_specs.push_back({p_max[i % p_max.size()], eta[i % eta.size()], gamma[i % gamma.size()],
                                 tariffs[i % tariffs.size()], weight[i % weight.size()],
-                                unserved[i % unserved.size()], priority[i % priority.size()]});
+                                unserved[i % unserved.size()], priority[i % priority.size()], chargers[i]});
 }
 
 void ReadGridSection(const ConfigNode& n, FleetConfig* c) {

@@ -2,8 +2,11 @@
 // The PEV model's plain data: a charging session, a station, a plan row and the MPC state.
 // The bottom floor of src/charging: every other room reads these, and they read nothing of it.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "ocpp/charging_limit.hpp"
 
 namespace pevsched {
 
@@ -28,6 +31,10 @@ struct StationSpec {
   // rho >= 0: a session leaving sooner is worth more, v_j = v*(1 + rho*(T - to_j)/T), so when
   // the feeder cannot serve everyone the sessions that leave first are filled first.
   double departure_priority = 0.0;
+  // The station's charger as an actuator (station.charger_*): it takes a planned power rounded
+  // down to 0.1 of its unit, and 0 under the EV's minimum current (ocpp/charging_limit.hpp, the
+  // rule pev-charger writes its profiles with). None: the model's exact actuator.
+  std::optional<ocpp::ChargerResolution> charger;
 };
 
 // A station's row of a committed plan: x_i over [horizon, horizon + T).

@@ -18,7 +18,10 @@ AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64
   if (std::isnan(planned_kw) || planned_kw <= 0.0) return out;  // +inf: as fast as it can
   const double per_kw = spec.eta * kSlotHours;  // kWh stored per kW drawn over the slot
   const double room = std::max(session->energy_kwh - delivered_kwh, 0.0);
-  out.power_kw = std::min({planned_kw, SessionPowerLimitKw(*session, spec), room / per_kw});
+  // What the station's charger takes of the plan (rounded down in its unit), as pev-charger
+  // tells it (ocpp/charging_limit.hpp).
+  const double taken = spec.charger ? ocpp::TakenKw(planned_kw, *spec.charger) : planned_kw;
+  out.power_kw = std::min({taken, SessionPowerLimitKw(*session, spec), room / per_kw});
   out.energy_kwh = per_kw * out.power_kw;
   return out;
 }

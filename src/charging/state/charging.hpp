@@ -20,6 +20,8 @@ double SessionPowerLimitKw(const Session& session, const StationSpec& spec);
 
 // `session` may be null (nothing plugged in). `delivered_kwh` is what the session received
 // before `slot`. planned_kw = +inf charges as fast as the charger and the EV allow; NaN is 0.
+// A station with a known charger (spec.charger) draws what that charger takes of planned_kw:
+// min(ocpp::TakenKw(planned), charger and EV limit, what the EV still takes).
 AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64_t slot,
                           double planned_kw, double delivered_kwh);
 
