@@ -44,15 +44,17 @@ namespace pevsched {
 namespace {
 
 // chargers.source: ocpp replaces the scenario's sessions with the chargers' (fleet/ocpp_sessions.hpp):
-// the meter, not the charger model, says what each received, and a charger out of control has
-// its power reserved. The station state files still record the committed slots.
+// the meter, not the charger model, says what each received (the record where the meter's
+// resolution cannot tell them apart: DeliveredKwh), and a charger out of control has its power
+// reserved. The station state files still record the committed slots.
 FleetState LoadSessionsAndState(const std::string& state_dir, int64_t k, FleetInputs* in) {
   const std::vector<StationSpec>& specs = in->config.station_specs;
   if (!in->config.chargers.ocpp) return LoadFleetState(state_dir, in->sessions, specs, k);
   OcppFleetSessions ocpp = OcppSessions(in->config, state_dir, k, charger::NowUtc());
   in->sessions = std::move(ocpp.sessions);
-  FleetState state = LoadFleetState(state_dir, in->sessions, specs, k);
-  state.delivered_kwh = std::move(ocpp.delivered_kwh);
+  FleetState state = LoadFleetState(state_dir, in->sessions, specs, k);  // delivered: the records'
+  for (size_t s = 0; s < ocpp.delivered_kwh.size(); ++s)
+    state.delivered_kwh[s] = DeliveredKwh(ocpp.delivered_kwh[s], state.delivered_kwh[s], ocpp.meter_tolerance_kwh[s]);
   state.reserved_kw = std::move(ocpp.reserved_kw);
   return state;
 }

@@ -1,6 +1,7 @@
 #include "fleet/ocpp_sessions.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 #include "charger/charger_state.hpp"
@@ -17,6 +18,7 @@ struct Candidate {
   int64_t started_utc = 0;
   std::string id;
   double delivered_kwh = 0.0;
+  double tolerance_kwh = 0.0;
 };
 
 Candidate FromTransaction(const FleetConfig& config, int station, const charger::Transaction& t) {
@@ -38,6 +40,8 @@ Candidate FromTransaction(const FleetConfig& config, int station, const charger:
   s.ev_model = "ocpp:" + t.id;
   const double scenario_per_ocpp = 900.0 / static_cast<double>(slot_s);
   c.delivered_kwh = spec.eta * t.EnergyWh() / 1000.0 * scenario_per_ocpp;
+  // register - meterStart, each read to the resolution (and 1e-6 Wh of floating point).
+  c.tolerance_kwh = spec.eta * (config.chargers.meter_resolution_wh + 1e-6) / 1000.0 * scenario_per_ocpp;
   return c;
 }
 
@@ -71,8 +75,13 @@ OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& sta
   for (const Candidate& c : all) {
     out.sessions.push_back(c.session);
     out.delivered_kwh.push_back(c.delivered_kwh);
+    out.meter_tolerance_kwh.push_back(c.tolerance_kwh);
   }
   return out;
+}
+
+double DeliveredKwh(double metered_kwh, double recorded_kwh, double tolerance_kwh) {
+  return std::abs(metered_kwh - recorded_kwh) <= tolerance_kwh ? recorded_kwh : metered_kwh;
 }
 
 void WriteOcppCommit(const FleetConfig& config, const std::string& state_dir, int station, int64_t k,

@@ -22,6 +22,7 @@ int64_t OcppSlotUtc(const FleetConfig& config, int64_t k);
 struct OcppFleetSessions {
   std::vector<Session> sessions;      // every station's, in a stable order (see OcppSessions)
   std::vector<double> delivered_kwh;  // per session: stored energy from the meter before k
+  std::vector<double> meter_tolerance_kwh;  // per session: what the meter's resolution hides of it
   std::vector<double> reserved_kw;    // per station: its rating while offline or uncontrolled
 };
 
@@ -35,6 +36,14 @@ struct OcppFleetSessions {
 // corrupt file.
 OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& state_dir, int64_t k,
                                int64_t now_utc);
+
+// What a session received before k, for its horizon and its station's record: the meter's,
+// unless it is within the meter's resolution (tolerance_kwh, eta * chargers.meter_resolution_wh)
+// of the station's record of what its charger took (ApplyCharge, with the charger's rule,
+// station.charger_*): a whole-Wh register then cannot tell them apart, and the record is the
+// finer of the two. A charger that drew otherwise (ignoring its profile, an EV drawing less)
+// moves the meter past the tolerance within a slot or two, and the meter wins.
+double DeliveredKwh(double metered_kwh, double recorded_kwh, double tolerance_kwh);
 
 // Writes station's committed row of horizon k to STATE/commit_<station>.json, atomically.
 void WriteOcppCommit(const FleetConfig& config, const std::string& state_dir, int station, int64_t k,

@@ -62,7 +62,7 @@ ocpp, simd = work / "ocpp", work / "sim"
 sets = ["--set", "termination.max_iterations=300", "--set", "fleet.warm_max_iterations=100"]
 code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", config, "--from", k0, "--to", k1,
             "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
-            "--no-baselines", "--charger-mix", mix] + sets)
+            "--no-baselines", "--charger-mix", mix, "--round-timeout-ms", 60000] + sets)
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
 # The day's chargers as pev-sim's actuator: the --set run_day.sh gave every fleet process.
 fleet_set = ["--set", (ocpp / "ocpp" / "fleet_set").read_text().strip()] if code == 0 else []
@@ -96,6 +96,15 @@ def sim_energy(state):
 
 
 sim_kwh, exact_kwh = sim_energy(simd), sim_energy(exact)
+
+# A round that timed out (a loaded machine) lets the fleet's negotiation depart from pev-sim's
+# kernel, which never waits: the 60 s round time-out above is there so that none does.
+for k in range(k0, k1 + 1):
+    try:
+        timed_out = json.loads((ocpp / "horizons" / str(k) / "grid.json").read_text()).get("timed_out_rounds", 0)
+    except (OSError, ValueError):
+        timed_out = None
+    check(timed_out == 0, f"horizon {k}: {timed_out} negotiation rounds timed out (the day cannot equal pev-sim's)")
 
 # The OCPP day's committed plans: slot k's column of horizon k's plan; a horizon that committed
 # nothing leaves the plan in force (the last committed one, its column for k).

@@ -9,7 +9,8 @@ readings are in it), while wall time runs as fast as the horizons do. Before hor
 driver writes k to CONTROL/go; every charge point then
   1. meters slot k-1: it draws min(the limit of its TxProfile in force at slot k-1, the EV's AC
      limit, what the EV still takes), stores eta of it, and sends MeterValues stamped at slot k
-     (the register, a lifetime reading in Wh, starts at a per-charger offset);
+     (the register, a lifetime reading from a per-charger offset, truncated to --meter-wh, whole
+     Wh by default; 1.6 sends it in Wh, 2.0.1 in kWh);
   2. ends the transaction of an EV leaving at k (StopTransaction / TransactionEvent Ended);
   3. plugs in an EV arriving at k (on the first slot, every EV plugged in then), stamped at its
      arrival slot; a 2.0.1 one sends NotifyEVChargingNeeds, and every driver declares departure,
@@ -24,7 +25,7 @@ EV's full power anyway.
 
     day_charge_points.py --config FLEET.yaml --from K0 --to K1 --port P --password-file F
         --state DIR --control DIR --declare PEV_DECLARE --log LOG.json [--ignore I,J]
-        [--mix mixed|watts]
+        [--mix mixed|watts] [--meter-wh 1]
 
 The fleet's stations, fleet.start, sessions_file and each station's p_max_kw and eta are read
 from the config file itself (a --set of the day does not reach them).
@@ -143,7 +144,14 @@ class DayPoint:
         self.ev["stored_kwh"] += self.args.eta[self.i] * p * SLOT_H
         self.ev["drawn_kw"][str(k - 1)] = p
         self.register_wh += p * SLOT_H * 1000.0
-        await self.runner.meter({"t": SLOT_S * k, "register_wh": self.register_wh})
+        await self.runner.meter({"t": SLOT_S * k, "register_wh": self.shown_wh(),
+                                 "unit": "Wh" if self.spec["version"] == "1.6" else "kWh"})
+
+    def shown_wh(self):
+        """The register as the meter shows it: truncated to its resolution (whole Wh by default),
+        sent in Wh (1.6) or kWh (2.0.1: both occur, pitfall 11)."""
+        res = self.args.meter_wh
+        return math.floor(self.register_wh / res + 1e-9) * res if res > 0 else self.register_wh
 
     async def plug(self, s, k):
         self.ev = dict(s, stored_kwh=0.0, drawn_kw={})
@@ -183,7 +191,7 @@ class DayPoint:
         if self.ev and k > self.args.from_slot:
             await self.meter(k)
         if self.ev and self.ev["departure"] <= k:
-            await self.runner.stop({"t": SLOT_S * k, "meter_wh": self.register_wh})
+            await self.runner.stop({"t": SLOT_S * k, "meter_wh": self.shown_wh()})
             self.ev = None
         for s in self.sessions:
             starts = s["arrival"] == k or (k == self.args.from_slot and s["arrival"] < k < s["departure"])
@@ -243,6 +251,8 @@ def main():
         parser.add_argument("--" + name, type=kind, required=True, dest=dest)
     parser.add_argument("--ignore", default="")
     parser.add_argument("--mix", choices=("mixed", "watts"), default="mixed")
+    parser.add_argument("--meter-wh", type=float, default=1.0, dest="meter_wh",
+                        help="the register's resolution in Wh (1: whole Wh; 0: exact)")
     args = parser.parse_args()
     args.ignore = {int(x) for x in args.ignore.split(",") if x}
     args.password = pathlib.Path(args.password_file).read_text().strip()

@@ -59,6 +59,9 @@ struct ChargerSource {
   bool ocpp = false;       // source: file | ocpp
   int slot_seconds = 900;  // OCPP seconds per 15-min slot
   int stale_after_s = 150; // a counters file older than this: the endpoint is down, the charger offline
+  // The meter register's resolution (Wh): within it the meter cannot tell its reading from the
+  // station's record of what the charger took (fleet/ocpp_sessions.hpp DeliveredKwh).
+  double meter_resolution_wh = 1.0;
 };
 
 struct FleetConfig {
@@ -124,6 +127,9 @@ FleetConfig ReadFleetConfig(const ConfigNode& root, const std::string& file);
 
 // The openadr: section (pev/config/openadr_config.cpp). Throws ConfigError.
 void ReadOpenAdrSection(const ConfigNode& n, OpenAdrOptions* o);
+// The chargers: section (charging/config/chargers_config.cpp), read after fleet:, whose
+// arrivals it constrains. Throws ConfigError.
+void ReadChargersSection(const ConfigNode& n, FleetConfig* c);
 
 // Everything a horizon is built from.
 struct FleetInputs {

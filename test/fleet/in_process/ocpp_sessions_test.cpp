@@ -8,6 +8,8 @@
 #include "charger/charger_state.hpp"
 #include "charger/commit_file.hpp"
 #include "charger/utc_time.hpp"
+#include "charging/state/station_state.hpp"
+#include "fleet/ocpp_sessions.hpp"
 #include "support/in_process_fleet.hpp"
 
 namespace pevsched::in_process_test {
@@ -115,6 +117,30 @@ TEST(OcppSessions, EachStationHandsItsCommittedRowToItsCharger) {
     if (feeder >= reserved) {
       EXPECT_LE(planned + reserved, feeder + 1e-6) << t;
     }
+  }
+}
+
+// Within the meter's resolution the station's record of what its charger took stands for the
+// meter (a whole-Wh register cannot tell them apart); past it, the meter wins. Station 0 metered
+// 2 kWh drawn (52000 - 50000 Wh); its record says 2 kWh plus 0.6 Wh, then plus 2 Wh.
+TEST(OcppSessions, TheRecordStandsForTheMeterWithinItsResolutionOnly) {
+  for (const double extra_wh : {0.6, 2.0}) {
+    const fs::path dir = Scratch("ocpp_meter_resolution");
+    WriteFleetOfChargers(dir / "state");
+    const FleetProcess before = LoadFleet(OcppFleet(), dir / "state");
+    const int s0 = before.horizon.session_of_station[0];
+    const double eta = before.station_specs[0].eta;
+    StationState record;
+    record.station = 0;
+    const double p61 = 4.0, p62 = 4.0 + extra_wh / 1000.0 / 0.25;  // kW: 1 kWh, then 1 kWh + extra
+    record.committed[61] = {s0, p61, eta * 0.25 * p61, "plan"};
+    record.committed[62] = {s0, p62, eta * 0.25 * p62, "plan"};
+    record.committed[63] = {s0, 0.0, 0.0, "plan"};
+    SaveStationState((dir / "state").string(), record);
+    const FleetProcess fp = LoadFleet(OcppFleet(), dir / "state");
+    const double recorded = eta * 0.25 * (p61 + p62), metered = eta * 2.0;
+    EXPECT_DOUBLE_EQ(fp.state.delivered_kwh[s0], extra_wh < 1.0 ? recorded : metered) << extra_wh;
+    EXPECT_EQ(DeliveredKwh(metered, recorded, eta * 1e-3), extra_wh < 1.0 ? recorded : metered);
   }
 }
 
