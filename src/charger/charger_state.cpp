@@ -14,18 +14,44 @@ namespace {
 constexpr int64_t kMaxUtc = 253402300799;  // 9999-12-31T23:59:59Z
 constexpr double kMaxRegisterWh = 1e12;
 
+nlohmann::json Readings(const Transaction& t) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [utc, wh] : t.readings) out.push_back({utc, wh});
+  return out;
+}
+
+// "readings": [[utc, Wh], ...] in time order (a file without it has none).
+void ReadReadings(const JsonFile& f, const JsonFile::Keys& at, Transaction* t) {
+  if (!f.At(at).contains("readings")) return;
+  JsonFile::Keys key = at;
+  key.push_back("readings");
+  const nlohmann::json& list = f.At(key);
+  if (!list.is_array() || list.size() > 100000) f.Fail(key, "a list of at most 100000 [utc, Wh] readings");
+  for (size_t r = 0; r < list.size(); ++r) {
+    auto item = [&](const char* index) {
+      JsonFile::Keys k = key;
+      k.push_back(std::to_string(r));
+      if (index[0] != '\0') k.emplace_back(index);
+      return k;
+    };
+    if (!list[r].is_array() || list[r].size() != 2) f.Fail(item(""), "[utc, Wh]");
+    const int64_t utc = f.Integer(item("0"), 0, kMaxUtc);
+    t->readings[utc] = f.Number(item("1"), 0, kMaxRegisterWh, "Wh");
+  }
+}
+
 nlohmann::json ToJson(const Transaction& t) {
   return {{"connector", t.connector}, {"started_utc", t.started_utc}, {"meter_start_wh", t.meter_start_wh},
           {"register_wh", t.register_wh}, {"register_utc", t.register_utc}, {"ended_utc", t.ended_utc}, {"departure_utc", t.departure_utc},
           {"need_wh", t.need_wh}, {"needs_source", t.needs_source}, {"ev_max_w", t.ev_max_w}, {"profile_id", t.profile_id},
           {"over_limit_samples", t.over_limit_samples},
-          {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}};
+          {"uncontrolled", t.uncontrolled}, {"energy_wh", t.EnergyWh()}, {"readings", Readings(t)}};
 }
 
 Transaction FromJson(const JsonFile& f, const std::string& id) {
   const JsonFile::Keys at{"transactions", id};
   f.Object(at, {"connector", "started_utc", "meter_start_wh", "register_wh", "register_utc", "ended_utc", "departure_utc", "need_wh",
-                "needs_source", "ev_max_w", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh"});
+                "needs_source", "ev_max_w", "profile_id", "over_limit_samples", "uncontrolled", "energy_wh", "readings"});
   auto key = [&](const char* k) {
     JsonFile::Keys p = at;
     p.push_back(k);
@@ -49,6 +75,7 @@ Transaction FromJson(const JsonFile& f, const std::string& id) {
   t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
   if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");
   t.uncontrolled = f.At(key("uncontrolled")).get<bool>();
+  ReadReadings(f, at, &t);
   return t;
 }
 

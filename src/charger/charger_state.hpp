@@ -26,6 +26,9 @@ struct Transaction {
   int profile_id = 0;          // one per transaction (docs/ocpp.md "Profiles")
   int over_limit_samples = 0;  // consecutive meter samples above it (docs/ocpp.md "Ignored profiles")
   bool uncontrolled = false;   // ignored its profile: treat its full power as reserved
+  // Every register reading kept (its start's too), by timestamp: what the meters saw per slot
+  // (fleet/ocpp_sessions.hpp OcppMeteredFleetKw), scored by pev-day on an OCPP day.
+  std::map<int64_t, double> readings;
 
   double EnergyWh() const { return meter_start_wh >= 0 && register_wh >= meter_start_wh ? register_wh - meter_start_wh : 0; }
   bool Open() const { return ended_utc == 0; }

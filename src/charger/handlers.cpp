@@ -111,6 +111,7 @@ Transaction& ChargePointLink::Start(const std::string& id, int connector, int64_
   t.meter_start_wh = meter_start_wh;
   t.register_wh = meter_start_wh;
   t.register_utc = at;
+  if (meter_start_wh >= 0) t.readings[at] = meter_start_wh;
   t.departure_utc = at + static_cast<int64_t>(std::llround(config_.default_departure_h * 3600));
   t.need_wh = config_.default_energy_kwh * 1000.0;
   t.profile_id = state_->next_profile_id++;
@@ -148,6 +149,7 @@ json ChargePointLink::StopTransaction(const json& p) {
   if (it != state_->transactions.end()) {
     it->second.register_wh = std::max(it->second.meter_start_wh, meter_stop);
     it->second.register_utc = at;
+    it->second.readings[at] = it->second.register_wh;
     if (it->second.Open()) it->second.ended_utc = at;
     Save();
   }
@@ -221,6 +223,7 @@ void ChargePointLink::Reading(Transaction* t, const json& meter_values) {
       const int64_t previous_utc = t->register_utc;
       t->register_wh = wh;
       t->register_utc = at;
+      t->readings[at] = wh;
       CheckObeys(t, previous_wh, previous_utc);
     }
   }

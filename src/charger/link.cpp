@@ -148,28 +148,69 @@ void ChargePointLink::OnConnected() {
 }
 
 void ChargePointLink::OnCommit(const Commit& commit) {
+  if (commit_ && commit_->start_utc != commit.start_utc) previous_commit_ = commit_;
   commit_ = commit;
   for (const auto& [id, t] : state_->transactions) QueueProfile(t);
 }
 
+namespace {
+
+// The highest limit, in kW as the charger takes it, of `c` over the slots of [from, to) it
+// covers; nullopt when it covers none of them or the interval runs past its end.
+std::optional<double> CommitLimitKw(const Commit& c, int64_t from, int64_t to, const OcppConfig& config) {
+  from = std::max(from, c.start_utc);
+  if (to <= from) return std::nullopt;
+  const auto first = static_cast<size_t>((from - c.start_utc) / c.slot_seconds);
+  const auto last = static_cast<size_t>((to - 1 - c.start_utc) / c.slot_seconds);
+  if (last >= c.x_kw.size()) return std::nullopt;
+  double limit_kw = 0;
+  for (size_t s = first; s <= last; ++s) limit_kw = std::max(limit_kw, LimitToKw(LimitInUnit(c.x_kw[s], config), config));
+  return limit_kw;
+}
+
+}  // namespace
+
+// The most the charger may have drawn over [from, to): `newest`, the newest commit's limits;
+// `any`, also the previous commit's and the boot guard's over the newest commit's first slot,
+// where its profile may have reached the charger late (the negotiation runs after the
+// boundary). nullopt: no commit covers the whole interval.
+std::optional<ChargePointLink::Limits> ChargePointLink::LimitsKw(int64_t from, int64_t to) const {
+  if (!commit_) return std::nullopt;
+  const int64_t start = commit_->start_utc;
+  const std::optional<double> newest = CommitLimitKw(*commit_, from, to, config_);
+  if (!newest && to > start) return std::nullopt;  // past the newest commit's end
+  const int64_t late_until = std::min(to, start + commit_->slot_seconds);
+  if (from >= late_until) return Limits{*newest, *newest};
+  // Until the newest profile arrives: the previous one, or the boot guard (a transaction newer
+  // than the previous commit had only its TxDefaultProfile).
+  const double guard_kw = LimitToKw(LimitInUnit(config_.safe_share_kw, config_), config_);
+  if (!previous_commit_) {
+    if (from < start) return std::nullopt;
+    return Limits{*newest, std::max(*newest, guard_kw)};
+  }
+  const std::optional<double> before = CommitLimitKw(*previous_commit_, from, late_until, config_);
+  if (!before) return std::nullopt;
+  const double any = std::max({newest.value_or(0.0), *before, guard_kw});
+  return Limits{newest.value_or(any), any};
+}
+
 // Pitfall 7: a charger may accept a profile and ignore it; only the meter tells. The mean power
-// between two readings is compared with the highest limit in force over that interval, plus
-// the meter's resolution; two such intervals in a row mark the charger uncontrolled (one could
-// be a limit change the charger applied a little late). docs/ocpp.md "Ignored profiles".
+// between two readings is compared with the limits in force over that interval, plus 5 %,
+// 0.1 kW and the meter's resolution. Over every limit that may have been in force (the
+// previous commit's too, where the newest may have arrived late): a clear excess, marked
+// uncontrolled at that first reading, as soon as the meter (MeterValueSampleInterval) can
+// tell. Over only the newest limit: marked at the second such interval in a row (the first
+// could be the new limit applied late). Once per transaction. docs/ocpp.md "Ignored profiles".
 void ChargePointLink::CheckObeys(Transaction* t, double previous_wh, int64_t previous_utc) {
   const int64_t dt = t->register_utc - previous_utc;
-  if (!commit_ || previous_wh < 0 || dt < 1 || previous_utc < commit_->start_utc) return;
-  const auto first = static_cast<size_t>((previous_utc - commit_->start_utc) / commit_->slot_seconds);
-  const auto last = static_cast<size_t>((t->register_utc - 1 - commit_->start_utc) / commit_->slot_seconds);
-  if (last >= commit_->x_kw.size()) return;
-  double limit_kw = 0;
-  for (size_t s = first; s <= last; ++s)
-    limit_kw = std::max(limit_kw, LimitToKw(LimitInUnit(commit_->x_kw[s], config_), config_));
+  if (previous_wh < 0 || dt < 1) return;
+  const std::optional<Limits> limits = LimitsKw(previous_utc, t->register_utc);
+  if (!limits) return;
   const double power_kw = (t->register_wh - previous_wh) / 1000.0 * 3600.0 / static_cast<double>(dt);
   const double resolution_kw = 1.0 / 1000.0 * 3600.0 / static_cast<double>(dt);  // one Wh over dt
-  const bool over = power_kw > limit_kw * 1.05 + 0.1 + resolution_kw;
-  t->over_limit_samples = over ? t->over_limit_samples + 1 : 0;
-  if (t->over_limit_samples >= 2 && !t->uncontrolled) {
+  const auto over = [&](double limit_kw) { return power_kw > limit_kw * 1.05 + 0.1 + resolution_kw; };
+  t->over_limit_samples = over(limits->newest) ? t->over_limit_samples + 1 : 0;
+  if ((over(limits->any) || t->over_limit_samples >= 2) && !t->uncontrolled) {
     t->uncontrolled = true;
     ++counters_->ignored_profiles;
   }

@@ -72,6 +72,11 @@ class ChargePointLink {
   Transaction& Start(const std::string& id, int connector, int64_t at, double meter_start_wh);
   void Reading(Transaction* t, const nlohmann::json& meter_values);
   void CheckObeys(Transaction* t, double previous_wh, int64_t previous_utc);
+  struct Limits {
+    double newest = 0;  // the newest commit's highest limit over the interval (kW)
+    double any = 0;     // also every limit that may still have been in force (a late profile)
+  };
+  std::optional<Limits> LimitsKw(int64_t from_utc, int64_t to_utc) const;
 
   // handlers (handlers.cpp)
   nlohmann::json BootNotification(const nlohmann::json& p);
@@ -94,6 +99,7 @@ class ChargePointLink {
   std::deque<OutCall> queue_;
   std::optional<OutCall> outstanding_;
   std::optional<Commit> commit_;
+  std::optional<Commit> previous_commit_;  // in force until commit_'s profile reached the charger
   int64_t next_call_id_ = 1;
 };
 

@@ -1,6 +1,8 @@
 #include "fleet/ocpp_sessions.hpp"
 
 #include <algorithm>
+#include <iterator>
+#include <map>
 #include <cmath>
 #include <tuple>
 
@@ -82,6 +84,34 @@ OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& sta
 
 double DeliveredKwh(double metered_kwh, double recorded_kwh, double tolerance_kwh) {
   return std::abs(metered_kwh - recorded_kwh) <= tolerance_kwh ? recorded_kwh : metered_kwh;
+}
+
+namespace {
+
+// The register at `utc`, linear between the readings around it, clamped to the first and last.
+double RegisterAt(const std::map<int64_t, double>& readings, int64_t utc) {
+  const auto after = readings.lower_bound(utc);
+  if (after == readings.end()) return std::prev(after)->second;
+  if (after->first == utc || after == readings.begin()) return after->second;
+  const auto before = std::prev(after);
+  const double share = static_cast<double>(utc - before->first) / static_cast<double>(after->first - before->first);
+  return before->second + share * (after->second - before->second);
+}
+
+}  // namespace
+
+std::vector<double> OcppMeteredFleetKw(const FleetConfig& config, const std::string& state_dir, int64_t k0, int64_t k1) {
+  std::vector<double> kw(static_cast<size_t>(std::max<int64_t>(k1 - k0 + 1, 0)), 0.0);
+  const double hours_per_slot = config.chargers.slot_seconds / 3600.0;
+  for (int i = 0; i < config.stations; ++i)
+    for (const auto& [id, t] : charger::LoadChargerState(state_dir, i, "").transactions) {
+      if (t.readings.empty()) continue;
+      for (int64_t k = k0; k <= k1; ++k) {
+        const double wh = RegisterAt(t.readings, OcppSlotUtc(config, k + 1)) - RegisterAt(t.readings, OcppSlotUtc(config, k));
+        kw[static_cast<size_t>(k - k0)] += std::max(wh, 0.0) / 1000.0 / hours_per_slot;
+      }
+    }
+  return kw;
 }
 
 void WriteOcppCommit(const FleetConfig& config, const std::string& state_dir, int station, int64_t k,

@@ -45,6 +45,12 @@ OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& sta
 // moves the meter past the tolerance within a slot or two, and the meter wins.
 double DeliveredKwh(double metered_kwh, double recorded_kwh, double tolerance_kwh);
 
+// What the meters saw: the fleet's mean power (kW) in each slot k0..k1, summed over every
+// station's transactions from their register readings (linear between two readings, none
+// before the first or after the last), in OCPP seconds (chargers.slot_seconds per slot). The
+// grid's truth on an OCPP day, whatever the plans said: pev-day scores it against P(t).
+std::vector<double> OcppMeteredFleetKw(const FleetConfig& config, const std::string& state_dir, int64_t k0, int64_t k1);
+
 // Writes station's committed row of horizon k to STATE/commit_<station>.json, atomically.
 void WriteOcppCommit(const FleetConfig& config, const std::string& state_dir, int station, int64_t k,
                      const std::vector<double>& x_kw);

@@ -127,23 +127,59 @@ TEST(ChargerLink, TransactionEventsCarryTheSessionIn201) {
   EXPECT_EQ(t.ended_utc, kT0 + 2 * 3600);
 }
 
-TEST(ChargerLink, MeteredPowerAboveTheLimitMarksTheChargerUncontrolled) {
-  for (bool obeys : {true, false}) {
+// Meter readings every 5 minutes of a 1.6 transaction drawing kw_by_5min in turn, from
+// *minute on (the register, from *wh on, carried across calls).
+void Meter(Fixture& f, int64_t id, const std::vector<double>& kw_by_5min, double* wh, int* minute) {
+  for (const double kw : kw_by_5min) {
+    *wh += kw * 1000.0 * 5.0 / 60.0;
+    *minute += 5;
+    char at[32];
+    std::snprintf(at, sizeof at, "2027-01-01T%02d:%02d:00Z", *minute / 60, *minute % 60);
+    std::string id_text = "m";  // built in two steps: GCC 12 warns (-Wrestrict) on "m" + to_string
+    id_text += std::to_string(*minute);
+    f.Send(json::array({2, id_text, "MeterValues", {{"connectorId", 1}, {"transactionId", id},
+        {"meterValue", {{{"timestamp", at}, {"sampledValue", {{{"value", std::to_string(static_cast<int64_t>(*wh))}}}}}}}}}));
+  }
+}
+
+// One interval over the limit (plus 5 %, 0.1 kW and 1 Wh) marks the charger: the first reading
+// that can tell does; a charger that obeys, or draws within the tolerance, is never marked.
+TEST(ChargerLink, MeteredPowerAboveTheLimitMarksTheChargerUncontrolledAtTheFirstReading) {
+  for (const double kw : {3.0, 3.2, 11.0}) {
     Fixture f(ocpp::Version::kOcpp16);
     const int64_t id = f.Send(Start16(kT0, 0))[2]["transactionId"];
     f.link.OnCommit({kT0, 900, {3.0, 3.0, 3.0, 3.0}});
-    const double kw = obeys ? 3.0 : 11.0;  // 11 kW is the charger's full power
-    for (int minute = 5; minute <= 50; minute += 5) {
-      const double wh = kw * 1000.0 * minute / 60.0;
-      char at[32];
-      std::snprintf(at, sizeof at, "2027-01-01T00:%02d:00Z", minute);
-      std::string id_text = "m";  // built in two steps: GCC 12 warns (-Wrestrict) on "m" + to_string
-      id_text += std::to_string(minute);
-      f.Send(json::array({2, id_text, "MeterValues", {{"connectorId", 1}, {"transactionId", id},
-          {"meterValue", {{{"timestamp", at}, {"sampledValue", {{{"value", std::to_string(static_cast<int64_t>(wh))}}}}}}}}}));
-    }
-    EXPECT_EQ(f.state.transactions.at(std::to_string(id)).uncontrolled, !obeys);
-    EXPECT_EQ(f.counters.ignored_profiles, obeys ? 0 : 1);
+    const Transaction& t = f.state.transactions.at(std::to_string(id));
+    double wh = 0;
+    int minute = 0;
+    Meter(f, id, {kw}, &wh, &minute);
+    const bool ignores = kw > 3.0 * 1.05 + 0.1 + 3.6 / 300;
+    EXPECT_EQ(t.uncontrolled, ignores) << kw << " kW, after one reading";
+    Meter(f, id, std::vector<double>(10, kw), &wh, &minute);
+    EXPECT_EQ(t.uncontrolled, ignores) << kw;
+    EXPECT_EQ(f.counters.ignored_profiles, ignores ? 1 : 0) << "once per transaction";
+  }
+}
+
+// A commit reaches the charger after its slot began (the negotiation runs after the boundary):
+// in that first slot the previous commit's limit (11 kW) may still be in force, so one interval
+// at it is no clear sign; a second in a row is. An interval over both limits is clear at once.
+TEST(ChargerLink, TheOldLimitMayHoldUntilTheNewProfileArrives) {
+  for (const double in_slot_1 : {3.0, 11.0, 14.0}) {
+    Fixture f(ocpp::Version::kOcpp16);
+    const int64_t id = f.Send(Start16(kT0, 0))[2]["transactionId"];
+    f.link.OnCommit({kT0, 900, {11.0, 11.0, 11.0}});
+    f.link.OnCommit({kT0 + 900, 900, {3.0, 3.0}});
+    const Transaction& t = f.state.transactions.at(std::to_string(id));
+    double wh = 0;
+    int minute = 0;
+    Meter(f, id, {11.0, 11.0, 11.0}, &wh, &minute);  // slot 0: the previous commit's 11 kW
+    EXPECT_FALSE(t.uncontrolled);
+    Meter(f, id, {in_slot_1}, &wh, &minute);  // the first interval of slot 1, under the new 3 kW
+    EXPECT_EQ(t.uncontrolled, in_slot_1 > 11.0 * 1.05 + 0.1 + 0.012) << in_slot_1 << " kW: over both limits";
+    Meter(f, id, {in_slot_1}, &wh, &minute);  // the second
+    EXPECT_EQ(t.uncontrolled, in_slot_1 > 3.0 * 1.05 + 0.1 + 0.012) << in_slot_1 << " kW: twice over the new limit";
+    EXPECT_EQ(f.counters.ignored_profiles, in_slot_1 > 3.3 ? 1 : 0);
   }
 }
 

@@ -17,7 +17,9 @@ in process from the scenario file. Checked:
 - what each charger drew never above the plan its station committed for that slot
   (plan.json; its column sums are what pev-grid kept under P(t)), and pev-day's kW·slot over
   the cap 0 on both days;
-- pev-day's energy KPIs of both days within 0.1 % of the energy requested;
+- pev-day's energy KPIs of both days within 0.1 % of the energy requested, and the OCPP day's
+  metered fleet power per slot (from the endpoints' register readings) what the charge points
+  drew within the meters' whole Wh, 0 kW·slot over the cap;
 - no charge point saw a schema failure, a CALLERROR of ours or a wait that ran out, and every
   EV got an accepted TxProfile in its charger's unit.
 MIX watts (run_day.sh --charger-mix watts) leaves out the amps-only chargers.
@@ -170,6 +172,14 @@ for key in ("sessions_departed", "sessions_open_at_end"):
     check(a[key] == b[key], f"pev-day {key}: OCPP {a[key]}, pev-sim {b[key]}")
 for s in (a, b):
     check(s["capacity_violation_kw_slots"] == 0, f"kW·slot over the cap: {s['capacity_violation_kw_slots']}")
+# What the meters saw (pev-day's "metered", from the endpoints' register readings) is what the
+# charge points drew, within each meter's whole Wh (2 Wh a transaction and slot, 8 W), and under P(t).
+metered = a.get("metered", {})
+check(metered.get("capacity_violation_kw_slots", 1.0) <= 1e-6, f"metered kW·slot over the cap: {metered}")
+for k, kw in zip(range(k0, k1 + 1), metered.get("fleet_kw", [])):
+    drew = [s["drawn_kw"][str(k)] for cp in log["charge_points"] for s in cp["sessions"] if str(k) in s["drawn_kw"]]
+    check(abs(kw - sum(drew)) <= 0.008 * len(drew) + 1e-9, f"slot {k}: metered {kw} kW, the charge points drew {sum(drew)}")
+check(len(metered.get("fleet_kw", [])) == k1 - k0 + 1, "pev-day reported no metered power per slot")
 print(f"[ocpp_day] slots {k0}..{k1}: {compared} sessions, worst |metered - pev-sim| / asked = {worst_plain:.2e} "
       f"(on chargers that take watts {worst_watts:.2e}; pev-sim's exact actuator {worst_exact:.2e}); "
       f"{interior} draws below the EV's limit, {rounded} cut by a charger's rounding; "

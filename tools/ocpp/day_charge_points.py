@@ -173,6 +173,9 @@ class DayPoint:
                         "--departure", sim.iso(departure), "--energy-kwh", f"{s['energy_kwh']:.6f}",
                         "--max-power-kw", f"{s['max_power_kw']:.6f}"], check=True)
         await self.wait_needs(departure, s["max_power_kw"] * 1000.0)
+        if s["arrival"] < k:  # plugged in before the day's first slot: its meter read there too
+            await self.runner.meter({"t": SLOT_S * k, "register_wh": self.shown_wh(),
+                                     "unit": "Wh" if self.spec["version"] == "1.6" else "kWh"})
 
     async def wait_needs(self, departure, max_w):
         path = self.args.state / f"charger_{self.i}.json"

@@ -170,6 +170,21 @@ int Report(Args a) {
   const double max_kwh = most.max_deliverable_kwh;
   const FleetConfig& c = in.config;
   nlohmann::json summary = KpisJson(c, ComputeDayKpis(in, day, fleet.schedule), f_star, max_kwh);
+  if (c.chargers.ocpp) {
+    // What the meters saw against P(t): the plans' kW·slot over the cap above says what was
+    // asked; this says what was drawn (an ignoring charger draws before anyone can know).
+    const std::vector<double> metered = OcppMeteredFleetKw(c, a.state_dir, a.k0, a.k1);
+    double over = 0.0, peak = 0.0;
+    int slots_over = 0;
+    for (size_t t = 0; t < metered.size(); ++t) {
+      const double excess = metered[t] - day.problem.b[t];
+      over += std::max(excess, 0.0);
+      slots_over += excess > 1e-9;
+      peak = std::max(peak, metered[t]);
+    }
+    summary["metered"] = {{"capacity_violation_kw_slots", over}, {"slots_over_cap", slots_over}, {"peak_kw", peak},
+                          {"fleet_kw", metered}};
+  }
   summary["max_deliverable_kwh"] = max_kwh;
   summary["max_deliverable_departed_kwh"] = most.max_deliverable_departed_kwh;
   summary["sessions_fully_servable_share"] = most.sessions_fully_servable_share;
