@@ -71,6 +71,7 @@ void ReadCharger(const ConfigNode& n, OcppConfig* c) {
   c->min_current_a = n.Double("min_current_a", 0.0);
   if (!(c->min_current_a >= 0 && c->min_current_a <= 80)) n.Fail("min_current_a", "a number in [0, 80] A per phase");
   c->heartbeat_s = IntIn(n, "heartbeat_s", 300, 10, 86400);
+  c->meter_interval_s = IntIn(n, "meter_interval_s", 0, 0, 3600);
   c->call_timeout_s = PositiveIn(n, "call_timeout_s", 30.0, 600.0);
   c->max_frame_bytes = IntIn(n, "max_frame_bytes", 65536, 1024, 1 << 24);
   c->default_departure_h = PositiveIn(n, "default_departure_h", 8.0, 72.0);
@@ -123,6 +124,7 @@ nlohmann::json Describe(const OcppConfig& c) {
           {"subprotocols", {"ocpp1.6", "ocpp2.0.1"}}, {"rate_unit", ToString(c.rate_unit)},
           {"phases", c.phases}, {"voltage_v", c.voltage_v}, {"stack_level", c.stack_level},
           {"max_periods", c.max_periods}, {"safe_share_kw", c.safe_share_kw}, {"min_current_a", c.min_current_a}, {"heartbeat_s", c.heartbeat_s},
+          {"meter_interval_s", c.meter_interval_s},
           {"security_profile", c.security_profile}, {"allow_insecure", c.allow_insecure},
           {"password_file", c.password_file}, {"password_length", c.password.size()},
           {"tls_cert_file", c.tls_cert_file}, {"tls_key_file", c.tls_key_file},

@@ -26,6 +26,7 @@ struct OcppConfig {
   double safe_share_kw = 0;  // the TxDefaultProfile's limit (pitfall 9)
   double min_current_a = 0;  // per phase: a limit in (0, this) goes out as 0 (pitfall 8); 0 = off
   int heartbeat_s = 300;
+  int meter_interval_s = 0;  // MeterValueSampleInterval / TxUpdatedInterval set at each connection; 0: the charger's
   int security_profile = 2;  // 1: Basic auth over ws, 2: Basic auth over TLS
   bool allow_insecure = false;  // profile 1 off loopback
   std::string password;         // read from password_file, never printed

@@ -16,7 +16,7 @@ nlohmann::json LinkCounters::ToJson() const {
           {"retries", retries}, {"rejected", rejected}, {"errors_received", errors_received},
           {"stray_results", stray_results}, {"profiles_accepted", profiles_accepted},
           {"composites_confirmed", composites_confirmed}, {"composite_mismatches", composite_mismatches},
-          {"ignored_profiles", ignored_profiles}};
+          {"ignored_profiles", ignored_profiles}, {"meter_interval_set", meter_interval_set}};
 }
 
 TxPlan PlanFor(const Commit& commit, const Transaction& t) {
@@ -111,6 +111,14 @@ void ChargePointLink::OnResult(const std::string& id, const nlohmann::json* payl
     queue_.back().expect_kw = in_force ? in_force->kw : -1;
   } else if (done.call.action == "GetCompositeSchedule" && status == "Accepted") {
     CheckComposite(done, *payload);
+  } else if (done.call.action == "ChangeConfiguration" || done.call.action == "SetVariables") {
+    const nlohmann::json* results =
+        payload->is_object() && payload->contains("setVariableResult") ? &payload->at("setVariableResult") : nullptr;
+    const bool accepted = done.call.action == "ChangeConfiguration"
+                              ? status == "Accepted"
+                              : results && results->is_array() && results->size() == 1 && (*results)[0].is_object() &&
+                                    (*results)[0].value("attributeStatus", "") == "Accepted";
+    ++(accepted ? counters_->meter_interval_set : counters_->rejected);  // never retried
   }
 }
 
@@ -143,6 +151,16 @@ void ChargePointLink::QueueProfile(const Transaction& t) {
 void ChargePointLink::OnConnected() {
   queue_.clear();
   outstanding_.reset();
+  // The meter's sample interval first: the ignored-profile detector is as fast as it (pitfall 7).
+  if (config_.meter_interval_s > 0) {
+    const std::string seconds = std::to_string(config_.meter_interval_s);
+    if (version_ == ocpp::Version::kOcpp16)
+      Queue("ChangeConfiguration", {{"key", "MeterValueSampleInterval"}, {"value", seconds}});
+    else
+      Queue("SetVariables", {{"setVariableData", {{{"attributeValue", seconds},
+                                                   {"component", {{"name", "SampledDataCtrlr"}}},
+                                                   {"variable", {{"name", "TxUpdatedInterval"}}}}}}});
+  }
   Queue("SetChargingProfile", DefaultProfileRequest(config_, version_));
   for (const auto& [id, t] : state_->transactions) QueueProfile(t);
 }

@@ -28,6 +28,7 @@ struct LinkCounters {
   int64_t unanswered_bad_frames = 0;           // malformed frames the spec says not to answer
   int64_t calls_out = 0, retries = 0, rejected = 0, errors_received = 0, stray_results = 0;
   int64_t profiles_accepted = 0, composites_confirmed = 0, composite_mismatches = 0, ignored_profiles = 0;
+  int64_t meter_interval_set = 0;  // the charger accepted ocpp.meter_interval_s
   nlohmann::json ToJson() const;
 };
 

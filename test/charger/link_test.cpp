@@ -42,6 +42,43 @@ json Start16(int64_t at, int meter) {
                                                    {"timestamp", at == kT0 ? "2027-01-01T00:00:00Z" : "2027-01-01T00:15:00Z"}}});
 }
 
+// ocpp.meter_interval_s: at each connection, before anything else, the charger is told its
+// meter sample interval (1.6 ChangeConfiguration MeterValueSampleInterval, 2.0.1 SetVariables
+// SampledDataCtrlr.TxUpdatedInterval); accepted is counted, anything else is rejected and not
+// retried. 0 (the default) sends nothing.
+TEST(ChargerLink, TheMeterSampleIntervalIsSetAtEachConnection) {
+  for (const auto version : {ocpp::Version::kOcpp16, ocpp::Version::kOcpp201}) {
+    const bool v16 = version == ocpp::Version::kOcpp16;
+    Fixture off(version);
+    off.link.OnConnected();
+    EXPECT_EQ(off.Drain().size(), 1u) << "only the TxDefaultProfile";
+    for (const bool accepts : {true, false}) {
+      Fixture f(version);
+      f.config.meter_interval_s = 60;
+      f.link.OnConnected();
+      const auto first = json::parse(*f.link.NextCall());
+      EXPECT_EQ(first[2], v16 ? "ChangeConfiguration" : "SetVariables");
+      if (v16) {
+        EXPECT_EQ(first[3], (json{{"key", "MeterValueSampleInterval"}, {"value", "60"}}));
+      } else {
+        EXPECT_EQ(first[3]["setVariableData"][0]["variable"]["name"], "TxUpdatedInterval");
+        EXPECT_EQ(first[3]["setVariableData"][0]["component"]["name"], "SampledDataCtrlr");
+        EXPECT_EQ(first[3]["setVariableData"][0]["attributeValue"], "60");
+      }
+      const std::string status = accepts ? "Accepted" : "Rejected";
+      const json answer = v16 ? json{{"status", status}}
+                              : json{{"setVariableResult", {{{"attributeStatus", status}, {"component", {{"name", "SampledDataCtrlr"}}},
+                                                              {"variable", {{"name", "TxUpdatedInterval"}}}}}}};
+      f.link.OnFrame(json::array({3, first[1], answer}).dump());
+      EXPECT_EQ(f.counters.meter_interval_set, accepts ? 1 : 0);
+      EXPECT_EQ(f.counters.rejected, accepts ? 0 : 1);
+      const auto rest = f.Drain();
+      ASSERT_EQ(rest.size(), 1u) << "then the TxDefaultProfile; a rejection is not retried";
+      EXPECT_EQ(rest[0][2], "SetChargingProfile");
+    }
+  }
+}
+
 TEST(ChargerLink, NoTxProfileBeforeTheTransactionIdThenOneForIt) {
   Fixture f(ocpp::Version::kOcpp16);
   f.link.OnConnected();

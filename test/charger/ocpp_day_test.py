@@ -155,6 +155,13 @@ for i, cp in enumerate(log["charge_points"]):
             interior += 1e-3 < p < min(s["max_power_kw"], 11.0) - 1e-3
             rounded += abs(p - taken(plan, cp["units"])) < 1e-12 and p < plan - 1e-12
 check(compared > 0, "no session in the window")
+# Every endpoint told its charger the meter's sample interval (the slot, as the day meters), and
+# each charge point accepted it (ChangeConfiguration in 1.6, SetVariables in 2.0.1).
+for i, cp in enumerate(log["charge_points"]):
+    counters = json.loads((ocpp / "state" / f"charger_{i}.counters.json").read_text())
+    check(counters.get("meter_interval_set", 0) >= 1, f"{cp['id']}: the meter interval was not set: {counters}")
+    check(any(e["dir"] == "configuration" and e["value"] == "900" for e in cp["events"]),
+          f"{cp['id']}: the charge point never saw the meter interval")
 # Equality is not trivial: the negotiation, not the EVs' limits, set some draws; the chargers'
 # rounding cut some (by at most one 0.1 A step, 69 W); and the exact actuator is further off.
 check(interior > 0, "every EV drew 0 or its own limit: the plans decided nothing")

@@ -41,7 +41,7 @@ ocpp_day_start() {
   for ((i = 0; i < n; i++)); do
     extra="  rate_unit: ${units[i % ${#units[@]}]}"$'\n'
     [ $((i % 5)) -eq 2 ] && extra+="  max_periods: 24"$'\n' || extra+="  max_periods: 96"$'\n'
-    printf 'ocpp:\n  listen_address: 127.0.0.%d\n  port: %d\n  charge_point_id: CP%d\n  station: %d\n  password_file: pw\n  safe_share_kw: 3.7\n  security_profile: 1\n  call_timeout_s: 30\n%s' \
+    printf 'ocpp:\n  listen_address: 127.0.0.%d\n  port: %d\n  charge_point_id: CP%d\n  station: %d\n  password_file: pw\n  safe_share_kw: 3.7\n  security_profile: 1\n  call_timeout_s: 30\n  meter_interval_s: 900\n%s' \
       "$((2 + i))" "$charger_port" "$i" "$i" "$extra" > "$dir/charger_$i.yaml"
     "$bin/pev-charger" --config "$dir/charger_$i.yaml" --state-dir "$state" 2> "$dir/logs/charger_$i.log" &
     ocpp_pids+=($!)

@@ -187,7 +187,24 @@ class Cp16Sim(Mixin, Cp16):
                                              schedule_start=iso(time.time()), charging_schedule=schedule)
 
 
+    @on(Action16.change_configuration)
+    def on_configuration(self, key, value, **_):
+        self.rec.add(dir="configuration", key=key, value=value)
+        return result16.ChangeConfiguration(status="Accepted" if key == "MeterValueSampleInterval" else "NotSupported")
+
+
 class Cp201Sim(Mixin, Cp201):
+    @on(Action201.set_variables)
+    def on_variables(self, set_variable_data, **_):
+        results = []
+        for d in set_variable_data:
+            known = d["component"]["name"] == "SampledDataCtrlr" and d["variable"]["name"] == "TxUpdatedInterval"
+            self.rec.add(dir="configuration", key=d["variable"]["name"], value=d["attribute_value"])
+            results.append({"attribute_status": "Accepted" if known else "UnknownVariable",
+                            "component": d["component"], "variable": d["variable"]})
+        return result201.SetVariables(set_variable_result=results)
+
+
     @on(Action201.set_charging_profile)
     def on_profile(self, evse_id, charging_profile, **_):
         status = self.answer_profile(charging_profile, charging_profile["charging_schedule"][0],
