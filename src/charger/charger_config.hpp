@@ -8,10 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "config/config_node.hpp"
+#include "ocpp/charging_limit.hpp"
 
 namespace pevsched::charger {
 
-enum class RateUnit { kW, kA };  // OCPP's chargingRateUnit "W" or "A"
+using ocpp::RateUnit;  // OCPP's chargingRateUnit "W" or "A"
 
 struct OcppConfig {
   std::string listen_address = "127.0.0.1";
@@ -25,6 +26,7 @@ struct OcppConfig {
   double safe_share_kw = 0;  // the TxDefaultProfile's limit (pitfall 9)
   double min_current_a = 0;  // per phase: a limit in (0, this) goes out as 0 (pitfall 8); 0 = off
   int heartbeat_s = 300;
+  int meter_interval_s = 0;  // MeterValueSampleInterval / TxUpdatedInterval set at each connection; 0: the charger's
   int security_profile = 2;  // 1: Basic auth over ws, 2: Basic auth over TLS
   bool allow_insecure = false;  // profile 1 off loopback
   std::string password;         // read from password_file, never printed
@@ -37,6 +39,10 @@ struct OcppConfig {
   double default_departure_h = 8.0;   // sessions that declare nothing (docs/ocpp.md "Sessions and the state file")
   double default_energy_kwh = 20.0;
   int slot_minutes = 15;
+
+  // What this charger takes of a limit (ocpp/charging_limit.hpp): unit, phases, voltage and
+  // minimum current; the fleet's station.charger_* keys must say the same.
+  ocpp::ChargerResolution Resolution() const { return {rate_unit, phases, voltage_v, min_current_a}; }
 };
 
 // Reads root["ocpp"] strictly: every key type- and range-checked, unknown keys refused, the

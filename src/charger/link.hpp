@@ -28,6 +28,7 @@ struct LinkCounters {
   int64_t unanswered_bad_frames = 0;           // malformed frames the spec says not to answer
   int64_t calls_out = 0, retries = 0, rejected = 0, errors_received = 0, stray_results = 0;
   int64_t profiles_accepted = 0, composites_confirmed = 0, composite_mismatches = 0, ignored_profiles = 0;
+  int64_t meter_interval_set = 0;  // the charger accepted ocpp.meter_interval_s
   nlohmann::json ToJson() const;
 };
 
@@ -72,6 +73,11 @@ class ChargePointLink {
   Transaction& Start(const std::string& id, int connector, int64_t at, double meter_start_wh);
   void Reading(Transaction* t, const nlohmann::json& meter_values);
   void CheckObeys(Transaction* t, double previous_wh, int64_t previous_utc);
+  struct Limits {
+    double newest = 0;  // the newest commit's highest limit over the interval (kW)
+    double any = 0;     // also every limit that may still have been in force (a late profile)
+  };
+  std::optional<Limits> LimitsKw(int64_t from_utc, int64_t to_utc) const;
 
   // handlers (handlers.cpp)
   nlohmann::json BootNotification(const nlohmann::json& p);
@@ -94,6 +100,7 @@ class ChargePointLink {
   std::deque<OutCall> queue_;
   std::optional<OutCall> outstanding_;
   std::optional<Commit> commit_;
+  std::optional<Commit> previous_commit_;  // in force until commit_'s profile reached the charger
   int64_t next_call_id_ = 1;
 };
 

@@ -1,6 +1,9 @@
 #include "fleet/ocpp_sessions.hpp"
 
 #include <algorithm>
+#include <iterator>
+#include <map>
+#include <cmath>
 #include <tuple>
 
 #include "charger/charger_state.hpp"
@@ -17,6 +20,7 @@ struct Candidate {
   int64_t started_utc = 0;
   std::string id;
   double delivered_kwh = 0.0;
+  double tolerance_kwh = 0.0;
 };
 
 Candidate FromTransaction(const FleetConfig& config, int station, const charger::Transaction& t) {
@@ -38,6 +42,8 @@ Candidate FromTransaction(const FleetConfig& config, int station, const charger:
   s.ev_model = "ocpp:" + t.id;
   const double scenario_per_ocpp = 900.0 / static_cast<double>(slot_s);
   c.delivered_kwh = spec.eta * t.EnergyWh() / 1000.0 * scenario_per_ocpp;
+  // register - meterStart, each read to the resolution (and 1e-6 Wh of floating point).
+  c.tolerance_kwh = spec.eta * (config.chargers.meter_resolution_wh + 1e-6) / 1000.0 * scenario_per_ocpp;
   return c;
 }
 
@@ -71,8 +77,41 @@ OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& sta
   for (const Candidate& c : all) {
     out.sessions.push_back(c.session);
     out.delivered_kwh.push_back(c.delivered_kwh);
+    out.meter_tolerance_kwh.push_back(c.tolerance_kwh);
   }
   return out;
+}
+
+double DeliveredKwh(double metered_kwh, double recorded_kwh, double tolerance_kwh) {
+  return std::abs(metered_kwh - recorded_kwh) <= tolerance_kwh ? recorded_kwh : metered_kwh;
+}
+
+namespace {
+
+// The register at `utc`, linear between the readings around it, clamped to the first and last.
+double RegisterAt(const std::map<int64_t, double>& readings, int64_t utc) {
+  const auto after = readings.lower_bound(utc);
+  if (after == readings.end()) return std::prev(after)->second;
+  if (after->first == utc || after == readings.begin()) return after->second;
+  const auto before = std::prev(after);
+  const double share = static_cast<double>(utc - before->first) / static_cast<double>(after->first - before->first);
+  return before->second + share * (after->second - before->second);
+}
+
+}  // namespace
+
+std::vector<double> OcppMeteredFleetKw(const FleetConfig& config, const std::string& state_dir, int64_t k0, int64_t k1) {
+  std::vector<double> kw(static_cast<size_t>(std::max<int64_t>(k1 - k0 + 1, 0)), 0.0);
+  const double hours_per_slot = config.chargers.slot_seconds / 3600.0;
+  for (int i = 0; i < config.stations; ++i)
+    for (const auto& [id, t] : charger::LoadChargerState(state_dir, i, "").transactions) {
+      if (t.readings.empty()) continue;
+      for (int64_t k = k0; k <= k1; ++k) {
+        const double wh = RegisterAt(t.readings, OcppSlotUtc(config, k + 1)) - RegisterAt(t.readings, OcppSlotUtc(config, k));
+        kw[static_cast<size_t>(k - k0)] += std::max(wh, 0.0) / 1000.0 / hours_per_slot;
+      }
+    }
+  return kw;
 }
 
 void WriteOcppCommit(const FleetConfig& config, const std::string& state_dir, int station, int64_t k,
