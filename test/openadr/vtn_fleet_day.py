@@ -10,7 +10,11 @@ before it planned with the default cap, horizons from it on commit under the cut
 there), so the checks are not vacuous. Then the same day with the cut known in advance from a
 hand-written signal file. Both days: every horizon commits, 0 kW.slot over the signalled cap;
 fully served and cost are printed side by side.
-tools/bench/openadr_fleet_day.sh runs the same over a longer window (PEV_FLEET_DAY=K0:K1:ANNOUNCE)."""
+tools/bench/openadr_fleet_day.sh runs the same over a longer window, for more stations and at other
+caps (PEV_FLEET_DAY=K0:K1:ANNOUNCE, PEV_FLEET_STATIONS, PEV_FLEET_CAPS=DEFAULT:CUT, and
+PEV_FLEET_BUDGET=default for the shipped iteration budgets and horizon length instead of the
+test's short ones). More than 8 stations put the whole fleet on the one port 31130
+(lcm.agent_groups false), so the day stays inside the table's ports."""
 import csv
 import json
 import os
@@ -21,7 +25,9 @@ import time
 from vtn_harness import Fail, cap_event, signals_config
 
 K0, K1, ANNOUNCE_AT = (int(v) for v in os.environ.get("PEV_FLEET_DAY", "76:85:80").split(":"))
-CUT, DEFAULT, STATIONS = 10.0, 60.0, 8
+DEFAULT, CUT = (float(v) for v in os.environ.get("PEV_FLEET_CAPS", "60:10").split(":"))
+STATIONS = int(os.environ.get("PEV_FLEET_STATIONS", "8"))
+SHORT_BUDGET = os.environ.get("PEV_FLEET_BUDGET", "test") != "default"
 CUT_SLOTS = range(ANNOUNCE_AT, ANNOUNCE_AT + 8)
 HERE = pathlib.Path(__file__).resolve().parent
 SCALE = max(1, int(os.environ.get("PEV_TEST_TIME_SCALE", "1") or 1))
@@ -39,10 +45,11 @@ def slot_utc(k):
 
 def run_day(root, bin_dir, out, sets, env=None):
     port = 31130  # udpm 31130..31149: 8 stations and the grid (docs/testing.md's table)
+    horizon_s, day_s = (120, 1800) if SHORT_BUDGET else (900, 4 * 3600)  # backstops, not assertions
     cmd = [root / "tools/run_day.sh", "--config", root / "config/fleet.yaml", "--from", K0, "--to", K1,
-           "--out", out, "--port", port, "--round-timeout-ms", 20000, "--timeout-s", 120 * SCALE,
+           "--out", out, "--port", port, "--round-timeout-ms", 20000, "--timeout-s", horizon_s * SCALE,
            "--no-plots", "--no-baselines", "--keep-logs", "all"] + sets
-    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=1800 * SCALE,
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=day_s * SCALE,
                        env=dict(os.environ, PEV_BIN_DIR=str(bin_dir), **(env or {})))
     check(r.returncode == 0, f"run_day.sh exited {r.returncode}: {r.stdout[-2000:]} {r.stderr[-2000:]}")
     summary = json.loads((out / "summary.json").read_text())
@@ -132,7 +139,7 @@ def check_logs(bin_dir, out, event_id):
 def late_day(vtn, work, root, bin_dir, fleet, pid):
     """The day with pev-signals polling the VTN, the cut created by the operator mid-day."""
     sig = work / "signal_vtn.json"
-    sets = fleet + signals_config(vtn.url, "feeder", sig)
+    sets = fleet + signals_config(vtn.url, "feeder", sig, extra=[f"openadr.default_cap_kw={DEFAULT:g}"])
     signals = start_signals(bin_dir, root, sets, sig)
     event = cap_event(pid, "evening cut", slot_utc(ANNOUNCE_AT), "PT2H", [CUT])
     env = {"PEV_ANNOUNCE_AT": str(ANNOUNCE_AT), "PEV_ANNOUNCE_VTN": vtn.url, "PEV_ANNOUNCE_TOKEN": vtn.token,
@@ -152,8 +159,10 @@ def main_run(vtn, work, root, bin_dir):
     sessions = work / "s8.csv"
     subprocess.run([str(bin_dir / "pev-scenario"), "--config", str(root / "config/fleet.yaml"), "--set",
                     f"fleet.stations={STATIONS}", "--out", str(sessions)], check=True, capture_output=True)
-    fleet = [a for s in [f"fleet.stations={STATIONS}", "fleet.slots=16", f"fleet.sessions_file={sessions}",
-                         "termination.max_iterations=300", "dynamics.dt=0.01"] for a in ("--set", s)]
+    short = ["fleet.slots=16", "termination.max_iterations=300", "dynamics.dt=0.01"] if SHORT_BUDGET else []
+    one_port = ["lcm.agent_groups=false"] if STATIONS > 8 else []  # 2 (n + 1) + 2 ports would leave the range
+    fleet = [a for s in [f"fleet.stations={STATIONS}", f"fleet.sessions_file={sessions}"] + short + one_port
+             for a in ("--set", s)]
     vtn.add_ven_user("pevsched", "pevsched-secret")
     pid = vtn.add_program("feeder")
     late, late_rows, late_out, event_id = late_day(vtn, work, root, bin_dir, fleet, pid)
@@ -168,10 +177,11 @@ def main_run(vtn, work, root, bin_dir):
         "events": [dict(cap_event(pid, "evening cut", slot_utc(ANNOUNCE_AT), "PT2H", [CUT]), id=event_id)],
         "rejected": [], "rejected_total": 0, "polls_ok": 1, "polls_failed": 0, "last_error": ""}))
     # Nobody refreshes this file: never stale within the day (the cut is known, not fetched).
-    ahead_sets = signals_config(vtn.url, "feeder", known, extra=["openadr.stale_after_s=86400"])
+    ahead_sets = signals_config(vtn.url, "feeder", known,
+                                extra=["openadr.stale_after_s=86400", f"openadr.default_cap_kw={DEFAULT:g}"])
     ahead, ahead_rows = run_day(root, bin_dir, work / "ahead", fleet + ahead_sets)
     check_day("known in advance", ahead, ahead_rows, event_id)
     check_horizons(work / "ahead", event_id, K0)
-    for key in ("sessions_fully_served_share", "energy_cost_eur", "energy_delivered_kwh"):
+    for key in ("sessions_fully_served_share", "energy_cost_eur", "energy_delivered_kwh", "capacity_violation_kw_slots"):
         print(f"fleet day {K0}..{K1}, cut from {ANNOUNCE_AT}: {key}: announced mid-day {late[key]:.6g}, "
               f"known in advance {ahead[key]:.6g}")
