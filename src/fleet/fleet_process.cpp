@@ -1,5 +1,7 @@
 #include "fleet/fleet_process.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -10,6 +12,8 @@
 #include "io/output_dir.hpp"
 #include "charging/horizon/fleet_builder.hpp"
 #include "charging/config/fleet_config.hpp"
+#include "charging/scenario/grid_power.hpp"
+#include "protocol/signal_record.hpp"
 #include "charger/utc_time.hpp"
 #include "fleet/ocpp_sessions.hpp"
 
@@ -73,6 +77,7 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   fp.station_specs = in.config.station_specs;
   fp.state = std::move(state);
   fp.config = in.config;
+  fp.data = std::make_shared<const FleetData>(std::move(in.data));
   // Processes started with different overrides run different instances: make the hash say so.
   std::string joined;
   for (const std::string& o : overrides) joined += o + "\n";
@@ -83,6 +88,44 @@ FleetProcess LoadFleetProcess(const std::string& config_path,
   fp.channels = FleetChannels(in.config.lcm.channel_prefix);
   fp.security = in.config.security;
   return fp;
+}
+
+namespace {
+
+bool SameValue(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// Slots where the two signals differ in anything a horizon takes from them.
+int DifferingSlots(const SlotSignal& a, const SlotSignal& b) {
+  const size_t T = a.cap_kw.size();
+  if (b.cap_kw.size() != T) return static_cast<int>(std::max(T, b.cap_kw.size()));
+  int differ = 0;
+  for (size_t t = 0; t < T; ++t)
+    differ += a.stale != b.stale || !SameValue(a.cap_kw[t], b.cap_kw[t]) ||
+              !SameValue(a.price_per_kwh[t], b.price_per_kwh[t]) || a.cap_source[t] != b.cap_source[t] ||
+              a.cap_event[t] != b.cap_event[t] || a.price_event[t] != b.price_event[t];
+  return differ;
+}
+
+}  // namespace
+
+int AdoptAnnouncedSignal(const pev::horizon_t& announcement, FleetProcess* fp) {
+  std::optional<SlotSignal> announced = AnnouncedSignal(announcement);
+  if (!announced || !fp->data || !fp->data->grid_signal.enabled) return 0;
+  const int64_t k = fp->horizon.horizon_id;
+  const int differ = DifferingSlots(*announced, SignalOnSlots(fp->data->grid_signal, fp->config.clock, k,
+                                                              fp->horizon.problem.slots));
+  if (differ == 0) return 0;
+  FleetData data = *fp->data;
+  data.grid_signal.announced_from = k;
+  data.grid_signal.announced = std::move(*announced);
+  FleetHorizon rebuilt;
+  std::string error;
+  if (!BuildFleetHorizon(fp->config, data, fp->sessions, fp->state, k, &rebuilt, &error))
+    throw ConfigError(fp->data->grid_signal.file, 0, "", "the grid's announced signal: " + error);
+  rebuilt.config_hash = fp->horizon.config_hash;  // with the overrides' part (LoadFleetProcess)
+  fp->horizon = std::move(rebuilt);  // in place: the inbox and the phases refer to it
+  fp->data = std::make_shared<const FleetData>(std::move(data));
+  return differ;
 }
 
 }  // namespace pevsched

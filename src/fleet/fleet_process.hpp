@@ -3,6 +3,7 @@
 // into horizon k, publish LCM types on a Bus, report exit codes and message statistics.
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,7 @@ struct FleetProcess {
   std::vector<StationSpec> station_specs;
   FleetState state;
   FleetConfig config;  // what it was read from (chargers.source: ocpp writes the station's commit)
+  std::shared_ptr<const FleetData> data;  // and the data (a station rebuilds under the grid's signal)
   std::string lcm_url;
   bool agent_groups = true;  // lcm.agent_groups
   FleetChannels channels;
@@ -53,6 +55,16 @@ struct FleetProcess {
 FleetProcess LoadFleetProcess(const std::string& config_path,
                               const std::vector<std::string>& overrides, int64_t k,
                               const std::string& state_dir);
+
+// One signal per horizon (docs/openadr.md "One signal per horizon"): every process reads the
+// signal file on its own, and a poll landing between the grid's read and a station's would give
+// them different signals. A station plans with the one the grid announced: when the announcement's
+// signal (AnnouncedSignal) differs from fp's own read in any slot, fp->horizon is rebuilt from
+// the same config, data, sessions and state with the announced signal on its slots (the one
+// builder, so the prices of a grid_signal station follow the same rule as the grid's). Returns
+// how many slots differed (0: they agreed, nothing changed; always 0 with grid.signals: file).
+// Throws ConfigError if the rebuild fails (it cannot on inputs that built the horizon once).
+int AdoptAnnouncedSignal(const pev::horizon_t& announcement, FleetProcess* fp);
 
 // Sender `self`'s inbox identity for horizon h (the benchmark is kBenchmarkSender).
 inline InboxIdentity InboxFor(const FleetHorizon& h, int self) {

@@ -19,7 +19,7 @@ pev::horizon_t Announcement(const FleetHorizon& h) {
   a.config_hash = static_cast<int64_t>(h.config_hash);
   a.start = 0;
   a.present.assign(h.stations, 0);
-  SetSignalRecord({h.signal_stale, h.cap_source, h.cap_event, h.price_event}, &a);
+  SetSignalRecord({h.signal_stale, h.cap_source, h.cap_event, h.price_event, h.signal_cap_kw, h.signal_price}, &a);
   return a;
 }
 

@@ -10,13 +10,27 @@
 
 namespace pevsched {
 
+// The station's problem under the grid's signal for this horizon, once per session.
+const pev::agent_problem_t& ProblemUnder(StationContext& s, const pev::horizon_t& announcement,
+                                         std::optional<pev::agent_problem_t>* problem) {
+  if (!*problem) {
+    s.signal_adopted_slots = AdoptAnnouncedSignal(announcement, &s.fp);
+    if (s.signal_adopted_slots > 0)
+      std::cerr << "pev-station " << s.self << ": horizon " << s.h.horizon_id << ": the grid's signal differs from "
+                << "this station's read in " << s.signal_adopted_slots << " slots; planning with the grid's\n";
+    *problem = AgentProblemMessage(s.h.problem, s.h.x0, s.self);
+  }
+  return **problem;
+}
+
 std::optional<pev::horizon_t> AwaitStart(StationContext& s) {
-  pev::agent_problem_t problem = AgentProblemMessage(s.h.problem, s.h.x0, s.self);
+  std::optional<pev::agent_problem_t> problem;
   RetryTimer retry(100);
   auto started = [&] {
     const auto& a = s.inbox.LatestHorizon();
+    if (a) ProblemUnder(s, *a, &problem);
     const bool acknowledged = a && s.self < static_cast<int>(a->present.size()) && a->present[s.self];
-    if (a && a->start == 0 && !acknowledged && retry.Due()) s.publisher.Publish(s.fp.channels.problem, &problem, 0);
+    if (a && a->start == 0 && !acknowledged && retry.Due()) s.publisher.Publish(s.fp.channels.problem, &*problem, 0);
     return a && a->start == 1;
   };
   // A grid still announcing is still gathering stations: wait while it does.

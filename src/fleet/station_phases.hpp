@@ -17,9 +17,10 @@
 namespace pevsched {
 
 // What every phase of one station's session shares: the horizon, which station, the bus, the
-// one receive screen and the one publisher.
+// one receive screen and the one publisher. The process is the station's own copy: AwaitStart
+// may rebuild its horizon under the grid's announced signal (AdoptAnnouncedSignal).
 struct StationContext {
-  StationContext(const FleetProcess& process, Bus& b, int station)
+  StationContext(FleetProcess& process, Bus& b, int station)
       : fp(process),
         h(process.horizon),
         self(station),
@@ -27,16 +28,19 @@ struct StationContext {
         inbox(b, process.channels, InboxFor(process.horizon, station), process.negotiation),
         publisher(b, process.horizon.fleet_id, process.horizon.horizon_id, station) {}
 
-  const FleetProcess& fp;
-  const FleetHorizon& h;
+  FleetProcess& fp;
+  const FleetHorizon& h;  // fp.horizon
   const int self;
   Bus& bus;
   FleetInbox inbox;
   FleetPublisher publisher;
+  int signal_adopted_slots = 0;  // slots where the grid's signal differed from this station's read
 };
 
 // Answers every announcement with this station's problem until the grid says start; the start
-// announcement, or nothing after the start-up timeout.
+// announcement, or nothing after the start-up timeout. The problem is built after the first
+// announcement heard, under the signal it announces (AdoptAnnouncedSignal; says so when the
+// station's own read differed).
 std::optional<pev::horizon_t> AwaitStart(StationContext& s);
 
 // kOk if the grid runs this station's config and admitted it; else why not (and says so).

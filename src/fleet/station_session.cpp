@@ -8,7 +8,7 @@
 
 namespace pevsched {
 
-StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationSessionOptions& options) {
+StationReport RunStationSession(FleetProcess fp, Bus& bus, const StationSessionOptions& options) {
   StationContext s(fp, bus, options.station);
   StationReport report;
   auto finish = [&](ServiceExit code) {
@@ -33,7 +33,7 @@ StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationS
            {"termination", r.criterion}, {"grid_heard", r.grid_heard},
            {"stalls", r.stalls}, {"skipped_iterations", r.skipped}, {"repeats", r.repeats},
            {"timed_out_rounds", r.timed_out_rounds},
-           {"plan_received", got_plan}};
+           {"plan_received", got_plan}, {"signal_adopted_slots", s.signal_adopted_slots}};
   ApplySlot(s, options.state_dir, code == ServiceExit::kOk, &stats);
   stats["exit_code"] = static_cast<int>(code);
   WriteServiceStats(options.out_dir, fmt::format("station_{}", s.self), s.inbox, stats.dump());

@@ -26,6 +26,6 @@ struct StationReport : SessionReport {
 };
 
 // Throws what the state and file writes throw (ConfigError on a corrupt state file: bad input).
-StationReport RunStationSession(const FleetProcess& fp, Bus& bus, const StationSessionOptions& options);
+StationReport RunStationSession(FleetProcess fp, Bus& bus, const StationSessionOptions& options);
 
 }  // namespace pevsched

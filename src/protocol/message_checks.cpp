@@ -83,6 +83,9 @@ bool SignalRecordOk(const pev::horizon_t& m) {
   const auto file = std::count(m.cap_source.begin(), m.cap_source.end(), H::CAP_FILE);
   if (file != 0 && (file != m.slots || m.signal_stale != 0 || m.num_events != 0)) return false;
   for (int32_t t = 0; t < m.slots; ++t) {
+    // The values: none from the file; a cap >= 0; a price only where an event set one.
+    if (file != 0 && (m.signal_cap_kw[t] != 0.0 || m.grid_price[t] != 0.0)) return false;
+    if (m.signal_cap_kw[t] < 0.0 || (m.price_event[t] < 0 && m.grid_price[t] != 0.0)) return false;
     const bool by_event = m.cap_source[t] == H::CAP_EVENT;
     if (by_event != (m.cap_event[t] >= 0) || m.cap_event[t] < -1 || m.cap_event[t] >= m.num_events) return false;
     if (m.cap_source[t] == H::CAP_SAFE && !m.signal_stale) return false;  // the safe cap is the stale fallback
@@ -102,7 +105,8 @@ std::string FitText(const std::string& text) {
 }
 
 bool ValuesOk(const pev::horizon_t& m) {
-  return Power(m.available_kw) && (m.start == 0 || m.start == 1) && AllIn(m.present, 0, 1) && SignalRecordOk(m);
+  return Power(m.available_kw) && Power(m.signal_cap_kw) && (m.start == 0 || m.start == 1) && AllIn(m.present, 0, 1) &&
+         SignalRecordOk(m);
 }
 bool ValuesOk(const pev::agent_problem_t& m) { return Power(m.x0) && AllIn(m.active, 0, 1); }
 bool ValuesOk(const pev::gradient_t& m) {
@@ -132,7 +136,9 @@ DropReason CheckHeader(const pev::header_t& h, const HeaderFilter& f) {
 }
 
 bool AllFinite(const pev::header_t&) { return true; }
-bool AllFinite(const pev::horizon_t& m) { return Finite(m.available_kw); }
+bool AllFinite(const pev::horizon_t& m) {
+  return Finite(m.available_kw) && Finite(m.signal_cap_kw) && Finite(m.grid_price);
+}
 bool AllFinite(const pev::agent_problem_t& m) {
   return Finite(m.a) && Finite(m.x0) && Finite(m.price_per_kwh) && Finite(m.slot_h) &&
          Finite(m.gamma) && Finite(m.eta) && Finite(m.energy_weight) &&
@@ -159,7 +165,8 @@ bool AllFinite(const pev::benchmark_t& m) {
 bool ShapeOk(const pev::header_t&) { return true; }
 bool ShapeOk(const pev::horizon_t& m) {
   return Sized(m.available_kw, m.slots) && Sized(m.present, m.stations) && Sized(m.cap_source, m.slots) &&
-         Sized(m.cap_event, m.slots) && Sized(m.price_event, m.slots) && m.num_events <= 2 * m.slots &&
+         Sized(m.cap_event, m.slots) && Sized(m.price_event, m.slots) && Sized(m.signal_cap_kw, m.slots) &&
+         Sized(m.grid_price, m.slots) && m.num_events <= 2 * m.slots &&
          Sized(m.event_id, m.num_events);
 }
 bool ShapeOk(const pev::agent_problem_t& m) {

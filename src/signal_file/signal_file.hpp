@@ -37,6 +37,10 @@ struct LoadedSignal {
   double fetched_unix_s = kNoValue;
   double now_unix_s = kNoValue;  // when the horizon read the file
   std::string fallback_tariff;
+  // The grid's announcement of slots announced_from.. (a station adopting it, docs/openadr.md
+  // "One signal per horizon"); -1: none. SignalOnSlots answers from it for the slots it covers.
+  int64_t announced_from = -1;
+  SlotSignal announced;
 };
 
 // Reads the signal file at `now_unix_s`. A file that does not exist yet (pev-signals has not

@@ -19,6 +19,7 @@ void to_json(nlohmann::json& j, const horizon_t& m) {
        {"seed", m.seed},       {"stations", m.stations}, {"config_hash", m.config_hash},
        {"start", m.start},     {"present", m.present}, {"signal_stale", m.signal_stale},
        {"cap_source", m.cap_source}, {"cap_event", m.cap_event}, {"price_event", m.price_event},
+       {"signal_cap_kw", m.signal_cap_kw}, {"grid_price", m.grid_price},
        {"num_events", m.num_events}, {"event_id", m.event_id}};
 }
 void to_json(nlohmann::json& j, const agent_problem_t& m) {

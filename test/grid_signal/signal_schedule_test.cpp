@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "grid_signal_test_util.hpp"
+#include "support/openadr_events.hpp"
 
 namespace pevsched {
 namespace {

@@ -148,6 +148,7 @@ def decode_horizon(data):
     h["present"] = w.many("b", stations)
     h["signal_stale"] = w.one("b")
     h["cap_source"], h["cap_event"], h["price_event"] = w.many("b", slots), w.many("h", slots), w.many("h", slots)
+    h["signal_cap_kw"], h["grid_price"] = w.many("d", slots), w.many("d", slots)
     h["event_id"] = [bytes(w.many("B", w.one("i"))[:-1]).decode() for _ in range(w.one("h"))]
     h["end"] = w.at
     return h
@@ -201,7 +202,7 @@ def check_signal_record(plain, module):
     check(plain is not None, "no start announcement (horizon_t, start = 1) in the log")
     if plain is None:
         return
-    fields = ("cap_source", "cap_event", "price_event", "event_id")
+    fields = ("cap_source", "cap_event", "price_event", "signal_cap_kw", "grid_price", "event_id")
     check([plain[f] for f in fields] + [plain["signal_stale"]] ==
           [list(getattr(module, f)) for f in fields] + [module.signal_stale],
           "the generated module decodes the signal record differently")

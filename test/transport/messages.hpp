@@ -1,6 +1,7 @@
 #pragma once
 // Fully populated example messages (every field away from its default) for the transport tests.
 #include <cstdint>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -48,12 +49,13 @@ inline pev::horizon_t MakeHorizon() {
   return m;
 }
 
-// The same horizon under grid.signals: openadr3: slots 1 and 2 capped by event "cut-7", slot 2
-// and 3 priced by event "tariff-2", slot 0 at the default cap.
+// The same horizon under grid.signals: openadr3: slots 1 and 2 capped at 25 kW by event "cut-7",
+// slot 2 and 3 priced 0.31 per kWh by event "tariff-2", slots 0 and 3 at the default cap 60 kW.
 inline pev::horizon_t MakeSignalledHorizon() {
   pev::horizon_t m = MakeHorizon();
+  const double none = std::nan("");
   SetSignalRecord({false, {"default", "event", "event", "default"}, {"", "cut-7", "cut-7", ""},
-                   {"", "", "tariff-2", "tariff-2"}}, &m);
+                   {"", "", "tariff-2", "tariff-2"}, {60, 25, 25, 60}, {none, none, 0.31, 0.31}}, &m);
   return m;
 }
 

@@ -124,6 +124,8 @@ void SetSupply(const FleetConfig& config, const FleetData& data, int64_t k, Flee
   for (int t = 0; t < T; ++t) out->cap_source.push_back(CapSourceName(signal.cap_source[t]));
   out->cap_event = signal.cap_event;
   out->price_event = signal.price_event;
+  out->signal_cap_kw = signal.cap_kw;
+  out->signal_price = signal.price_per_kwh;
 }
 
 // The n station costs (with their masks and the sessions they stand for), then the grid agent's.

@@ -26,10 +26,12 @@ struct FleetHorizon : AllocationInstance {
   // sessions; see charging/horizon/fleet_builder.hpp).
   std::vector<std::vector<int>> target_sessions;
   // grid.signals: openadr3 (docs/openadr.md): per slot where P(t) came from ("event",
-  // "default", "safe"), the event that set it and the event that set the grid price ("" none).
-  // Empty with grid.signals: file.
+  // "default", "safe"), the event that set it and the event that set the grid price ("" none),
+  // the signalled cap (before any reservation) and the grid price (NaN: none). Empty with
+  // grid.signals: file.
   bool signal_stale = false;
   std::vector<std::string> cap_source, cap_event, price_event;
+  std::vector<double> signal_cap_kw, signal_price;
 };
 
 }  // namespace pevsched

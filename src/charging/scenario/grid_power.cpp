@@ -49,7 +49,20 @@ double SlotStartUtcS(const ScenarioClock& clock, int64_t slot) {
   return static_cast<double>(minutes) * 60.0;
 }
 
+namespace {
+
+// Slots [from, from + T) of an announced signal.
+SlotSignal Slice(const SlotSignal& s, size_t from, int T) {
+  auto part = [&](const auto& v) { return std::vector(v.begin() + from, v.begin() + from + T); };
+  return SlotSignal{s.stale, part(s.cap_kw), part(s.price_per_kwh), part(s.cap_source), part(s.cap_event),
+                    part(s.price_event)};
+}
+
+}  // namespace
+
 SlotSignal SignalOnSlots(const LoadedSignal& signal, const ScenarioClock& clock, int64_t k, int T) {
+  const int64_t from = signal.announced_from, announced = static_cast<int64_t>(signal.announced.cap_kw.size());
+  if (from >= 0 && k >= from && k + T <= from + announced) return Slice(signal.announced, static_cast<size_t>(k - from), T);
   std::vector<double> starts(static_cast<size_t>(T));
   for (int t = 0; t < T; ++t) starts[t] = SlotStartUtcS(clock, k + t);
   return ExpandSignal(signal.events, signal.policy, starts, kSlotMinutes * 60.0, signal.fetched_unix_s,

@@ -105,7 +105,7 @@ TEST(GridPhases, AnnounceHorizonWithoutStationsNeverStarts) {
 // refuses with the documented codes (docs/fleet.md: 2 bad input, 3 the horizon never started).
 TEST(StationPhases, AwaitStartThenAdmissionRefusesAnotherConfigOrAnOmission) {
   const fs::path dir = Scratch("phase_admission");
-  const FleetProcess fp = FourStations(dir, 2000);
+  FleetProcess fp = FourStations(dir, 2000);
   InProcessHub hub;
   auto grid_bus = hub.Connect(), station_bus = hub.Connect();
   StationContext s(fp, *station_bus, 1);

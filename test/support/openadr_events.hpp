@@ -1,5 +1,5 @@
 #pragma once
-// Hand-written OpenADR 3 events for the grid-signal tests.
+// Hand-written OpenADR 3 events for the grid-signal tests and the signalled fleet's.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +30,15 @@ inline nlohmann::json CapEvent(const std::string& id, const std::string& start, 
   return {{"id", id}, {"programID", program}, {"eventName", "cut " + id},
           {"intervalPeriod", {{"start", start}, {"duration", duration}}},
           {"payloadDescriptors", {CapDescriptor()}}, {"intervals", intervals}};
+}
+
+// An event of program "p1" with one PRICE interval (EUR per kWh) from `start`, `duration` long.
+inline nlohmann::json PriceEvent(const std::string& id, const std::string& start, const std::string& duration,
+                                 double price_per_kwh) {
+  return {{"id", id}, {"programID", "p1"}, {"eventName", "price " + id},
+          {"intervalPeriod", {{"start", start}, {"duration", duration}}},
+          {"payloadDescriptors", {PriceDescriptor()}},
+          {"intervals", {{{"id", 0}, {"payloads", {Payload("PRICE", price_per_kwh)}}}}}};
 }
 
 }  // namespace pevsched::test
