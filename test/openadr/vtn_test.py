@@ -5,6 +5,7 @@ VTN's API. A missing VTN or PostgreSQL fails the case with the set-up command to
 Usage: vtn_test.py CASE REPO_ROOT BIN_DIR (exit 0 on success, 1 with what failed)."""
 import json
 import pathlib
+import shutil
 import socket
 import sys
 import tempfile
@@ -13,8 +14,12 @@ import threading
 from vtn_harness import Fail, Vtn, cap_event, run_signals, signals_config
 
 CASE, ROOT, BIN = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
-port = 31100  # each case's VTN takes port + 1 (PostgreSQL) and + 2 (the VTN), docs/testing.md's table
-PORTS = {name: port + 10 * i for i, name in enumerate(["oauth", "down_up", "bad_payloads", "day", "fleet_day"])}
+# docs/testing.md's table: each case's VTN takes base + 1 (PostgreSQL) and + 2 (the VTN), down_up's
+# silent server base + 3. The four cases 31150..31189; fleet_day's VTN 31141..31142, beside the
+# fleet's udpm ports 31130..31149 (vtn_fleet_day.py).
+port = 31150
+PORTS = {name: port + 10 * i for i, name in enumerate(["oauth", "down_up", "bad_payloads", "day"])}
+PORTS["fleet_day"] = 31140
 
 
 def check(ok, what):
@@ -123,17 +128,20 @@ CASES = {"oauth": case_oauth, "down_up": case_down_up, "bad_payloads": case_bad_
 
 
 def main():
+    """The case's scratch directory goes when it passes; a failure keeps it and says where."""
+    work = pathlib.Path(tempfile.mkdtemp(prefix=f"pev_vtn_{CASE}_"))
     try:
         if CASE in ("day", "fleet_day"):
             day = __import__(f"vtn_{CASE}")
             with Vtn(PORTS[CASE]) as vtn:
-                day.main_run(vtn, pathlib.Path(tempfile.mkdtemp(prefix=f"pev_vtn_{CASE}_")), ROOT, BIN)
+                day.main_run(vtn, work, ROOT, BIN)
         else:
             with Vtn(PORTS[CASE]) as vtn:
-                CASES[CASE](vtn, pathlib.Path(tempfile.mkdtemp(prefix=f"pev_vtn_{CASE}_")))
+                CASES[CASE](vtn, work)
     except Fail as e:
-        print(f"{CASE}: FAILED: {e}")
+        print(f"{CASE}: FAILED: {e} (its files are in {work})")
         return 1
+    shutil.rmtree(work, ignore_errors=True)
     print(f"{CASE}: ok")
     return 0
 
