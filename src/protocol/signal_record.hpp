@@ -4,8 +4,8 @@
 // into one short table of event ids, so a log says which signal each slot used without a string
 // per slot. The horizon keeps the record by name (FleetHorizon); this is the one translation
 // between the names and the message, both ways; and the one way back from an announcement to
-// the signal on its slots, which every station plans with (docs/openadr.md "One signal per
-// horizon").
+// the signal on its slots, which every station plans with
+// (docs/openadr.md "One signal per horizon").
 #include <optional>
 #include <string>
 #include <vector>

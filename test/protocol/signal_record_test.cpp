@@ -71,8 +71,8 @@ TEST(SignalRecord, ARecordOfTheWrongSizeOrAnUnknownSourceIsRefused) {
   EXPECT_FALSE(SetSignalRecord({false, {"event", "sun", "default", "default"}, {"e", "", "", ""}, {"", "", "", ""},
                                 caps, prices},
                                &h));
-  // A signalled record without the values the stations plan with (docs/openadr.md "One signal
-  // per horizon").
+  // A signalled record without the values the stations plan with
+  // (docs/openadr.md "One signal per horizon").
   EXPECT_FALSE(SetSignalRecord({false, {"event", "default", "default", "default"}, {"e", "", "", ""},
                                 {"", "", "", ""}, {}, {}},
                                &h));
