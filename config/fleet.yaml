@@ -41,10 +41,16 @@ station:
   # same v on e < 0 stops over-delivery unless a price falls below -v*eta (NL 2023: >= -0.08).
   unserved_eur_per_kwh: 1.0   # v, value of unserved energy (EUR per kWh stored)
   # When the feeder cannot fill everyone, the sessions that leave first are worth more:
-  # v_j = v*(1 + rho*(T - to_j)/T), and a small w spreads only what is left. On the default
-  # day (pev-sim --day, docs/pev-sim.md "PEV horizon in pev-sim") rho 4, w 0.01 fully serve 64.6 % of the departed
-  # sessions against 50.8 % with rho 0, w 1, for the same energy.
-  departure_priority: 4       # rho
+  # v_j = v*(1 + rho*(W - to_j)_+/W) for a session leaving to_j slots from now, and a small w
+  # spreads only what is left. W = 8 slots (2 h) and rho = 8 make two sessions leaving one slot
+  # apart differ by v*rho/W = 1 EUR/kWh, twice the widest tariff spread, so the one leaving
+  # first is filled first whatever its station's tariff; sessions leaving later than W all
+  # weigh v, and price decides among them. On the default weekday this fully serves 86.2 % of
+  # the departed sessions at 104.9 EUR, against 78.5 % at 97.6 with the gentle rho 4 over the
+  # whole horizon (departure_priority_slots 0), and EDF's 84.6 % at 110.4 (docs/day.md
+  # "A ranking window").
+  departure_priority: 8         # rho
+  departure_priority_slots: 8   # W, slots; 0: the whole horizon
   energy_weight: 0.01         # w, per kWh^2
   # The box 0 <= x <= p_max held exactly (Ipopt's bounds; the dynamics' multipliers on a squared
   # hinge of weight penalty_weight). The soft squared_hinge let x* sit up to 0.12 kW over p_max,

@@ -26,7 +26,11 @@ DayProblem BuildDayProblem(const FleetInputs& in, int64_t k0, int64_t k1) {
   p.active.assign(static_cast<size_t>(m + 1) * T, 0);
   for (int a = 0; a < m; ++a) {
     const Session& s = in.sessions[day.session_of_agent[a]];
-    const StationSpec& spec = c.station_specs[s.station];
+    StationSpec spec = c.station_specs[s.station];
+    // One problem over the whole day has no "now" to measure a ranking window from (a window
+    // from its first slot would rank only the sessions leaving then), so it ranks by departure
+    // over the whole day, as the horizon's default shape does (docs/design.md §3.5).
+    spec.departure_priority_slots = 0;
     PevStationCost cost;
     cost.price_per_kwh.resize(T);
     for (int t = 0; t < T; ++t) cost.price_per_kwh[t] = PricePerKwh(in.data, spec.tariff, c.clock, k0 + t);

@@ -175,11 +175,13 @@ TEST(FleetConfig, BadKeysNameTheFileLineAndKey) {
               "fleet.forecast_reserve_share", "forecast_reserve_share: 1.5");
   ExpectError("congestion", "  arrivals: plugged_in", "  arrivals: forecast\n  forecast_congestion_eur_per_kwh: -0.1",
               "fleet.forecast_congestion_eur_per_kwh", "forecast_congestion_eur_per_kwh: -0.1");
-  ExpectError("priority", "  departure_priority: 4", "  departure_priority: -2", "station.departure_priority",
+  ExpectError("priority", "  departure_priority: 8", "  departure_priority: -2", "station.departure_priority",
               "departure_priority: -2");
-  ExpectError("unit", "  departure_priority: 4", "  departure_priority: 4\n  charger_unit: [W, kW]", "station.charger_unit",
+  ExpectError("window", "  departure_priority_slots: 8", "  departure_priority_slots: 2.5",
+              "station.departure_priority_slots", "departure_priority_slots: 2.5");
+  ExpectError("unit", "  departure_priority: 8", "  departure_priority: 8\n  charger_unit: [W, kW]", "station.charger_unit",
               "charger_unit: [W, kW]");
-  ExpectError("phases", "  departure_priority: 4", "  departure_priority: 4\n  charger_phases: 4", "station.charger_phases",
+  ExpectError("phases", "  departure_priority: 8", "  departure_priority: 8\n  charger_phases: 4", "station.charger_phases",
               "charger_phases: 4");
   ExpectError("mweight", "  multiplier_every: 20", "  multiplier_every: 20\n  multiplier_weight: 0",
               "dynamics.multiplier_weight", "multiplier_weight: 0");

@@ -139,7 +139,9 @@ TEST(HorizonBuilder, KnownArrivalsGiveOneTargetPerSession) {
       EXPECT_EQ(target.to_slot, std::min<int64_t>(s.departure_slot - k, T));
       EXPECT_DOUBLE_EQ(target.energy_kwh, std::max(s.energy_kwh - state.delivered_kwh[expected[j]], 0.0));
       EXPECT_DOUBLE_EQ(target.p_max_kw, std::min(spec.p_max_kw, s.max_power_kw));
-      const double sooner = static_cast<double>(T - std::min<int64_t>(s.departure_slot - k, T)) / T;
+      // v_j = v*(1 + rho*(W - to_j)_+/W), W the ranking window (the horizon when 0).
+      const int W = spec.departure_priority_slots > 0 ? spec.departure_priority_slots : T;
+      const double sooner = std::max<double>(W - std::min<int64_t>(s.departure_slot - k, T), 0.0) / W;
       EXPECT_DOUBLE_EQ(target.value_per_kwh, spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * sooner));
     }
     stations_with_two += expected.size() >= 2;
@@ -150,6 +152,32 @@ TEST(HorizonBuilder, KnownArrivalsGiveOneTargetPerSession) {
       EXPECT_DOUBLE_EQ(c.price_per_kwh[t], PricePerKwh(in.data, spec.tariff, config.clock, k + t));
   }
   EXPECT_GT(stations_with_two, 0) << "the default scenario should have a station with two sessions";
+}
+
+// A ranking window W (station.departure_priority_slots): a session leaving within W slots of k
+// is worth v*(1 + rho*(W - to)/W), one leaving later exactly v, whatever the horizon's length.
+// Checked by hand on a rho = 8, W = 8 fleet: leaving in 1 slot is worth 8 v, in 4 slots 5 v.
+TEST(HorizonBuilder, RankingWindowRanksOnlyTheSessionsLeavingSoon) {
+  const FleetInputs in = LoadFleetInputs(LoadFleetConfig(
+      testing::FleetYaml(), {"station.departure_priority=8", "station.departure_priority_slots=8"}));
+  int soon = 0, later = 0;
+  for (int64_t k : {60, 70, 80}) {
+    const FleetHorizon h = BuildFleetHorizon(in.config, in.data, in.sessions, {}, k);
+    for (int i = 0; i < h.stations; ++i) {
+      const double v = in.config.station_specs[i].unserved_eur_per_kwh;
+      for (const EnergyTarget& target : std::get<PevStationCost>(h.problem.costs[i]).targets) {
+        if (target.to_slot >= 8) {
+          EXPECT_DOUBLE_EQ(target.value_per_kwh, v) << "station " << i << " leaving at +" << target.to_slot;
+          ++later;
+          continue;
+        }
+        ++soon;
+        EXPECT_DOUBLE_EQ(target.value_per_kwh, v * (9.0 - target.to_slot)) << "station " << i;
+      }
+    }
+  }
+  EXPECT_GT(soon, 0) << "some EV should leave within 8 slots of k";
+  EXPECT_GT(later, 0) << "some EV should stay longer than 8 slots";
 }
 
 // The default, `plugged_in`: a horizon holds only the EV plugged in at k, never a future one.

@@ -123,6 +123,28 @@ TEST(DayProblem, SessionValuesFollowTheirOwnDeparture) {
       << "the window should hold sessions that leave at different times";
 }
 
+// A ranking window is measured from a horizon's "now"; the offline day problem has none, so it
+// ranks over the whole day as without one (from its first slot, a window of 4 would have
+// given every session leaving after kFrom + 4 the bare v, and most of them do).
+TEST(DayProblem, RanksOverTheWholeDayWhateverTheWindow) {
+  const FleetInputs in = LoadFleetInputs(LoadFleetConfig(
+      testing::FleetYaml(), {"fleet.stations=8", "fleet.sessions_file=\"\"", "fleet.slots=16",
+                             "station.departure_priority_slots=4"}));
+  ASSERT_EQ(in.config.station_specs.front().departure_priority_slots, 4);
+  const DayProblem day = BuildDayProblem(in, kFrom, kTo);
+  const int T = day.problem.slots;
+  int after_window = 0;
+  for (size_t a = 0; a < day.session_of_agent.size(); ++a) {
+    const Session& s = in.sessions[day.session_of_agent[a]];
+    const StationSpec& spec = in.config.station_specs[s.station];
+    const double to = static_cast<double>(std::min<int64_t>(s.departure_slot, kTo + 1) - kFrom);
+    EXPECT_DOUBLE_EQ(std::get<PevStationCost>(day.problem.costs[a]).targets.front().value_per_kwh,
+                     spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * (T - to) / T));
+    after_window += to > 4 && to < T;
+  }
+  EXPECT_GT(after_window, 0) << "some session should leave after the window but before the day's end";
+}
+
 // With the default exact cap, neither the offline optimum nor the centralised MPC draws more than
 // P(t) in any slot (the reference obeys the cap it judges; the uncontrolled baseline is blind
 // to P by definition).

@@ -45,11 +45,20 @@ def chart(summary, path):
         xy = (round(k["energy_cost_eur"], 6), round(100 * k["sessions_fully_served_share"], 6))
         points.setdefault(xy, []).append(label)
     right = max(x for x, _ in points)
+    span_x = max(right - min(x for x, _ in points), 1e-9)
+    span_y = max(max(y for _, y in points) - min(y for _, y in points), 1e-9)
+    placed = []  # points already labelled above themselves
     fig, ax = plt.subplots(figsize=(7, 5))
     for (x, y), labels in points.items():
         ax.scatter([x], [y])
         at_right = x == right  # the costliest point's label runs leftwards, inside the axes
-        ax.annotate(" = ".join(labels), (x, y), textcoords="offset points", xytext=(-5 if at_right else 5, 5),
+        # A point close to one already labelled (the fleet and its MPC often are) takes its label
+        # below, so the two do not print over each other.
+        crowded = any(abs(x - px) < 0.08 * span_x and abs(y - py) < 0.05 * span_y for px, py in placed)
+        if not crowded:
+            placed.append((x, y))
+        ax.annotate(" = ".join(labels), (x, y), textcoords="offset points",
+                    xytext=(-5 if at_right else 5, -12 if crowded else 5),
                     fontsize=9, ha="right" if at_right else "left")
     ax.set_xlabel("energy cost (EUR)")
     ax.set_ylabel("departed sessions fully served (%)")

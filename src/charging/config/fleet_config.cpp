@@ -159,6 +159,7 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   const auto weight = Numbers(n, "energy_weight", defaults.energy_weight);
   const auto unserved = Numbers(n, "unserved_eur_per_kwh", defaults.unserved_eur_per_kwh);
   const auto priority = Numbers(n, "departure_priority", defaults.departure_priority);
+  const auto priority_slots = Numbers(n, "departure_priority_slots", defaults.departure_priority_slots);
   const auto tariffs = n.Has("tariff") ? Names(n, "tariff") : std::vector<std::string>{kDayAheadTariff};
   for (double v : p_max) if (!(v > 0)) n.Fail("p_max_kw", "expected powers > 0 (kW)");
   for (double v : p_max) n.RequireAtMost("p_max_kw", v, limits::kMaxChargerKw, "kW");
@@ -171,6 +172,10 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
       n.Fail("unserved_eur_per_kwh", "expected finite values > 0 (EUR per kWh of unserved energy)");
   for (double v : priority)
     if (!(v >= 0) || !std::isfinite(v)) n.Fail("departure_priority", "expected finite values >= 0");
+  for (double v : priority_slots)
+    if (!(v >= 0 && v <= limits::kMaxHorizonSlots && v == std::floor(v)))
+      n.Fail("departure_priority_slots", "expected whole numbers of slots in [0, " +
+                                             std::to_string(limits::kMaxHorizonSlots) + "] (0: the whole horizon)");
   for (const auto& t : tariffs)
     if (t != kDayAheadTariff && t != kGridSignalTariff && !c->data.tariffs.count(t))
       n.Fail("tariff", "expected nl_day_ahead, grid_signal or a tariff of data.tariffs, got '" + t + "'");
@@ -187,7 +192,8 @@ void ReadStationSection(const ConfigNode& n, FleetConfig* c) {
   for (int i = 0; i < c->stations; ++i)
     c->station_specs.push_back({p_max[i % p_max.size()], eta[i % eta.size()], gamma[i % gamma.size()],
                                 tariffs[i % tariffs.size()], weight[i % weight.size()],
-                                unserved[i % unserved.size()], priority[i % priority.size()], chargers[i]});
+                                unserved[i % unserved.size()], priority[i % priority.size()],
+                                static_cast<int>(priority_slots[i % priority_slots.size()]), chargers[i]});
 }
 
 void ReadGridSection(const ConfigNode& n, FleetConfig* c) {

@@ -28,9 +28,13 @@ struct StationSpec {
   std::string tariff;      // name of a tariff in FleetData
   double energy_weight = 1.0;  // w: spreads a forced shortfall (per kWh^2), > 0
   double unserved_eur_per_kwh = 1.0;  // v: value of unserved energy, per stored kWh, > 0
-  // rho >= 0: a session leaving sooner is worth more, v_j = v*(1 + rho*(T - to_j)/T), so when
+  // rho >= 0: a session leaving sooner is worth more, v_j = v*(1 + rho*(W - to_j)_+/W), so when
   // the feeder cannot serve everyone the sessions that leave first are filled first.
   double departure_priority = 0.0;
+  // W, in slots: the ranking's reach. 0: the whole horizon T (a gentle slope over the day).
+  // A short window ranks steeply only the sessions leaving soon, which are the ones a binding
+  // feeder forces a choice between, and leaves cost to decide among the later ones.
+  int departure_priority_slots = 0;
   // The station's charger as an actuator (station.charger_*): it takes a planned power rounded
   // down to 0.1 of its unit, and 0 under the EV's minimum current (ocpp/charging_limit.hpp, the
   // rule pev-charger writes its profiles with). None: the model's exact actuator.

@@ -27,7 +27,8 @@ AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64
 }
 
 double SessionValuePerKwh(const StationSpec& spec, int to_slot, int slots) {
-  const double sooner = static_cast<double>(std::max(slots - to_slot, 0)) / std::max(slots, 1);
+  const int window = spec.departure_priority_slots > 0 ? spec.departure_priority_slots : std::max(slots, 1);
+  const double sooner = static_cast<double>(std::max(window - to_slot, 0)) / window;
   return spec.unserved_eur_per_kwh * (1.0 + spec.departure_priority * sooner);
 }
 

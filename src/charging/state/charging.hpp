@@ -26,7 +26,7 @@ AppliedCharge ApplyCharge(const Session* session, const StationSpec& spec, int64
                           double planned_kw, double delivered_kwh);
 
 // v_j, the value of a session's unserved energy in a problem of `slots` slots whose target
-// window ends at `to_slot`: v*(1 + rho*(slots - to_slot)/slots) (StationSpec).
+// window ends at `to_slot`: v*(1 + rho*(W - to_slot)_+/W), W the spec's window or else `slots`.
 double SessionValuePerKwh(const StationSpec& spec, int to_slot, int slots);
 
 // The session of `station` plugged in at `slot` (index into sessions), or -1.
