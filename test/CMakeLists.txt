@@ -257,6 +257,12 @@ add_test(NAME ChargerDay.AnOcppDayEqualsPevSimDay
          COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/charger/ocpp_day_test.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin 64 71)
 set_tests_properties(ChargerDay.AnOcppDayEqualsPevSimDay PROPERTIES RUN_SERIAL TRUE LABELS process TIMEOUT 1800)
+# Two chargers that ignore every profile stay inside P(t) by their meters, thanks to trust after
+# verification, and go over it without (docs/ocpp.md "Faults keep the feeder safe"). Serial.
+add_test(NAME ChargerDay.IgnoringChargersStayUnderTheCapByTheirMeters
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/charger/ocpp_ignore_day_test.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin 78 84)
+set_tests_properties(ChargerDay.IgnoringChargersStayUnderTheCapByTheirMeters PROPERTIES RUN_SERIAL TRUE LABELS process TIMEOUT 1800)
 
 # The grid signal (src/grid_signal): OpenADR 3 events onto slots, against hand-computed schedules.
 file(GLOB PEV_GRID_SIGNAL_TESTS CONFIGURE_DEPENDS grid_signal/*_test.cpp)

@@ -102,13 +102,17 @@ ChargerState LoadChargerState(const std::string& dir, int station, const std::st
   const std::string path = ChargerStatePath(dir, station);
   if (!std::filesystem::exists(path)) return s;
   const JsonFile f = JsonFile::Read(path);
-  f.Object({}, {"station", "charge_point_id", "next_transaction_id", "next_profile_id", "transactions"});
+  f.Object({}, {"station", "charge_point_id", "next_transaction_id", "next_profile_id", "verified", "transactions"});
   if (f.Integer({"station"}, 0, 100000) != station) f.Fail({"station"}, fmt::format("{}, this file's station", station));
   if (charge_point_id.empty()) s.charge_point_id = f.String({"charge_point_id"});
   else if (f.String({"charge_point_id"}) != charge_point_id)
     f.Fail({"charge_point_id"}, fmt::format("\"{}\", the configured charge_point_id", charge_point_id));
   s.next_transaction_id = f.Integer({"next_transaction_id"}, 1, int64_t{1} << 31);
   s.next_profile_id = static_cast<int>(f.Integer({"next_profile_id"}, 100, 1 << 30));
+  if (f.At({}).contains("verified")) {  // absent in files written before it existed: not verified
+    if (!f.At({"verified"}).is_boolean()) f.Fail({"verified"}, "true or false");
+    s.verified = f.At({"verified"}).get<bool>();
+  }
   for (const auto& [id, value] : f.Object({"transactions"}, {}).items()) s.transactions[id] = FromJson(f, id);
   return s;
 }
@@ -118,7 +122,7 @@ void SaveChargerState(const std::string& dir, const ChargerState& s) {
   for (const auto& [id, t] : s.transactions) tx[id] = ToJson(t);
   const nlohmann::json j = {{"station", s.station}, {"charge_point_id", s.charge_point_id},
                             {"next_transaction_id", s.next_transaction_id}, {"next_profile_id", s.next_profile_id},
-                            {"transactions", tx}};
+                            {"verified", s.verified}, {"transactions", tx}};
   WriteFileAtomic(ChargerStatePath(dir, s.station), j.dump(2) + "\n");
 }
 

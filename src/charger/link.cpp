@@ -16,7 +16,7 @@ nlohmann::json LinkCounters::ToJson() const {
           {"retries", retries}, {"rejected", rejected}, {"errors_received", errors_received},
           {"stray_results", stray_results}, {"profiles_accepted", profiles_accepted},
           {"composites_confirmed", composites_confirmed}, {"composite_mismatches", composite_mismatches},
-          {"ignored_profiles", ignored_profiles}, {"meter_interval_set", meter_interval_set}};
+          {"ignored_profiles", ignored_profiles}, {"verified_by_meter", verified_by_meter}, {"meter_interval_set", meter_interval_set}};
 }
 
 TxPlan PlanFor(const Commit& commit, const Transaction& t) {
@@ -232,6 +232,21 @@ void ChargePointLink::CheckObeys(Transaction* t, double previous_wh, int64_t pre
     t->uncontrolled = true;
     ++counters_->ignored_profiles;
   }
+  if (t->uncontrolled) state_->verified = false;
+  else if (HeldAZeroLimit(*t, limits->newest, power_kw, resolution_kw) && !state_->verified) {
+    state_->verified = true;
+    ++counters_->verified_by_meter;
+  }
+}
+
+// Trust after verification: the one test a meter can make that a charger obeys. Under a zero
+// limit (the plan of a reserved charger) an EV still asking for energy draws nothing only if
+// the charger holds it back; one that ignores profiles would draw at its full power. The test
+// trusts the declared need: an EV that stopped by itself looks the same (docs/ocpp.md).
+bool ChargePointLink::HeldAZeroLimit(const Transaction& t, double newest_limit_kw, double power_kw,
+                                     double resolution_kw) {
+  constexpr double kStillAsksWh = 100.0;
+  return newest_limit_kw <= 0.0 && power_kw <= 0.1 + resolution_kw && t.need_wh - t.EnergyWh() >= kStillAsksWh;
 }
 
 std::optional<std::string> ChargePointLink::NextCall() {

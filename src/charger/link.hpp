@@ -29,6 +29,7 @@ struct LinkCounters {
   int64_t calls_out = 0, retries = 0, rejected = 0, errors_received = 0, stray_results = 0;
   int64_t profiles_accepted = 0, composites_confirmed = 0, composite_mismatches = 0, ignored_profiles = 0;
   int64_t meter_interval_set = 0;  // the charger accepted ocpp.meter_interval_s
+  int64_t verified_by_meter = 0;   // the charger held a zero limit (ChargerState::verified set)
   nlohmann::json ToJson() const;
 };
 
@@ -73,6 +74,7 @@ class ChargePointLink {
   Transaction& Start(const std::string& id, int connector, int64_t at, double meter_start_wh);
   void Reading(Transaction* t, const nlohmann::json& meter_values);
   void CheckObeys(Transaction* t, double previous_wh, int64_t previous_utc);
+  static bool HeldAZeroLimit(const Transaction& t, double newest_limit_kw, double power_kw, double resolution_kw);
   struct Limits {
     double newest = 0;  // the newest commit's highest limit over the interval (kW)
     double any = 0;     // also every limit that may still have been in force (a late profile)

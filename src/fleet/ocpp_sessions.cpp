@@ -61,14 +61,16 @@ OcppFleetSessions OcppSessions(const FleetConfig& config, const std::string& sta
   out.reserved_kw.assign(config.stations, 0.0);
   for (int i = 0; i < config.stations; ++i) {
     const charger::ChargerState state = charger::LoadChargerState(state_dir, i, "");
-    bool uncontrolled = false;
+    bool uncontrolled = false, open = false;
     for (const auto& [id, t] : state.transactions) {
       if (t.started_utc > boundary) continue;  // a later horizon's
       all.push_back(FromTransaction(config, i, t));
       uncontrolled = uncontrolled || (t.uncontrolled && t.Open());
+      open = open || t.Open();
     }
     const bool online = charger::ChargerOnline(state_dir, i, now_utc, config.chargers.stale_after_s);
-    if (uncontrolled || !online) out.reserved_kw[i] = config.station_specs[i].p_max_kw;
+    const bool unverified = open && !state.verified && config.chargers.reserve_unverified;
+    if (uncontrolled || !online || unverified) out.reserved_kw[i] = config.station_specs[i].p_max_kw;
   }
   std::stable_sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.session.arrival_slot, a.session.station, a.started_utc, a.id) <

@@ -23,7 +23,7 @@ struct OcppFleetSessions {
   std::vector<Session> sessions;      // every station's, in a stable order (see OcppSessions)
   std::vector<double> delivered_kwh;  // per session: stored energy from the meter before k
   std::vector<double> meter_tolerance_kwh;  // per session: what the meter's resolution hides of it
-  std::vector<double> reserved_kw;    // per station: its rating while offline or uncontrolled
+  std::vector<double> reserved_kw;    // per station: its rating while offline, uncontrolled or not yet verified
 };
 
 // Reads every station's charger files in state_dir as horizon k sees them. A transaction

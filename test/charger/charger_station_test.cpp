@@ -151,7 +151,9 @@ void ExpectReserved(const std::string& version, int port) {
   ExpectClean(log["charge_points"][0]);
   run.Stop();
   ASSERT_TRUE(run.StateFile()["transactions"].begin().value()["uncontrolled"].get<bool>());
-  // Only the ignored profile may explain the reserve: both endpoints say they are connected.
+  EXPECT_FALSE(run.StateFile()["verified"].get<bool>());
+  // Only the ignored profile may explain the reserve: both endpoints say they are connected,
+  // and trust after verification is off (it would reserve an unverified charger as well).
   const std::string state = run.state().string();
   std::ofstream(charger::CountersPath(state, 0)) << json{{"connected", true}, {"written_utc", charger::NowUtc()}}.dump();
   charger::ChargerState other;
@@ -162,6 +164,7 @@ void ExpectReserved(const std::string& version, int port) {
   const std::vector<std::string> sets = {"fleet.stations=2", "fleet.sessions_file=\"\""};
   std::vector<std::string> ocpp = sets;
   ocpp.push_back("chargers.source=ocpp");
+  ocpp.push_back("chargers.reserve_unverified=false");
   const std::string config = SourceDir() + "/config/fleet.yaml";
   const FleetProcess fp = LoadFleetProcess(config, ocpp, kK, state);
   const FleetProcess plain = LoadFleetProcess(config, sets, kK, (run.dir() / "none").string());
@@ -178,6 +181,53 @@ void ExpectReserved(const std::string& version, int port) {
 
 TEST(ChargerProcess, AChargerIgnoringItsProfileIsReservedInTheNextHorizon16) { ExpectReserved("1.6", 31110); }
 TEST(ChargerProcess, AChargerIgnoringItsProfileIsReservedInTheNextHorizon201) { ExpectReserved("2.0.1", 31111); }
+
+// Trust after verification (chargers.reserve_unverified, the default): a charger with an open
+// transaction that has never held a limit is reserved like an ignoring one. Its station's plan
+// is then 0, and a charger that obeys draws nothing under it while its EV still asks for
+// energy: the endpoint marks it verified, and the next horizon plans for it with the whole P(t).
+void ExpectVerified(const std::string& version, int port) {
+  ChargerRun run("verify" + version, port);
+  run.WriteConfig("  security_profile: 1\n");
+  const int64_t t0 = kSlotZeroUtc + (kK - 2) * 900;
+  const std::string state = run.state().string();
+  charger::WriteCommit(charger::CommitPath(state, 0), {t0, 900, {0.0, 0.0, 0.0, 0.0}});  // a reserved plan
+  ASSERT_TRUE(run.Start());
+  json steps = {"boot", {{"plug", {{"t", 0}, {"meter_wh", 0}}}}, {{"wait_profile", 10}}};
+  for (int t = 300; t <= 900; t += 300) steps.push_back({{"meter", {{"t", t}, {"register_wh", 0}}}});
+  const json log = run.Simulate({{"t0_utc", t0}, {"charge_points", {ChargePoint(version, steps)}}});
+  ASSERT_FALSE(log.is_null());
+  ExpectClean(log["charge_points"][0]);
+  run.Stop();
+  json file = run.StateFile();
+  EXPECT_TRUE(file["verified"].get<bool>());
+  EXPECT_FALSE(file["transactions"].begin().value()["uncontrolled"].get<bool>());
+  EXPECT_EQ(run.Counters()["verified_by_meter"], 1);
+  charger::ChargerState other;  // a second station, idle, so the fleet has a graph
+  other.station = 1;
+  other.charge_point_id = "CP2";
+  charger::SaveChargerState(state, other);
+  for (int i : {0, 1})
+    std::ofstream(charger::CountersPath(state, i)) << json{{"connected", true}, {"written_utc", charger::NowUtc()}}.dump();
+  const std::string config = SourceDir() + "/config/fleet.yaml";
+  const std::vector<std::string> sets = {"fleet.stations=2", "fleet.sessions_file=\"\"", "chargers.source=ocpp"};
+  const auto horizon = [&] { return LoadFleetProcess(config, sets, kK, state).horizon; };
+  const FleetHorizon trusted = horizon();
+  file["verified"] = false;  // the same state before the meter told
+  std::ofstream(charger::ChargerStatePath(state, 0)) << file.dump();
+  const FleetHorizon untested = horizon();
+  const double rating = LoadFleetProcess(config, sets, kK, state).station_specs[0].p_max_kw;
+  int planned = 0;
+  for (int t = 0; t < trusted.problem.slots; ++t) {
+    planned += trusted.problem.IsActive(0, t);
+    EXPECT_FALSE(untested.problem.IsActive(0, t)) << t;
+    EXPECT_DOUBLE_EQ(untested.problem.b[t], std::max(trusted.problem.b[t] - rating, 0.0)) << t;
+  }
+  EXPECT_GT(planned, 0) << "the verified charger's EV should be planned for";
+}
+
+TEST(ChargerProcess, AChargerThatHoldsItsZeroPlanIsVerifiedAndThenPlanned16) { ExpectVerified("1.6", 31120); }
+TEST(ChargerProcess, AChargerThatHoldsItsZeroPlanIsVerifiedAndThenPlanned201) { ExpectVerified("2.0.1", 31121); }
 
 }  // namespace
 }  // namespace pevsched::testing

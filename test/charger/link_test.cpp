@@ -220,5 +220,30 @@ TEST(ChargerLink, TheOldLimitMayHoldUntilTheNewProfileArrives) {
   }
 }
 
+// Trust after verification: under a zero limit (a reserved charger's plan), an EV still asking
+// for energy that draws nothing shows the charger holds its limits (ChargerState::verified, once
+// counted). Drawing at 1 kW, or an EV that already has what it asked for, proves nothing; a
+// charger marked uncontrolled later loses the trust.
+TEST(ChargerLink, AChargerThatHoldsAZeroLimitIsVerifiedAndLosesItWhenItIgnoresOne) {
+  struct Case { double kw; double need_wh; bool verified; };
+  for (const Case c : {Case{0.0, 20000, true}, Case{1.0, 20000, false}, Case{0.0, 50, false}}) {
+    Fixture f(ocpp::Version::kOcpp16);
+    const int64_t id = f.Send(Start16(kT0, 0))[2]["transactionId"];
+    Transaction& t = f.state.transactions.at(std::to_string(id));
+    t.need_wh = c.need_wh;
+    f.link.OnCommit({kT0, 900, {0.0, 0.0, 3.0, 3.0}});
+    double wh = 0;
+    int minute = 0;
+    Meter(f, id, {c.kw, c.kw}, &wh, &minute);
+    EXPECT_EQ(f.state.verified, c.verified) << c.kw << " kW, " << c.need_wh << " Wh asked";
+    EXPECT_EQ(f.counters.verified_by_meter, c.verified ? 1 : 0);
+    if (!c.verified) continue;
+    Meter(f, id, {0.0, 0.0, 0.0, 0.0, 11.0, 11.0}, &wh, &minute);  // slot 2: 11 kW under 3 kW
+    EXPECT_TRUE(t.uncontrolled);
+    EXPECT_FALSE(f.state.verified) << "an ignored profile withdraws the trust";
+    EXPECT_EQ(f.counters.verified_by_meter, 1);
+  }
+}
+
 }  // namespace
 }  // namespace pevsched::charger

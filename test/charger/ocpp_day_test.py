@@ -62,9 +62,13 @@ ocpp, simd = work / "ocpp", work / "sim"
 # A small iteration budget keeps the window short on a shared machine; both days run with it
 # (pev-sim's kernel reproduces the fleet's bit for bit, whatever the budget).
 sets = ["--set", "termination.max_iterations=300", "--set", "fleet.warm_max_iterations=100"]
+# Trust after verification holds each charger's first EV at 0 for a horizon while its full power
+# is reserved; the model's charger obeys by construction and needs no test, so this equality is
+# of the day that trusts every charger (ocpp_ignore_day_test.py tests the reserve).
+trust = ["--set", "chargers.reserve_unverified=false"]
 code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", config, "--from", k0, "--to", k1,
             "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
-            "--no-baselines", "--charger-mix", mix, "--round-timeout-ms", 60000] + sets)
+            "--no-baselines", "--charger-mix", mix, "--round-timeout-ms", 60000] + sets + trust)
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
 # The day's chargers as pev-sim's actuator: the --set run_day.sh gave every fleet process.
 fleet_set = ["--set", (ocpp / "ocpp" / "fleet_set").read_text().strip()] if code == 0 else []

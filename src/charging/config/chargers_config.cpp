@@ -22,6 +22,7 @@ void ReadChargersSection(const ConfigNode& n, FleetConfig* c) {
   c->chargers.meter_resolution_wh = n.Double("meter_resolution_wh", c->chargers.meter_resolution_wh);
   if (!(c->chargers.meter_resolution_wh >= 0 && c->chargers.meter_resolution_wh <= 1000))
     n.Fail("meter_resolution_wh", "expected the register's resolution in [0, 1000] Wh (1: whole Wh)");
+  c->chargers.reserve_unverified = n.Bool("reserve_unverified", c->chargers.reserve_unverified);
   if (c->chargers.ocpp && c->arrivals == ArrivalInfo::kKnown)
     n.Fail("source", "ocpp needs fleet.arrivals plugged_in or forecast: a charger knows no reservations");
   n.RejectUnknownKeys();

@@ -62,6 +62,11 @@ struct ChargerSource {
   // The meter register's resolution (Wh): within it the meter cannot tell its reading from the
   // station's record of what the charger took (fleet/ocpp_sessions.hpp DeliveredKwh).
   double meter_resolution_wh = 1.0;
+  // Trust after verification: a charger not yet seen holding a limit (charger_<i>.json
+  // `verified`) has its full power reserved, and nothing planned, while it has an open
+  // transaction; the zero profile that follows is its test. false: every connected charger is
+  // trusted from its first transaction. docs/ocpp.md "Faults keep the feeder safe".
+  bool reserve_unverified = true;
 };
 
 struct FleetConfig {
