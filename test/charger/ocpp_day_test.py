@@ -30,10 +30,10 @@ import math
 import os
 import pathlib
 import shutil
-import subprocess
 import sys
 import tempfile
-import time
+
+from ocpp_day_run import BUDGET as sets, check, failures, ocpp_day, run as run_step
 
 root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 k0, k1 = (int(sys.argv[3]), int(sys.argv[4])) if len(sys.argv) > 4 else (64, 71)
@@ -41,34 +41,18 @@ mix = sys.argv[5] if len(sys.argv) > 5 else "mixed"
 config = root / "config" / "fleet.yaml"
 work = pathlib.Path(tempfile.mkdtemp(prefix="pevsched_ocpp_day_"))
 env = dict(os.environ, PEV_BIN_DIR=str(bin_dir))
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
 
 
 def run(cmd):
-    started = time.time()
-    r = subprocess.run([str(c) for c in cmd], env=env, capture_output=True, text=True)
-    print(f"[ocpp_day] {' '.join(str(c) for c in cmd[:2])}: exit {r.returncode}, {time.time() - started:.1f} s")
-    if r.returncode != 0:
-        print(r.stdout[-4000:], r.stderr[-4000:])
-    return r.returncode
+    return run_step(cmd, env, "ocpp_day")
 
 
 ocpp, simd = work / "ocpp", work / "sim"
-# A small iteration budget keeps the window short on a shared machine; both days run with it
-# (pev-sim's kernel reproduces the fleet's bit for bit, whatever the budget).
-sets = ["--set", "termination.max_iterations=300", "--set", "fleet.warm_max_iterations=100"]
 # Trust after verification holds each charger's first EV at 0 for a horizon while its full power
 # is reserved; the model's charger obeys by construction and needs no test, so this equality is
 # of the day that trusts every charger (ocpp_ignore_day_test.py tests the reserve).
 trust = ["--set", "chargers.reserve_unverified=false"]
-code = run([root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", config, "--from", k0, "--to", k1,
-            "--out", ocpp, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none", "--no-plots",
-            "--no-baselines", "--charger-mix", mix, "--round-timeout-ms", 60000] + sets + trust)
+code = run(ocpp_day(root, k0, k1, ocpp, ["--charger-mix", mix] + trust))
 check(code == 0, f"run_day.sh --chargers ocpp exited {code}")
 # The day's chargers as pev-sim's actuator: the --set run_day.sh gave every fleet process.
 fleet_set = ["--set", (ocpp / "ocpp" / "fleet_set").read_text().strip()] if code == 0 else []

@@ -17,39 +17,24 @@ import json
 import os
 import pathlib
 import shutil
-import subprocess
 import sys
 import tempfile
-import time
+
+from ocpp_day_run import check, failures, ocpp_day, run
 
 root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 k0, k1 = (int(sys.argv[3]), int(sys.argv[4])) if len(sys.argv) > 4 else (78, 84)
 ignoring = [1, 3]
 work = pathlib.Path(tempfile.mkdtemp(prefix="pevsched_ocpp_ignore_"))
 env = dict(os.environ, PEV_BIN_DIR=str(bin_dir))
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
 
 
 def day(name, sets):
     out = work / name
-    cmd = [root / "tools" / "run_day.sh", "--chargers", "ocpp", "--config", root / "config" / "fleet.yaml",
-           "--from", k0, "--to", k1, "--out", out, "--port", 31116, "--charger-port", 31117, "--keep-logs", "none",
-           "--no-plots", "--no-baselines", "--ignore-chargers", ",".join(map(str, ignoring)),
-           "--round-timeout-ms", 60000, "--set", "termination.max_iterations=300",
-           "--set", "fleet.warm_max_iterations=100"] + sets
-    started = time.time()
-    r = subprocess.run([str(c) for c in cmd], env=env, capture_output=True, text=True)
-    print(f"[ocpp_ignore] {name}: exit {r.returncode}, {time.time() - started:.1f} s")
-    if r.returncode != 0:
-        print(r.stdout[-4000:], r.stderr[-4000:])
-        check(False, f"{name}: run_day.sh exited {r.returncode}")
-        return None
-    return out
+    code = run(ocpp_day(root, k0, k1, out, ["--ignore-chargers", ",".join(map(str, ignoring))] + sets), env,
+               f"ocpp_ignore {name}")
+    check(code == 0, f"{name}: run_day.sh exited {code}")
+    return out if code == 0 else None
 
 
 def metered_over(out):
