@@ -153,7 +153,8 @@ void ExpectReserved(const std::string& version, int port) {
   ASSERT_TRUE(run.StateFile()["transactions"].begin().value()["uncontrolled"].get<bool>());
   EXPECT_FALSE(run.StateFile()["verified"].get<bool>());
   // Only the ignored profile may explain the reserve: both endpoints say they are connected,
-  // and trust after verification is off (it would reserve an unverified charger as well).
+  // and trust after verification is off, as by default (it would reserve an unverified charger
+  // as well).
   const std::string state = run.state().string();
   std::ofstream(charger::CountersPath(state, 0)) << json{{"connected", true}, {"written_utc", charger::NowUtc()}}.dump();
   charger::ChargerState other;
@@ -182,7 +183,7 @@ void ExpectReserved(const std::string& version, int port) {
 TEST(ChargerProcess, AChargerIgnoringItsProfileIsReservedInTheNextHorizon16) { ExpectReserved("1.6", 31110); }
 TEST(ChargerProcess, AChargerIgnoringItsProfileIsReservedInTheNextHorizon201) { ExpectReserved("2.0.1", 31111); }
 
-// Trust after verification (chargers.reserve_unverified, the default): a charger with an open
+// Trust after verification (chargers.reserve_unverified=true): a charger with an open
 // transaction that has never held a limit is reserved like an ignoring one. Its station's plan
 // is then 0, and a charger that obeys draws nothing under it while its EV still asks for
 // energy: the endpoint marks it verified, and the next horizon plans for it with the whole P(t).
@@ -210,7 +211,8 @@ void ExpectVerified(const std::string& version, int port) {
   for (int i : {0, 1})
     std::ofstream(charger::CountersPath(state, i)) << json{{"connected", true}, {"written_utc", charger::NowUtc()}}.dump();
   const std::string config = SourceDir() + "/config/fleet.yaml";
-  const std::vector<std::string> sets = {"fleet.stations=2", "fleet.sessions_file=\"\"", "chargers.source=ocpp"};
+  const std::vector<std::string> sets = {"fleet.stations=2", "fleet.sessions_file=\"\"", "chargers.source=ocpp",
+                                         "chargers.reserve_unverified=true"};
   const auto horizon = [&] { return LoadFleetProcess(config, sets, kK, state).horizon; };
   const FleetHorizon trusted = horizon();
   file["verified"] = false;  // the same state before the meter told

@@ -5,12 +5,12 @@
 tools/run_day.sh --chargers ocpp --ignore-chargers 1,3 runs the real fleet over LCM with one
 pev-charger per station and 40 simulated charge points (tools/ocpp/day_charge_points.py), two of
 which accept every profile and draw their EV's full power. Run twice on the same window:
-- with chargers.reserve_unverified (the default): what the meters saw (pev-day's `metered`,
+- with chargers.reserve_unverified=true: what the meters saw (pev-day's `metered`,
   from the endpoints' register readings) is never over P(t); both ignoring chargers are marked
   uncontrolled and never verified; every other charger that had an EV under a zero plan is
   verified, none is marked uncontrolled; no charge point saw a schema failure, a CALLERROR of
   ours or a wait that ran out;
-- without it (every charger trusted from its first transaction): the meters show the ignoring
+- without it (the default: every charger trusted from its first transaction): the meters show the ignoring
   chargers over P(t), so the first run's 0 is the reserve's doing, not the window's.
 Usage: ocpp_ignore_day_test.py REPO_ROOT BIN_DIR [K0 K1] (exit 0 on success)."""
 import json
@@ -46,7 +46,7 @@ def metered_over(out):
     return metered.get("capacity_violation_kw_slots", float("inf"))
 
 
-guarded = day("reserve_unverified", [])
+guarded = day("reserve_unverified", ["--set", "chargers.reserve_unverified=true"])
 if guarded:
     over = metered_over(guarded)
     check(over <= 1e-6, f"with the reserve: {over} kW·slot over P(t) by the meters")
@@ -66,7 +66,7 @@ if guarded:
     check(verified > 0, "no obeying charger was verified")
     print(f"[ocpp_ignore] with the reserve: {over} kW·slot over P(t); {verified} chargers verified")
 
-trusting = day("trust_on_first_use", ["--set", "chargers.reserve_unverified=false"])
+trusting = day("trust_on_first_use", [])
 if trusting:
     over = metered_over(trusting)
     check(over > 0.1, f"without the reserve the ignoring chargers stayed under P(t) ({over} kW·slot): the window tests nothing")

@@ -64,9 +64,10 @@ struct ChargerSource {
   double meter_resolution_wh = 1.0;
   // Trust after verification: a charger not yet seen holding a limit (charger_<i>.json
   // `verified`) has its full power reserved, and nothing planned, while it has an open
-  // transaction; the zero profile that follows is its test. false: every connected charger is
-  // trusted from its first transaction. docs/ocpp.md "Faults keep the feeder safe".
-  bool reserve_unverified = true;
+  // transaction; the zero profile that follows is its test. Off by default: on a site whose
+  // chargers are all new it costs most of the evening's completion (measured), so it is for
+  // commissioning and for sites that have run it once. docs/ocpp.md "Faults keep the feeder safe".
+  bool reserve_unverified = false;
 };
 
 struct FleetConfig {
