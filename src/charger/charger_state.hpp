@@ -41,9 +41,9 @@ struct ChargerState {
   int64_t next_transaction_id = 1;  // 1.6 ids are ours to give
   int next_profile_id = 100;
   // The charger has been seen holding a zero limit while its EV still asked for energy, and no
-  // transaction since was marked uncontrolled. Until then the horizons reserve its full power
-  // while it has an open transaction (chargers.reserve_unverified), so a charger that ignores
-  // profiles from its first one is inside P(t) too: docs/ocpp.md "Faults keep the feeder safe".
+  // transaction since was marked uncontrolled. Until then, with chargers.reserve_unverified,
+  // the horizons reserve its full power while it has an open transaction, so a charger that
+  // ignores profiles from its first one is inside P(t) too: docs/ocpp.md "Faults keep the feeder safe".
   bool verified = false;
   std::map<std::string, Transaction> transactions;  // by id
 
