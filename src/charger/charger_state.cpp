@@ -73,8 +73,7 @@ Transaction FromJson(const JsonFile& f, const std::string& id) {
   if (f.At(at).contains("ev_max_w")) t.ev_max_w = f.Number(key("ev_max_w"), 0, 1e7, "W (0: not known)");
   t.profile_id = static_cast<int>(f.Integer(key("profile_id"), 0, 1 << 30));
   t.over_limit_samples = static_cast<int>(f.Integer(key("over_limit_samples"), 0, 1 << 30));
-  if (!f.At(key("uncontrolled")).is_boolean()) f.Fail(key("uncontrolled"), "true or false");
-  t.uncontrolled = f.At(key("uncontrolled")).get<bool>();
+  t.uncontrolled = f.Boolean(key("uncontrolled"));
   ReadReadings(f, at, &t);
   return t;
 }
@@ -109,10 +108,8 @@ ChargerState LoadChargerState(const std::string& dir, int station, const std::st
     f.Fail({"charge_point_id"}, fmt::format("\"{}\", the configured charge_point_id", charge_point_id));
   s.next_transaction_id = f.Integer({"next_transaction_id"}, 1, int64_t{1} << 31);
   s.next_profile_id = static_cast<int>(f.Integer({"next_profile_id"}, 100, 1 << 30));
-  if (f.At({}).contains("verified")) {  // absent in files written before it existed: not verified
-    if (!f.At({"verified"}).is_boolean()) f.Fail({"verified"}, "true or false");
-    s.verified = f.At({"verified"}).get<bool>();
-  }
+  // Absent in files written before it existed: not verified.
+  if (f.At({}).contains("verified")) s.verified = f.Boolean({"verified"});
   for (const auto& [id, value] : f.Object({"transactions"}, {}).items()) s.transactions[id] = FromJson(f, id);
   return s;
 }
@@ -134,9 +131,9 @@ bool ChargerOnline(const std::string& dir, int station, int64_t now_utc, int sta
   const std::string path = CountersPath(dir, station);
   if (!std::filesystem::exists(path)) return false;
   const JsonFile f = JsonFile::Read(path);
-  if (!f.At({"connected"}).is_boolean()) f.Fail({"connected"}, "true or false");
+  const bool connected = f.Boolean({"connected"});
   const int64_t written = f.Integer({"written_utc"}, 0, kMaxUtc);
-  return f.At({"connected"}).get<bool>() && now_utc - written <= stale_after_s;
+  return connected && now_utc - written <= stale_after_s;
 }
 
 }  // namespace pevsched::charger

@@ -157,6 +157,12 @@ std::string JsonFile::String(const Keys& keys) const {
   return v.get<std::string>();
 }
 
+bool JsonFile::Boolean(const Keys& keys) const {
+  const nlohmann::json& v = At(keys);
+  if (!v.is_boolean()) Fail(keys, "true or false");
+  return v.get<bool>();
+}
+
 const nlohmann::json& JsonFile::Object(const Keys& keys, const std::set<std::string>& allowed) const {
   const nlohmann::json& v = At(keys);
   if (!v.is_object()) Fail(keys, "expected an object, got " + Shown(v));

@@ -34,6 +34,8 @@ class JsonFile {
   double Number(const Keys& keys, double lo, double hi, const std::string& unit) const;
   // A string.
   std::string String(const Keys& keys) const;
+  // true or false (JSON booleans only).
+  bool Boolean(const Keys& keys) const;
   // The object at `keys` (an empty Keys: the root), with no key outside `allowed`.
   const nlohmann::json& Object(const Keys& keys, const std::set<std::string>& allowed) const;
 
